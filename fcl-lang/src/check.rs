@@ -1,0 +1,251 @@
+//! Value checks on lowered controllers: ranges, shape parameters, weights, defuzzifier fit.
+
+use crate::diag::{Code, Diagnostic};
+use crate::ir::*;
+
+/// Every value error in the controllers, in source order.
+pub fn check(controllers: &[Controller]) -> Vec<Diagnostic> {
+    let mut errors = Vec::new();
+    for c in controllers {
+        for v in &c.inputs {
+            check_variable(v, &mut errors);
+            for t in &v.terms {
+                if t.shape.is_sugeno() {
+                    errors.push(
+                        Diagnostic::new(
+                            Code::SugenoTermOnInput,
+                            format!("input term `{}` is a Sugeno `{}` term", t.name, t.shape.keyword()),
+                            t.shape_span,
+                        )
+                        .with_primary("not a membership function")
+                        .with_help("`constant` and `linear` are output values; give inputs membership shapes such as `triangle`"),
+                    );
+                }
+            }
+        }
+        for o in &c.outputs {
+            check_variable(&o.variable, &mut errors);
+            check_output(o, &mut errors);
+        }
+        for r in &c.rules {
+            for q in &r.consequents {
+                if !(0.0..=1.0).contains(&q.weight) {
+                    errors.push(
+                        Diagnostic::new(Code::WeightOutOfRange, format!("rule weight {} is outside [0, 1]", q.weight), q.span)
+                            .with_primary("weight out of range")
+                            .with_help("a weight scales the rule's activation and must lie in [0, 1]"),
+                    );
+                }
+            }
+        }
+    }
+    errors.sort_by_key(|d| (d.span.start, d.code));
+    errors
+}
+
+fn check_variable(v: &Variable, errors: &mut Vec<Diagnostic>) {
+    let r = v.range;
+    if !r.lo.is_finite() || !r.hi.is_finite() || r.lo >= r.hi {
+        let why = if !r.lo.is_finite() || !r.hi.is_finite() {
+            "is not finite"
+        } else if r.lo == r.hi {
+            "is empty"
+        } else {
+            "is inverted"
+        };
+        errors.push(
+            Diagnostic::new(Code::BadRange, format!("range of `{}` {why}", v.name), r.span)
+                .with_primary(format!("[{}, {}]", r.lo, r.hi))
+                .with_help("write `[lo, hi]` with finite lo < hi"),
+        );
+    }
+    for t in &v.terms {
+        if let Some(d) = shape_error(&t.shape, t) {
+            errors.push(d);
+        }
+    }
+}
+
+fn check_output(o: &Output, errors: &mut Vec<Diagnostic>) {
+    let v = &o.variable;
+    let defuzz_label = |d: Diagnostic| match o.defuzzifier_span {
+        Some(span) => d.with_label(span, "defuzzifier set here"),
+        None => d,
+    };
+    for t in &v.terms {
+        let weighted = o.defuzzifier.is_weighted();
+        let d = match (&t.shape, weighted) {
+            (Shape::Constant { .. } | Shape::Linear { .. }, false) => Diagnostic::new(
+                Code::SugenoWithIntegralDefuzzifier,
+                format!("Sugeno term `{}` in an output defuzzified by area or maximum", t.name),
+                t.shape_span,
+            )
+            .with_primary(format!("a `{}` term", t.shape.keyword()))
+            .with_help("Sugeno outputs need `defuzzify = weighted_average` or `weighted_sum`"),
+            (Shape::Singleton { .. }, false) => Diagnostic::new(
+                Code::SingletonWithIntegralDefuzzifier,
+                format!("singleton `{}` has no area for an area or maximum defuzzifier", t.name),
+                t.shape_span,
+            )
+            .with_primary("a singleton")
+            .with_help("use `defuzzify = weighted_average` for singleton outputs"),
+            (Shape::Constant { .. } | Shape::Linear { .. } | Shape::Singleton { .. }, true) | (_, false) => continue,
+            (_, true) => Diagnostic::new(
+                Code::MamdaniWithWeightedDefuzzifier,
+                format!("term `{}` is a `{}`, but weighted defuzzifiers need a value per term", t.name, t.shape.keyword()),
+                t.shape_span,
+            )
+            .with_primary("a membership function")
+            .with_help("use `singleton(x)`, `constant(v)` or `linear(...)` terms, or an area defuzzifier such as `centroid`"),
+        };
+        errors.push(defuzz_label(d));
+    }
+    let r = v.range;
+    if r.lo < r.hi && !(r.lo..=r.hi).contains(&o.default) {
+        let span = o.default_span.unwrap_or(v.name_span);
+        errors.push(
+            Diagnostic::new(
+                Code::DefaultOutOfRange,
+                format!("default {} of `{}` is outside its range [{}, {}]", o.default, v.name, r.lo, r.hi),
+                span,
+            )
+            .with_primary("default out of range")
+            .with_label(r.span, "the range")
+            .with_help("the value when no rule fires must lie in the output's range"),
+        );
+    }
+}
+
+/// The first problem with a shape's parameters, if any.
+fn shape_error(shape: &Shape, t: &Term) -> Option<Diagnostic> {
+    let non_finite = match shape {
+        Shape::Points(p) => p.iter().any(|(x, y)| !x.is_finite() || !y.is_finite()),
+        Shape::Linear { coefficients, constant } => {
+            !constant.is_finite() || coefficients.iter().any(|c| !c.is_finite())
+        }
+        other => params(other).iter().any(|p| !p.is_finite()),
+    };
+    if non_finite {
+        return Some(
+            Diagnostic::new(Code::NonFinite, format!("term `{}` has a parameter that is not finite", t.name), t.shape_span)
+                .with_primary("overflows to infinity")
+                .with_help("parameters must be finite numbers"),
+        );
+    }
+    let order = |what: &str, help: &str| {
+        Some(
+            Diagnostic::new(Code::ShapeOrder, format!("parameters of `{}` are out of order: {what}", t.name), t.shape_span)
+                .with_primary(format!("`{}` parameters", shape.keyword()))
+                .with_help(help.to_string()),
+        )
+    };
+    let degenerate = |what: &str, help: &str| {
+        Some(
+            Diagnostic::new(Code::DegenerateShape, format!("term `{}` is degenerate: {what}", t.name), t.shape_span)
+                .with_primary(format!("degenerate `{}`", shape.keyword()))
+                .with_help(help.to_string()),
+        )
+    };
+    match *shape {
+        Shape::Triangle { a, b, c } => {
+            if !(a <= b && b <= c) {
+                return order("need a <= b <= c", "write `triangle(left foot, peak, right foot)`");
+            }
+            if a == c {
+                return degenerate("a == c gives zero width", "use `singleton(x)` for a single point");
+            }
+        }
+        Shape::Trapezoid { a, b, c, d } | Shape::Pi { a, b, c, d } => {
+            let pi = matches!(shape, Shape::Pi { .. });
+            if !(a <= b && b <= c && c <= d) {
+                return order("need a <= b <= c <= d", "write the feet and shoulders left to right");
+            }
+            if pi && (a == b || c == d) {
+                return degenerate("a pi shape needs a < b and c < d", "give both flanks a width");
+            }
+            if a == d {
+                return degenerate("a == d gives zero width", "use `singleton(x)` for a single point");
+            }
+        }
+        Shape::Rectangle { start, end } | Shape::S { start, end } | Shape::Z { start, end } => {
+            if start > end {
+                return order("need start < end", "write the left end first");
+            }
+            if start == end {
+                return degenerate("start == end gives zero width", "give the shape a width");
+            }
+        }
+        Shape::Ramp { start, end } => {
+            if start == end {
+                return degenerate("start == end gives a vertical ramp", "give the ramp a width; `end` is where the membership reaches 1");
+            }
+        }
+        Shape::Points(ref p) => {
+            if p.windows(2).any(|w| w[0].0 >= w[1].0) {
+                return order("x must increase strictly from vertex to vertex", "list the vertices left to right, each x once");
+            }
+            if p.iter().any(|(_, y)| !(0.0..=1.0).contains(y)) {
+                return Some(
+                    Diagnostic::new(
+                        Code::MembershipOutOfRange,
+                        format!("term `{}` has a membership degree outside [0, 1]", t.name),
+                        t.shape_span,
+                    )
+                    .with_primary("degree out of range")
+                    .with_help("every y of `points((x, y), ...)` must lie in [0, 1]"),
+                );
+            }
+        }
+        Shape::Gauss { sigma, .. } => {
+            if sigma <= 0.0 {
+                return degenerate("sigma must be > 0", "write `gauss(mean, sigma)` with a positive sigma");
+            }
+        }
+        Shape::Gauss2 { mean1, sigma1, mean2, sigma2 } => {
+            if sigma1 <= 0.0 || sigma2 <= 0.0 {
+                return degenerate("both sigmas must be > 0", "write `gauss2(mean1, sigma1, mean2, sigma2)` with positive sigmas");
+            }
+            if mean1 > mean2 {
+                return order("need mean1 <= mean2", "the left flank's mean comes first");
+            }
+        }
+        Shape::Bell { width, slope, .. } => {
+            if width <= 0.0 || slope <= 0.0 {
+                return degenerate("width and slope must be > 0", "write `bell(center, width, slope)` with positive width and slope");
+            }
+        }
+        Shape::Sigmoid { slope, .. } => {
+            if slope == 0.0 {
+                return degenerate("slope 0 is a constant 0.5", "use a positive slope to rise, a negative one to fall");
+            }
+        }
+        Shape::DSigmoid { rising, falling, .. } | Shape::PSigmoid { rising, falling, .. } => {
+            if rising == 0.0 || falling == 0.0 {
+                return degenerate("slopes must be non-zero", "give both sigmoids a non-zero slope");
+            }
+        }
+        Shape::Singleton { .. } | Shape::Constant { .. } | Shape::Linear { .. } => {}
+    }
+    None
+}
+
+/// The numeric parameters of a fixed-arity shape.
+fn params(shape: &Shape) -> Vec<f64> {
+    match *shape {
+        Shape::Triangle { a, b, c } => vec![a, b, c],
+        Shape::Trapezoid { a, b, c, d } | Shape::Pi { a, b, c, d } => vec![a, b, c, d],
+        Shape::Rectangle { start, end } | Shape::Ramp { start, end } | Shape::S { start, end } | Shape::Z { start, end } => {
+            vec![start, end]
+        }
+        Shape::Gauss { mean, sigma } => vec![mean, sigma],
+        Shape::Gauss2 { mean1, sigma1, mean2, sigma2 } => vec![mean1, sigma1, mean2, sigma2],
+        Shape::Bell { center, width, slope } => vec![center, width, slope],
+        Shape::Sigmoid { inflection, slope } => vec![inflection, slope],
+        Shape::DSigmoid { left, rising, falling, right } | Shape::PSigmoid { left, rising, falling, right } => {
+            vec![left, rising, falling, right]
+        }
+        Shape::Singleton { x } => vec![x],
+        Shape::Constant { value } => vec![value],
+        Shape::Points(_) | Shape::Linear { .. } => Vec::new(),
+    }
+}

@@ -1,0 +1,299 @@
+//! The one error type of the language: a coded diagnostic with spans, rendered by codespan-reporting.
+
+use codespan_reporting::diagnostic::{Diagnostic as CsDiagnostic, Label as CsLabel};
+use codespan_reporting::files::SimpleFile;
+use codespan_reporting::term::{self, termcolor, Config};
+
+use crate::span::{SourceFile, Span};
+
+/// Stable codes for every error the front end reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Code {
+    /// E0001: the text does not follow the grammar.
+    Syntax,
+    /// E0101: two controllers in one file share a name.
+    DuplicateController,
+    /// E0102: two variables of a controller share a name.
+    DuplicateVariable,
+    /// E0103: two terms of a variable share a name.
+    DuplicateTerm,
+    /// E0104: a name that is not a variable of the controller.
+    UnknownVariable,
+    /// E0105: a name that is not a term of the variable.
+    UnknownTerm,
+    /// E0106: an output used as an input or the other way round.
+    WrongRole,
+    /// E0107: a shape name the language does not know.
+    UnknownShape,
+    /// E0108: a shape called with the wrong number of arguments.
+    ShapeArity,
+    /// E0109: a shape argument of the wrong kind (a point where a number belongs, ...).
+    ShapeArgument,
+    /// E0110: a setting whose value is not one of its allowed names.
+    UnknownSettingValue,
+    /// E0111: a setting written where it does not apply, or written twice.
+    MisplacedSetting,
+    /// E0112: a controller without inputs or without outputs.
+    MissingVariables,
+    /// E0201: an empty, inverted or non-finite range.
+    BadRange,
+    /// E0202: shape parameters out of order.
+    ShapeOrder,
+    /// E0203: a degenerate shape (zero width, sigma <= 0, slope 0, ...).
+    DegenerateShape,
+    /// E0204: a membership degree outside [0, 1] in `points`.
+    MembershipOutOfRange,
+    /// E0205: a rule weight outside [0, 1].
+    WeightOutOfRange,
+    /// E0206: a Sugeno term (constant, linear) in an output defuzzified by area or maximum.
+    SugenoWithIntegralDefuzzifier,
+    /// E0207: a Mamdani term in an output defuzzified by weighted average or sum.
+    MamdaniWithWeightedDefuzzifier,
+    /// E0208: a singleton output term with an area or maximum defuzzifier.
+    SingletonWithIntegralDefuzzifier,
+    /// E0209: an output default outside the output's range.
+    DefaultOutOfRange,
+    /// E0210: a Sugeno term (constant, linear) on an input.
+    SugenoTermOnInput,
+    /// E0211: a non-finite number.
+    NonFinite,
+    /// E0301: a table row whose cell count differs from the header's.
+    TableShape,
+    /// E0302: a table naming the same row or column term twice.
+    TableDuplicate,
+    /// E0303: a table whose row and column inputs are the same variable.
+    TableSameInput,
+    /// E0304: a rule concluding the same output twice.
+    DuplicateConsequent,
+}
+
+impl Code {
+    /// Every code, in order.
+    pub const ALL: [Code; 28] = [
+        Code::Syntax,
+        Code::DuplicateController,
+        Code::DuplicateVariable,
+        Code::DuplicateTerm,
+        Code::UnknownVariable,
+        Code::UnknownTerm,
+        Code::WrongRole,
+        Code::UnknownShape,
+        Code::ShapeArity,
+        Code::ShapeArgument,
+        Code::UnknownSettingValue,
+        Code::MisplacedSetting,
+        Code::MissingVariables,
+        Code::BadRange,
+        Code::ShapeOrder,
+        Code::DegenerateShape,
+        Code::MembershipOutOfRange,
+        Code::WeightOutOfRange,
+        Code::SugenoWithIntegralDefuzzifier,
+        Code::MamdaniWithWeightedDefuzzifier,
+        Code::SingletonWithIntegralDefuzzifier,
+        Code::DefaultOutOfRange,
+        Code::SugenoTermOnInput,
+        Code::NonFinite,
+        Code::TableShape,
+        Code::TableDuplicate,
+        Code::TableSameInput,
+        Code::DuplicateConsequent,
+    ];
+
+    /// The stable code string, such as `E0105`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Code::Syntax => "E0001",
+            Code::DuplicateController => "E0101",
+            Code::DuplicateVariable => "E0102",
+            Code::DuplicateTerm => "E0103",
+            Code::UnknownVariable => "E0104",
+            Code::UnknownTerm => "E0105",
+            Code::WrongRole => "E0106",
+            Code::UnknownShape => "E0107",
+            Code::ShapeArity => "E0108",
+            Code::ShapeArgument => "E0109",
+            Code::UnknownSettingValue => "E0110",
+            Code::MisplacedSetting => "E0111",
+            Code::MissingVariables => "E0112",
+            Code::BadRange => "E0201",
+            Code::ShapeOrder => "E0202",
+            Code::DegenerateShape => "E0203",
+            Code::MembershipOutOfRange => "E0204",
+            Code::WeightOutOfRange => "E0205",
+            Code::SugenoWithIntegralDefuzzifier => "E0206",
+            Code::MamdaniWithWeightedDefuzzifier => "E0207",
+            Code::SingletonWithIntegralDefuzzifier => "E0208",
+            Code::DefaultOutOfRange => "E0209",
+            Code::SugenoTermOnInput => "E0210",
+            Code::NonFinite => "E0211",
+            Code::TableShape => "E0301",
+            Code::TableDuplicate => "E0302",
+            Code::TableSameInput => "E0303",
+            Code::DuplicateConsequent => "E0304",
+        }
+    }
+}
+
+impl std::fmt::Display for Code {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// A secondary span with a message, such as "first defined here".
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Label {
+    /// Where.
+    pub span: Span,
+    /// What to say there.
+    pub message: String,
+}
+
+/// One error in a source file.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{code}: {message}")]
+pub struct Diagnostic {
+    /// The stable code.
+    pub code: Code,
+    /// One line saying what is wrong.
+    pub message: String,
+    /// The offending text.
+    pub span: Span,
+    /// What to say under the offending text.
+    pub primary_label: String,
+    /// Other places worth showing.
+    pub labels: Vec<Label>,
+    /// How to fix it.
+    pub help: Option<String>,
+}
+
+impl Diagnostic {
+    /// A diagnostic with a code, a message and a primary span.
+    pub fn new(code: Code, message: impl Into<String>, span: Span) -> Self {
+        Diagnostic {
+            code,
+            message: message.into(),
+            span,
+            primary_label: String::new(),
+            labels: Vec::new(),
+            help: None,
+        }
+    }
+
+    /// Sets the text under the primary span.
+    pub fn with_primary(mut self, text: impl Into<String>) -> Self {
+        self.primary_label = text.into();
+        self
+    }
+
+    /// Adds a secondary label.
+    pub fn with_label(mut self, span: Span, message: impl Into<String>) -> Self {
+        self.labels.push(Label { span, message: message.into() });
+        self
+    }
+
+    /// Sets the help line.
+    pub fn with_help(mut self, help: impl Into<String>) -> Self {
+        self.help = Some(help.into());
+        self
+    }
+
+    fn to_codespan(&self) -> CsDiagnostic<()> {
+        let mut labels =
+            vec![CsLabel::primary((), self.span.range()).with_message(&self.primary_label)];
+        labels.extend(
+            self.labels
+                .iter()
+                .map(|label| CsLabel::secondary((), label.span.range()).with_message(&label.message)),
+        );
+        let mut notes = Vec::new();
+        if let Some(help) = &self.help {
+            notes.push(format!("help: {help}"));
+        }
+        CsDiagnostic::error()
+            .with_code(self.code.as_str())
+            .with_message(&self.message)
+            .with_labels(labels)
+            .with_notes(notes)
+    }
+
+    /// Renders as plain text (no colour): header, `--> file:line:col`, snippet, help.
+    pub fn render_plain(&self, file: &SourceFile) -> String {
+        let files = SimpleFile::new(&file.name, &file.text);
+        term::emit_into_string(&Config::default(), &files, &self.to_codespan())
+            .unwrap_or_else(|_| self.render_fallback(file))
+    }
+
+    /// Renders to a colour-capable stream (colour as the stream allows).
+    pub fn emit(
+        &self,
+        file: &SourceFile,
+        stream: &mut dyn termcolor::WriteColor,
+    ) -> std::io::Result<()> {
+        let files = SimpleFile::new(&file.name, &file.text);
+        term::emit_to_write_style(stream, &Config::default(), &files, &self.to_codespan())
+            .map_err(std::io::Error::other)
+    }
+
+    /// `file:line:col` of the primary span.
+    pub fn location(&self, file: &SourceFile) -> String {
+        let (line, col) = file.line_col(self.span.start);
+        format!("{}:{line}:{col}", file.name)
+    }
+
+    // Only reached if a span lies outside the text, which the front end never produces.
+    fn render_fallback(&self, file: &SourceFile) -> String {
+        format!("error[{}]: {}\n  --> {}\n", self.code, self.message, self.location(file))
+    }
+}
+
+/// Renders many diagnostics as plain text, separated as a terminal would show them.
+pub fn render_all_plain(diagnostics: &[Diagnostic], file: &SourceFile) -> String {
+    diagnostics.iter().map(|d| d.render_plain(file)).collect()
+}
+
+/// The closest candidate to `name` by edit distance, if close enough to be a likely typo.
+pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let limit = (name.chars().count() / 3).max(1);
+    candidates
+        .into_iter()
+        .map(|c| (edit_distance(name, c), c))
+        .filter(|(d, _)| *d <= limit)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c)
+}
+
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diagonal = row[0];
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let substitution = diagonal + usize::from(ca != cb);
+            diagonal = row[j + 1];
+            row[j + 1] = substitution.min(row[j] + 1).min(row[j + 1] + 1);
+        }
+    }
+    row[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn codes_are_unique_and_stable() {
+        let mut seen: Vec<&str> = Code::ALL.iter().map(|c| c.as_str()).collect();
+        seen.sort();
+        seen.dedup();
+        assert_eq!(seen.len(), Code::ALL.len());
+    }
+
+    #[test]
+    fn suggestions_catch_typos_only() {
+        assert_eq!(did_you_mean("triangel", ["triangle", "trapezoid"]), Some("triangle"));
+        assert_eq!(did_you_mean("xyz", ["triangle", "trapezoid"]), None);
+    }
+}

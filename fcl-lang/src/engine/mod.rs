@@ -1,0 +1,221 @@
+//! The reference engine: evaluates any controller of the IR in f64, exactly where it can be.
+//!
+//! Semantics (also in the README):
+//! - an input is clamped to its range before its terms are evaluated; a NaN input gives
+//!   membership 0 to every one of its terms (so `x is not t` is fully true for a NaN `x`) and
+//!   contributes 0 to `linear` terms;
+//! - a rule's activation for one conclusion is its firing strength times the conclusion's weight;
+//! - Mamdani outputs aggregate each conclusion's implied set over the output range and defuzzify
+//!   it: exactly (closed form) when every term of the output is piecewise linear, by adaptive
+//!   Gauss-Kronrod quadrature otherwise (see [`numeric`]);
+//! - Sugeno outputs use each term's activation (its conclusions' activations combined with the
+//!   controller's aggregation) as the weight of the term's value; the result is clamped to the
+//!   output range;
+//! - when no rule fires for an output (every activation is 0, or the aggregated set has no area),
+//!   the output takes its default. No input, finite or not, makes an output NaN or infinite.
+
+pub mod exact;
+pub mod numeric;
+
+use crate::ir::*;
+
+/// Why an evaluation could not start.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum EngineError {
+    /// The input slice does not have one value per input variable.
+    #[error("controller `{controller}` has {expected} inputs, {found} values were given")]
+    InputCount {
+        /// The controller.
+        controller: String,
+        /// Its number of inputs.
+        expected: usize,
+        /// The number of values given.
+        found: usize,
+    },
+    /// A named input that the controller does not have.
+    #[error("controller `{controller}` has no input `{name}`")]
+    UnknownInput {
+        /// The controller.
+        controller: String,
+        /// The name given.
+        name: String,
+    },
+}
+
+/// Outputs of one evaluation, with what led to them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evaluation {
+    /// One value per output, indexed by [`OutputId`].
+    pub outputs: Vec<f64>,
+    /// Each rule's firing strength (its antecedent's degree), indexed by [`RuleId`].
+    pub rule_strengths: Vec<f64>,
+    /// Per output, per term: the activations of the conclusions naming that term, aggregated.
+    pub term_activations: Vec<Vec<f64>>,
+}
+
+/// Evaluates one controller.
+#[derive(Debug, Clone)]
+pub struct Engine<'c> {
+    controller: &'c Controller,
+}
+
+/// One conclusion's contribution: the term it names and its activation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Activation<'c> {
+    /// The output term's shape.
+    pub shape: &'c Shape,
+    /// The activation degree.
+    pub degree: f64,
+}
+
+impl<'c> Engine<'c> {
+    /// An engine for this controller.
+    pub fn new(controller: &'c Controller) -> Self {
+        Engine { controller }
+    }
+
+    /// The controller it evaluates.
+    pub fn controller(&self) -> &'c Controller {
+        self.controller
+    }
+
+    /// The outputs for one value per input (in declaration order).
+    pub fn eval(&self, inputs: &[f64]) -> Result<Vec<f64>, EngineError> {
+        Ok(self.eval_traced(inputs)?.outputs)
+    }
+
+    /// The outputs for named inputs; inputs not named are NaN (no membership).
+    pub fn eval_named(&self, inputs: &[(&str, f64)]) -> Result<Vec<f64>, EngineError> {
+        let mut values = vec![f64::NAN; self.controller.inputs.len()];
+        for (name, value) in inputs {
+            let id = self.controller.input(name).ok_or_else(|| EngineError::UnknownInput {
+                controller: self.controller.name.clone(),
+                name: name.to_string(),
+            })?;
+            values[id.index()] = *value;
+        }
+        self.eval(&values)
+    }
+
+    /// The outputs with each rule's firing strength and each output term's activation.
+    pub fn eval_traced(&self, inputs: &[f64]) -> Result<Evaluation, EngineError> {
+        let c = self.controller;
+        if inputs.len() != c.inputs.len() {
+            return Err(EngineError::InputCount {
+                controller: c.name.clone(),
+                expected: c.inputs.len(),
+                found: inputs.len(),
+            });
+        }
+        let clamped: Vec<f64> = inputs.iter().zip(&c.inputs).map(|(x, v)| v.range.clamp(*x)).collect();
+        let memberships: Vec<Vec<f64>> = clamped
+            .iter()
+            .zip(&c.inputs)
+            .map(|(x, v)| {
+                v.terms.iter().map(|t| if x.is_nan() { 0.0 } else { t.shape.membership(*x) }).collect()
+            })
+            .collect();
+        let rule_strengths: Vec<f64> =
+            c.rules.iter().map(|r| self.strength(&r.antecedent, &memberships)).collect();
+
+        let aggregation = c.operators.aggregation;
+        let mut activations: Vec<Vec<Activation<'c>>> = vec![Vec::new(); c.outputs.len()];
+        let mut term_activations: Vec<Vec<f64>> =
+            c.outputs.iter().map(|o| vec![0.0; o.variable.terms.len()]).collect();
+        for (rule, strength) in c.rules.iter().zip(&rule_strengths) {
+            for q in &rule.consequents {
+                let degree = strength * q.weight;
+                let output = &c.outputs[q.output.index()];
+                let slot = &mut term_activations[q.output.index()][q.term.index()];
+                *slot = aggregation.apply(*slot, degree);
+                if degree > 0.0 {
+                    activations[q.output.index()].push(Activation {
+                        shape: &output.variable.terms[q.term.index()].shape,
+                        degree,
+                    });
+                }
+            }
+        }
+        let outputs = c
+            .outputs
+            .iter()
+            .zip(&activations)
+            .zip(&term_activations)
+            .map(|((o, acts), terms)| self.output(o, acts, terms, &clamped))
+            .collect();
+        Ok(Evaluation { outputs, rule_strengths, term_activations })
+    }
+
+    fn strength(&self, e: &Expr, memberships: &[Vec<f64>]) -> f64 {
+        let ops = self.controller.operators;
+        match e {
+            Expr::Is { input, hedges, term, .. } => hedges
+                .iter()
+                .rev()
+                .fold(memberships[input.index()][term.index()], |m, h| h.apply(m)),
+            Expr::And(items, _) => items
+                .iter()
+                .map(|i| self.strength(i, memberships))
+                .reduce(|a, b| ops.and.apply(a, b))
+                .unwrap_or(0.0),
+            Expr::Or(items, _) => items
+                .iter()
+                .map(|i| self.strength(i, memberships))
+                .reduce(|a, b| ops.or.apply(a, b))
+                .unwrap_or(0.0),
+            Expr::Not(inner, _) => 1.0 - self.strength(inner, memberships),
+        }
+    }
+
+    fn output(&self, o: &Output, activations: &[Activation<'_>], term_weights: &[f64], inputs: &[f64]) -> f64 {
+        if activations.is_empty() {
+            return o.default;
+        }
+        let range = o.variable.range;
+        let value = if o.defuzzifier.is_weighted() {
+            weighted(o, term_weights, inputs)
+        } else {
+            let ops = self.controller.operators;
+            let piecewise_linear = o.variable.terms.iter().all(|t| t.shape.is_piecewise_linear());
+            if piecewise_linear {
+                exact::defuzzify(range, activations, ops.implication, ops.aggregation, o.defuzzifier)
+            } else {
+                numeric::defuzzify(range, activations, ops.implication, ops.aggregation, o.defuzzifier)
+            }
+        };
+        match value {
+            Some(v) if v.is_finite() => range.clamp(v),
+            _ => o.default,
+        }
+    }
+}
+
+/// The value of a Sugeno term for the given (clamped) inputs; NaN inputs contribute 0.
+pub fn sugeno_value(shape: &Shape, inputs: &[f64]) -> f64 {
+    match shape {
+        Shape::Constant { value } => *value,
+        Shape::Singleton { x } => *x,
+        Shape::Linear { coefficients, constant } => coefficients
+            .iter()
+            .zip(inputs)
+            .filter(|(_, x)| !x.is_nan())
+            .fold(*constant, |acc, (c, x)| c.mul_add(*x, acc)),
+        _ => 0.0,
+    }
+}
+
+fn weighted(o: &Output, term_weights: &[f64], inputs: &[f64]) -> Option<f64> {
+    let mut weight_sum = 0.0;
+    let mut weighted_sum = 0.0;
+    for (term, w) in o.variable.terms.iter().zip(term_weights) {
+        weight_sum += w;
+        weighted_sum += w * sugeno_value(&term.shape, inputs);
+    }
+    if weight_sum <= 0.0 {
+        return None;
+    }
+    Some(match o.defuzzifier {
+        Defuzzifier::WeightedSum => weighted_sum,
+        _ => weighted_sum / weight_sum,
+    })
+}

@@ -1,0 +1,518 @@
+//! The typed intermediate representation every consumer works on: ids, not strings.
+
+use crate::span::Span;
+
+macro_rules! declare_id {
+    ($(#[$doc:meta])* $name:ident) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+        pub struct $name(pub u32);
+
+        impl $name {
+            /// The id as an index into its owner's vector.
+            pub fn index(self) -> usize {
+                self.0 as usize
+            }
+        }
+    };
+}
+
+declare_id!(
+    /// An input of a controller: an index into [`Controller::inputs`].
+    InputId
+);
+declare_id!(
+    /// An output of a controller: an index into [`Controller::outputs`].
+    OutputId
+);
+declare_id!(
+    /// A term of one variable: an index into [`Variable::terms`].
+    TermId
+);
+declare_id!(
+    /// A rule of a controller: an index into [`Controller::rules`].
+    RuleId
+);
+
+/// One fuzzy inference system.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Controller {
+    /// Its name.
+    pub name: String,
+    /// Where its name was written.
+    pub name_span: Span,
+    /// Its `///` documentation, one string per line.
+    pub doc: Vec<String>,
+    /// Input variables in declaration order.
+    pub inputs: Vec<Variable>,
+    /// Output variables in declaration order.
+    pub outputs: Vec<Output>,
+    /// The operators of inference.
+    pub operators: Operators,
+    /// Rules in the order written; table cells row by row, column by column.
+    pub rules: Vec<Rule>,
+    /// The whole `controller { ... }` block.
+    pub span: Span,
+}
+
+impl Controller {
+    /// The input with this name.
+    pub fn input(&self, name: &str) -> Option<InputId> {
+        self.inputs.iter().position(|v| v.name == name).map(|i| InputId(i as u32))
+    }
+
+    /// The output with this name.
+    pub fn output(&self, name: &str) -> Option<OutputId> {
+        self.outputs.iter().position(|o| o.variable.name == name).map(|i| OutputId(i as u32))
+    }
+}
+
+/// A linguistic variable: a range and named terms.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variable {
+    /// Its name.
+    pub name: String,
+    /// Where its name was written.
+    pub name_span: Span,
+    /// Its `///` documentation.
+    pub doc: Vec<String>,
+    /// Its universe of discourse `[lo, hi]`.
+    pub range: Range,
+    /// Its unit, if written.
+    pub unit: Option<String>,
+    /// Its terms in declaration order.
+    pub terms: Vec<Term>,
+}
+
+impl Variable {
+    /// The term with this name.
+    pub fn term(&self, name: &str) -> Option<TermId> {
+        self.terms.iter().position(|t| t.name == name).map(|i| TermId(i as u32))
+    }
+}
+
+/// A closed interval `[lo, hi]` with `lo < hi`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Range {
+    /// Lower end.
+    pub lo: f64,
+    /// Upper end.
+    pub hi: f64,
+    /// Where `[lo, hi]` was written.
+    pub span: Span,
+}
+
+impl Range {
+    /// `hi - lo`.
+    pub fn width(&self) -> f64 {
+        self.hi - self.lo
+    }
+
+    /// `x` clamped to the range (NaN stays NaN).
+    pub fn clamp(&self, x: f64) -> f64 {
+        x.max(self.lo).min(self.hi)
+    }
+}
+
+/// An output variable and how its value is computed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Output {
+    /// The variable.
+    pub variable: Variable,
+    /// How the aggregated fuzzy set becomes a number.
+    pub defuzzifier: Defuzzifier,
+    /// The value when no rule fires for this output.
+    pub default: f64,
+    /// Where `defuzzify = ...` was written, if it was.
+    pub defuzzifier_span: Option<Span>,
+    /// Where `default = ...` was written, if it was.
+    pub default_span: Option<Span>,
+}
+
+/// A named membership function.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Term {
+    /// Its name.
+    pub name: String,
+    /// Where its name was written.
+    pub name_span: Span,
+    /// Its `///` documentation.
+    pub doc: Vec<String>,
+    /// Its membership function.
+    pub shape: Shape,
+    /// Where `shape(args)` was written.
+    pub shape_span: Span,
+}
+
+/// A membership function (or, for Sugeno outputs, a value function).
+///
+/// Parameter names and order follow fuzzylite where it has the shape.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    /// `triangle(a, b, c)`: 0 at `a`, 1 at `b`, 0 at `c`.
+    Triangle {
+        /// Left foot.
+        a: f64,
+        /// Peak.
+        b: f64,
+        /// Right foot.
+        c: f64,
+    },
+    /// `trapezoid(a, b, c, d)`: 0 at `a`, 1 on `[b, c]`, 0 at `d`.
+    Trapezoid {
+        /// Left foot.
+        a: f64,
+        /// Left shoulder.
+        b: f64,
+        /// Right shoulder.
+        c: f64,
+        /// Right foot.
+        d: f64,
+    },
+    /// `rectangle(start, end)`: 1 on `[start, end]`, 0 elsewhere.
+    Rectangle {
+        /// Left edge.
+        start: f64,
+        /// Right edge.
+        end: f64,
+    },
+    /// `ramp(start, end)`: 0 at and beyond `start`, 1 at and beyond `end` (either direction).
+    Ramp {
+        /// Where the membership is 0.
+        start: f64,
+        /// Where the membership is 1.
+        end: f64,
+    },
+    /// `points((x, y), ...)`: linear between vertices, constant beyond the ends.
+    Points(Vec<(f64, f64)>),
+    /// `gauss(mean, sigma)`: `exp(-(x - mean)^2 / (2 sigma^2))`.
+    Gauss {
+        /// Centre.
+        mean: f64,
+        /// Standard deviation.
+        sigma: f64,
+    },
+    /// `gauss2(mean1, sigma1, mean2, sigma2)`: a left and a right Gaussian flank, 1 in between.
+    Gauss2 {
+        /// Centre of the left flank.
+        mean1: f64,
+        /// Width of the left flank.
+        sigma1: f64,
+        /// Centre of the right flank.
+        mean2: f64,
+        /// Width of the right flank.
+        sigma2: f64,
+    },
+    /// `bell(center, width, slope)`: `1 / (1 + |(x - center) / width|^(2 slope))`.
+    Bell {
+        /// Centre.
+        center: f64,
+        /// Half width at membership 0.5.
+        width: f64,
+        /// Steepness of the flanks.
+        slope: f64,
+    },
+    /// `sigmoid(inflection, slope)`: `1 / (1 + exp(-slope (x - inflection)))`.
+    Sigmoid {
+        /// Where the membership is 0.5.
+        inflection: f64,
+        /// Steepness; negative for a falling sigmoid.
+        slope: f64,
+    },
+    /// `dsigmoid(left, rising, falling, right)`: `|sigmoid(left, rising) - sigmoid(right, falling)|`.
+    DSigmoid {
+        /// Inflection of the first sigmoid.
+        left: f64,
+        /// Slope of the first sigmoid.
+        rising: f64,
+        /// Slope of the second sigmoid.
+        falling: f64,
+        /// Inflection of the second sigmoid.
+        right: f64,
+    },
+    /// `psigmoid(left, rising, falling, right)`: `sigmoid(left, rising) * sigmoid(right, falling)`.
+    PSigmoid {
+        /// Inflection of the first sigmoid.
+        left: f64,
+        /// Slope of the first sigmoid.
+        rising: f64,
+        /// Slope of the second sigmoid.
+        falling: f64,
+        /// Inflection of the second sigmoid.
+        right: f64,
+    },
+    /// `s(start, end)`: a smooth quadratic step from 0 at `start` to 1 at `end`.
+    S {
+        /// Where the membership leaves 0.
+        start: f64,
+        /// Where the membership reaches 1.
+        end: f64,
+    },
+    /// `z(start, end)`: a smooth quadratic step from 1 at `start` to 0 at `end`.
+    Z {
+        /// Where the membership leaves 1.
+        start: f64,
+        /// Where the membership reaches 0.
+        end: f64,
+    },
+    /// `pi(a, b, c, d)`: `s(a, b)` rising, 1 on `[b, c]`, `z(c, d)` falling.
+    Pi {
+        /// Left foot.
+        a: f64,
+        /// Left shoulder.
+        b: f64,
+        /// Right shoulder.
+        c: f64,
+        /// Right foot.
+        d: f64,
+    },
+    /// `singleton(x)`: 1 at exactly `x`, 0 elsewhere; a Sugeno output value `x`.
+    Singleton {
+        /// The one point of the set.
+        x: f64,
+    },
+    /// `constant(v)`: a Sugeno output value.
+    Constant {
+        /// The value.
+        value: f64,
+    },
+    /// `linear(c1 * in1 + ... + c0)`: a Sugeno output that is affine in the inputs.
+    Linear {
+        /// One coefficient per input, indexed by [`InputId`].
+        coefficients: Vec<f64>,
+        /// The constant term.
+        constant: f64,
+    },
+}
+
+impl Shape {
+    /// Whether the membership function is piecewise linear (integrable in closed form).
+    pub fn is_piecewise_linear(&self) -> bool {
+        matches!(
+            self,
+            Shape::Triangle { .. }
+                | Shape::Trapezoid { .. }
+                | Shape::Rectangle { .. }
+                | Shape::Ramp { .. }
+                | Shape::Points(_)
+        )
+    }
+
+    /// Whether this is a Sugeno value function (`constant` or `linear`).
+    pub fn is_sugeno(&self) -> bool {
+        matches!(self, Shape::Constant { .. } | Shape::Linear { .. })
+    }
+
+    /// The shape's keyword in `.fz` text.
+    pub fn keyword(&self) -> &'static str {
+        match self {
+            Shape::Triangle { .. } => "triangle",
+            Shape::Trapezoid { .. } => "trapezoid",
+            Shape::Rectangle { .. } => "rectangle",
+            Shape::Ramp { .. } => "ramp",
+            Shape::Points(_) => "points",
+            Shape::Gauss { .. } => "gauss",
+            Shape::Gauss2 { .. } => "gauss2",
+            Shape::Bell { .. } => "bell",
+            Shape::Sigmoid { .. } => "sigmoid",
+            Shape::DSigmoid { .. } => "dsigmoid",
+            Shape::PSigmoid { .. } => "psigmoid",
+            Shape::S { .. } => "s",
+            Shape::Z { .. } => "z",
+            Shape::Pi { .. } => "pi",
+            Shape::Singleton { .. } => "singleton",
+            Shape::Constant { .. } => "constant",
+            Shape::Linear { .. } => "linear",
+        }
+    }
+}
+
+/// Conjunction operators (t-norms), set with `and = ...`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TNorm {
+    /// `min`: the minimum (default).
+    #[default]
+    Min,
+    /// `prod`: the algebraic product.
+    Prod,
+    /// `lukasiewicz`: `max(0, a + b - 1)`.
+    Lukasiewicz,
+    /// `drastic`: `a` if `b == 1`, `b` if `a == 1`, else 0.
+    Drastic,
+    /// `einstein`: `ab / (2 - (a + b - ab))`.
+    Einstein,
+    /// `hamacher`: `ab / (a + b - ab)`, 0 when both are 0.
+    Hamacher,
+    /// `nilpotent`: `min(a, b)` if `a + b > 1`, else 0.
+    Nilpotent,
+}
+
+/// Disjunction operators (s-norms), set with `or = ...`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SNorm {
+    /// `max`: the maximum (default).
+    #[default]
+    Max,
+    /// `probsum`: `a + b - ab`.
+    ProbSum,
+    /// `bounded_sum`: `min(1, a + b)`.
+    BoundedSum,
+    /// `drastic_sum`: `a` if `b == 0`, `b` if `a == 0`, else 1.
+    DrasticSum,
+    /// `einstein_sum`: `(a + b) / (1 + ab)`.
+    EinsteinSum,
+    /// `hamacher_sum`: `(a + b - 2ab) / (1 - ab)`, 1 when both are 1.
+    HamacherSum,
+    /// `nilpotent_max`: `max(a, b)` if `a + b < 1`, else 1.
+    NilpotentMax,
+}
+
+/// How a rule's activation shapes its output term, set with `implication = ...`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Implication {
+    /// `min`: clip the term at the activation (Mamdani; default).
+    #[default]
+    Min,
+    /// `prod`: scale the term by the activation (Larsen).
+    Prod,
+}
+
+/// How the implied sets of one output combine, set with `aggregation = ...`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Aggregation {
+    /// `max`: the maximum (default).
+    #[default]
+    Max,
+    /// `sum`: the plain sum (may exceed 1).
+    Sum,
+    /// `probsum`: `a + b - ab`.
+    ProbSum,
+    /// `bounded_sum`: `min(1, a + b)`.
+    BoundedSum,
+}
+
+/// How an output's fuzzy result becomes a number, set with `defuzzify = ...`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Defuzzifier {
+    /// `centroid`: the centre of area (default).
+    #[default]
+    Centroid,
+    /// `bisector`: the point splitting the area in half (the smallest such point).
+    Bisector,
+    /// `mom`: the midpoint of the smallest and largest maximiser.
+    MeanOfMaximum,
+    /// `som`: the smallest maximiser.
+    SmallestOfMaximum,
+    /// `lom`: the largest maximiser.
+    LargestOfMaximum,
+    /// `weighted_average`: Sugeno `sum(w z) / sum(w)`.
+    WeightedAverage,
+    /// `weighted_sum`: Sugeno `sum(w z)`.
+    WeightedSum,
+}
+
+impl Defuzzifier {
+    /// Whether it works on term values (Sugeno) rather than on the aggregated set's area.
+    pub fn is_weighted(self) -> bool {
+        matches!(self, Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum)
+    }
+}
+
+/// The operators of one controller.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Operators {
+    /// Conjunction.
+    pub and: TNorm,
+    /// Disjunction.
+    pub or: SNorm,
+    /// Implication.
+    pub implication: Implication,
+    /// Aggregation.
+    pub aggregation: Aggregation,
+}
+
+/// A hedge applied to a term's membership degree.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Hedge {
+    /// `not`: `1 - m`.
+    Not,
+    /// `very`: `m^2`.
+    Very,
+    /// `somewhat`: `sqrt(m)`.
+    Somewhat,
+    /// `extremely`: fuzzylite's contrast intensifier, `2m^2` below 0.5, `1 - 2(1 - m)^2` above.
+    Extremely,
+}
+
+/// An antecedent.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Expr {
+    /// `input is [hedges] term`.
+    Is {
+        /// The input.
+        input: InputId,
+        /// Hedges outermost first, as written: `not very t` is `[Not, Very]`.
+        hedges: Vec<Hedge>,
+        /// The term of that input.
+        term: TermId,
+        /// Where the proposition was written.
+        span: Span,
+    },
+    /// Conjunction of two or more operands, folded left with the controller's t-norm.
+    And(Vec<Expr>, Span),
+    /// Disjunction of two or more operands, folded left with the controller's s-norm.
+    Or(Vec<Expr>, Span),
+    /// `not (...)`: `1 - value`.
+    Not(Box<Expr>, Span),
+}
+
+impl Expr {
+    /// Where the expression was written.
+    pub fn span(&self) -> Span {
+        match self {
+            Expr::Is { span, .. } | Expr::And(_, span) | Expr::Or(_, span) | Expr::Not(_, span) => {
+                *span
+            }
+        }
+    }
+}
+
+/// `output is term with weight`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Consequent {
+    /// The output.
+    pub output: OutputId,
+    /// The term of that output.
+    pub term: TermId,
+    /// The weight in `[0, 1]` (1 unless written).
+    pub weight: f64,
+    /// Where it was written.
+    pub span: Span,
+}
+
+/// Where a rule came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RuleOrigin {
+    /// Written as `if ... then ...`.
+    Written,
+    /// A cell of a `table` block.
+    Table {
+        /// The whole table.
+        table: Span,
+    },
+}
+
+/// One if-then rule.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rule {
+    /// Its `///` documentation.
+    pub doc: Vec<String>,
+    /// The condition.
+    pub antecedent: Expr,
+    /// The conclusions.
+    pub consequents: Vec<Consequent>,
+    /// The rule's text, or the table cell it came from.
+    pub span: Span,
+    /// Written or from a table.
+    pub origin: RuleOrigin,
+}

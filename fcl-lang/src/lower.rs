@@ -1,0 +1,772 @@
+//! Syntax tree to IR: resolves every name to an id, builds shapes and settings, expands tables.
+//!
+//! Every error is collected; an item that cannot be resolved is left out of the IR so that the
+//! value checks that follow still see the rest.
+
+use std::collections::BTreeMap;
+
+use crate::ast;
+use crate::diag::{did_you_mean, Code, Diagnostic};
+use crate::ir::*;
+use crate::span::Span;
+
+/// Lowers a parsed file to controllers, with every naming and structure error found.
+pub fn lower(file: &ast::File) -> (Vec<Controller>, Vec<Diagnostic>) {
+    let mut errors = Vec::new();
+    let mut seen: BTreeMap<&str, Span> = BTreeMap::new();
+    let mut controllers = Vec::new();
+    for c in &file.controllers {
+        if let Some(first) = seen.get(c.name.text.as_str()) {
+            errors.push(
+                Diagnostic::new(
+                    Code::DuplicateController,
+                    format!("controller `{}` is defined twice", c.name.text),
+                    c.name.span,
+                )
+                .with_primary("second definition")
+                .with_label(*first, "first defined here")
+                .with_help("give each controller in a file its own name"),
+            );
+        } else {
+            seen.insert(&c.name.text, c.name.span);
+        }
+        controllers.push(Lowerer { errors: &mut errors }.controller(c));
+    }
+    (controllers, errors)
+}
+
+struct Lowerer<'e> {
+    errors: &'e mut Vec<Diagnostic>,
+}
+
+/// The names a setting accepts, with the value each stands for.
+const TNORMS: &[(&str, TNorm)] = &[
+    ("min", TNorm::Min),
+    ("prod", TNorm::Prod),
+    ("lukasiewicz", TNorm::Lukasiewicz),
+    ("drastic", TNorm::Drastic),
+    ("einstein", TNorm::Einstein),
+    ("hamacher", TNorm::Hamacher),
+    ("nilpotent", TNorm::Nilpotent),
+];
+const SNORMS: &[(&str, SNorm)] = &[
+    ("max", SNorm::Max),
+    ("probsum", SNorm::ProbSum),
+    ("bounded_sum", SNorm::BoundedSum),
+    ("drastic_sum", SNorm::DrasticSum),
+    ("einstein_sum", SNorm::EinsteinSum),
+    ("hamacher_sum", SNorm::HamacherSum),
+    ("nilpotent_max", SNorm::NilpotentMax),
+];
+const IMPLICATIONS: &[(&str, Implication)] = &[("min", Implication::Min), ("prod", Implication::Prod)];
+const AGGREGATIONS: &[(&str, Aggregation)] = &[
+    ("max", Aggregation::Max),
+    ("sum", Aggregation::Sum),
+    ("probsum", Aggregation::ProbSum),
+    ("bounded_sum", Aggregation::BoundedSum),
+];
+const DEFUZZIFIERS: &[(&str, Defuzzifier)] = &[
+    ("centroid", Defuzzifier::Centroid),
+    ("bisector", Defuzzifier::Bisector),
+    ("mom", Defuzzifier::MeanOfMaximum),
+    ("som", Defuzzifier::SmallestOfMaximum),
+    ("lom", Defuzzifier::LargestOfMaximum),
+    ("weighted_average", Defuzzifier::WeightedAverage),
+    ("weighted_sum", Defuzzifier::WeightedSum),
+];
+
+/// Shape keywords, their parameter names, in order, for messages and arity checks.
+pub(crate) const SHAPES: &[(&str, &str)] = &[
+    ("triangle", "a, b, c"),
+    ("trapezoid", "a, b, c, d"),
+    ("rectangle", "start, end"),
+    ("ramp", "start, end"),
+    ("points", "(x, y), (x, y), ..."),
+    ("gauss", "mean, sigma"),
+    ("gauss2", "mean1, sigma1, mean2, sigma2"),
+    ("bell", "center, width, slope"),
+    ("sigmoid", "inflection, slope"),
+    ("dsigmoid", "left, rising, falling, right"),
+    ("psigmoid", "left, rising, falling, right"),
+    ("s", "start, end"),
+    ("z", "start, end"),
+    ("pi", "a, b, c, d"),
+    ("singleton", "x"),
+    ("constant", "value"),
+    ("linear", "c1 * input1 + c2 * input2 + ... + c0"),
+];
+
+/// Resolved names of the controller being lowered.
+struct Scope<'a> {
+    inputs: Vec<&'a ast::Variable>,
+    outputs: Vec<&'a ast::Variable>,
+}
+
+impl<'a> Scope<'a> {
+    fn input(&self, name: &str) -> Option<(InputId, &'a ast::Variable)> {
+        self.inputs.iter().position(|v| v.name.text == name).map(|i| (InputId(i as u32), self.inputs[i]))
+    }
+
+    fn output(&self, name: &str) -> Option<(OutputId, &'a ast::Variable)> {
+        self.outputs.iter().position(|v| v.name.text == name).map(|i| (OutputId(i as u32), self.outputs[i]))
+    }
+
+    fn all_names(&self) -> impl Iterator<Item = &'a str> + '_ {
+        self.inputs.iter().chain(&self.outputs).map(|v| v.name.text.as_str())
+    }
+}
+
+impl Lowerer<'_> {
+    fn error(&mut self, d: Diagnostic) {
+        self.errors.push(d);
+    }
+
+    fn controller(&mut self, c: &ast::Controller) -> Controller {
+        let mut scope = Scope { inputs: Vec::new(), outputs: Vec::new() };
+        let mut names: BTreeMap<&str, Span> = BTreeMap::new();
+        for item in &c.items {
+            if let ast::Item::Variable(v) = item {
+                if let Some(first) = names.get(v.name.text.as_str()) {
+                    self.error(
+                        Diagnostic::new(
+                            Code::DuplicateVariable,
+                            format!("variable `{}` is declared twice in controller `{}`", v.name.text, c.name.text),
+                            v.name.span,
+                        )
+                        .with_primary("second declaration")
+                        .with_label(*first, "first declared here")
+                        .with_help("inputs and outputs share one namespace; rename one of them"),
+                    );
+                    continue;
+                }
+                names.insert(&v.name.text, v.name.span);
+                match v.kind {
+                    ast::VarKind::Input => scope.inputs.push(v),
+                    ast::VarKind::Output => scope.outputs.push(v),
+                }
+            }
+        }
+        if scope.inputs.is_empty() || scope.outputs.is_empty() {
+            let missing = if scope.inputs.is_empty() { "input" } else { "output" };
+            self.error(
+                Diagnostic::new(
+                    Code::MissingVariables,
+                    format!("controller `{}` has no {missing} variable", c.name.text),
+                    c.name.span,
+                )
+                .with_primary(format!("no `{missing}` declared in this controller"))
+                .with_help(format!("declare one with `{missing} NAME in [lo, hi] {{ ... }}`")),
+            );
+        }
+
+        let settings = self.settings(c);
+        let inputs = scope.inputs.iter().map(|v| self.variable(v, &scope)).collect();
+        let outputs =
+            scope.outputs.iter().map(|v| self.output(v, &scope, &settings)).collect();
+        let mut rules = Vec::new();
+        for item in &c.items {
+            match item {
+                ast::Item::Rule(r) => rules.extend(self.rule(r, &scope)),
+                ast::Item::Table(t) => rules.extend(self.table(t, &scope)),
+                ast::Item::Variable(_) | ast::Item::Setting(_) => {}
+            }
+        }
+        Controller {
+            name: c.name.text.clone(),
+            name_span: c.name.span,
+            doc: c.doc.clone(),
+            inputs,
+            outputs,
+            operators: settings.operators,
+            rules,
+            span: c.span,
+        }
+    }
+
+    fn settings(&mut self, c: &ast::Controller) -> ControllerSettings {
+        let mut out = ControllerSettings::default();
+        let mut seen: BTreeMap<&str, Span> = BTreeMap::new();
+        for item in &c.items {
+            let ast::Item::Setting(s) = item else { continue };
+            if !self.first_setting(&mut seen, s) {
+                continue;
+            }
+            match s.key.text.as_str() {
+                "and" => out.operators.and = self.named(s, TNORMS).unwrap_or_default(),
+                "or" => out.operators.or = self.named(s, SNORMS).unwrap_or_default(),
+                "implication" => {
+                    out.operators.implication = self.named(s, IMPLICATIONS).unwrap_or_default()
+                }
+                "aggregation" => {
+                    out.operators.aggregation = self.named(s, AGGREGATIONS).unwrap_or_default()
+                }
+                "defuzzify" => out.defuzzifier = self.named(s, DEFUZZIFIERS).map(|d| (d, s.span)),
+                _ => out.default = self.number(s).map(|v| (v, s.span)),
+            }
+        }
+        out
+    }
+
+    /// Records a setting key; reports and returns false when it was already set in this block.
+    fn first_setting<'s>(&mut self, seen: &mut BTreeMap<&'s str, Span>, s: &'s ast::Setting) -> bool {
+        if let Some(first) = seen.get(s.key.text.as_str()) {
+            self.error(
+                Diagnostic::new(Code::MisplacedSetting, format!("`{}` is set twice", s.key.text), s.span)
+                    .with_primary("second setting")
+                    .with_label(*first, "first set here")
+                    .with_help("keep one of the two settings"),
+            );
+            return false;
+        }
+        seen.insert(&s.key.text, s.span);
+        true
+    }
+
+    fn named<T: Copy>(&mut self, s: &ast::Setting, table: &[(&str, T)]) -> Option<T> {
+        let allowed = table.iter().map(|(n, _)| format!("`{n}`")).collect::<Vec<_>>().join(", ");
+        match &s.value {
+            ast::SettingValue::Name(n) => {
+                if let Some((_, v)) = table.iter().find(|(name, _)| *name == n.text) {
+                    return Some(*v);
+                }
+                let mut d = Diagnostic::new(
+                    Code::UnknownSettingValue,
+                    format!("`{}` is not a valid value for `{}`", n.text, s.key.text),
+                    n.span,
+                )
+                .with_primary("unknown value");
+                d = match did_you_mean(&n.text, table.iter().map(|(n, _)| *n)) {
+                    Some(close) => d.with_help(format!("did you mean `{close}`? `{}` takes one of {allowed}", s.key.text)),
+                    None => d.with_help(format!("`{}` takes one of {allowed}", s.key.text)),
+                };
+                self.error(d);
+            }
+            ast::SettingValue::Number(n) => self.error(
+                Diagnostic::new(
+                    Code::UnknownSettingValue,
+                    format!("`{}` takes a name, not a number", s.key.text),
+                    n.span,
+                )
+                .with_primary("a number here")
+                .with_help(format!("`{}` takes one of {allowed}", s.key.text)),
+            ),
+        }
+        None
+    }
+
+    fn number(&mut self, s: &ast::Setting) -> Option<f64> {
+        match &s.value {
+            ast::SettingValue::Number(n) => Some(n.value),
+            ast::SettingValue::Name(n) => {
+                self.error(
+                    Diagnostic::new(
+                        Code::UnknownSettingValue,
+                        format!("`{}` takes a number, not a name", s.key.text),
+                        n.span,
+                    )
+                    .with_primary("a name here")
+                    .with_help("write the value the output takes when no rule fires, such as `default = 0`"),
+                );
+                None
+            }
+        }
+    }
+
+    fn variable(&mut self, v: &ast::Variable, scope: &Scope<'_>) -> Variable {
+        let mut seen: BTreeMap<&str, Span> = BTreeMap::new();
+        let mut terms = Vec::new();
+        for t in &v.terms {
+            if let Some(first) = seen.get(t.name.text.as_str()) {
+                self.error(
+                    Diagnostic::new(
+                        Code::DuplicateTerm,
+                        format!("term `{}` is defined twice in `{}`", t.name.text, v.name.text),
+                        t.name.span,
+                    )
+                    .with_primary("second definition")
+                    .with_label(*first, "first defined here")
+                    .with_help("give each term of a variable its own name"),
+                );
+                continue;
+            }
+            seen.insert(&t.name.text, t.name.span);
+            if let Some(shape) = self.shape(t, scope) {
+                terms.push(Term {
+                    name: t.name.text.clone(),
+                    name_span: t.name.span,
+                    doc: t.doc.clone(),
+                    shape,
+                    shape_span: t.call_span,
+                });
+            }
+        }
+        if v.kind == ast::VarKind::Input {
+            for s in &v.settings {
+                self.error(
+                    Diagnostic::new(
+                        Code::MisplacedSetting,
+                        format!("`{}` cannot be set on an input", s.key.text),
+                        s.span,
+                    )
+                    .with_primary("setting inside an input block")
+                    .with_help("operators are set on the controller; `defuzzify` and `default` belong in output blocks"),
+                );
+            }
+        }
+        Variable {
+            name: v.name.text.clone(),
+            name_span: v.name.span,
+            doc: v.doc.clone(),
+            range: Range { lo: v.lo.value, hi: v.hi.value, span: v.range_span },
+            unit: v.unit.as_ref().map(|u| u.text.clone()),
+            terms,
+        }
+    }
+
+    fn output(&mut self, v: &ast::Variable, scope: &Scope<'_>, settings: &ControllerSettings) -> Output {
+        let variable = self.variable(v, scope);
+        let mut defuzzifier = settings.defuzzifier;
+        let mut default = settings.default;
+        let mut seen = BTreeMap::new();
+        for s in &v.settings {
+            if !self.first_setting(&mut seen, s) {
+                continue;
+            }
+            match s.key.text.as_str() {
+                "defuzzify" => defuzzifier = self.named(s, DEFUZZIFIERS).map(|d| (d, s.span)).or(defuzzifier),
+                "default" => default = self.number(s).map(|d| (d, s.span)).or(default),
+                key => self.error(
+                    Diagnostic::new(Code::MisplacedSetting, format!("`{key}` cannot be set on an output"), s.span)
+                        .with_primary("setting inside an output block")
+                        .with_help(format!("`{key}` applies to the whole controller: move it out of `{}`", v.name.text)),
+                ),
+            }
+        }
+        let range = variable.range;
+        // Zero action when the range allows it: the least surprising value for a controller.
+        let implicit_default = 0.0_f64.max(range.lo).min(range.hi);
+        Output {
+            defuzzifier: defuzzifier.map_or(Defuzzifier::default(), |d| d.0),
+            defuzzifier_span: defuzzifier.map(|d| d.1),
+            default: default.map_or(implicit_default, |d| d.0),
+            default_span: default.map(|d| d.1),
+            variable,
+        }
+    }
+
+    fn shape(&mut self, t: &ast::Term, scope: &Scope<'_>) -> Option<Shape> {
+        let keyword = t.shape.text.as_str();
+        let Some((_, params)) = SHAPES.iter().find(|(k, _)| *k == keyword) else {
+            let mut d = Diagnostic::new(Code::UnknownShape, format!("unknown term shape `{keyword}`"), t.shape.span)
+                .with_primary("not a shape");
+            d = match did_you_mean(keyword, SHAPES.iter().map(|(k, _)| *k)) {
+                Some(close) => d.with_help(format!("did you mean `{close}`?")),
+                None => d.with_help(format!(
+                    "the shapes are {}",
+                    SHAPES.iter().map(|(k, _)| format!("`{k}`")).collect::<Vec<_>>().join(", ")
+                )),
+            };
+            self.error(d);
+            return None;
+        };
+        match keyword {
+            "points" => return self.points(t),
+            "linear" => return self.linear(t, scope),
+            _ => {}
+        }
+        let arity = params.split(", ").count();
+        if t.args.len() != arity {
+            self.error(
+                Diagnostic::new(
+                    Code::ShapeArity,
+                    format!("`{keyword}` takes {arity} parameter{}, found {}", plural(arity), t.args.len()),
+                    t.call_span,
+                )
+                .with_primary(format!("{} parameter{} here", t.args.len(), plural(t.args.len())))
+                .with_help(format!("write `{keyword}({params})`")),
+            );
+            return None;
+        }
+        let mut values = Vec::with_capacity(arity);
+        for arg in &t.args {
+            values.push(self.plain_number(arg, keyword)?);
+        }
+        let v = |i: usize| values[i];
+        Some(match keyword {
+            "triangle" => Shape::Triangle { a: v(0), b: v(1), c: v(2) },
+            "trapezoid" => Shape::Trapezoid { a: v(0), b: v(1), c: v(2), d: v(3) },
+            "rectangle" => Shape::Rectangle { start: v(0), end: v(1) },
+            "ramp" => Shape::Ramp { start: v(0), end: v(1) },
+            "gauss" => Shape::Gauss { mean: v(0), sigma: v(1) },
+            "gauss2" => Shape::Gauss2 { mean1: v(0), sigma1: v(1), mean2: v(2), sigma2: v(3) },
+            "bell" => Shape::Bell { center: v(0), width: v(1), slope: v(2) },
+            "sigmoid" => Shape::Sigmoid { inflection: v(0), slope: v(1) },
+            "dsigmoid" => Shape::DSigmoid { left: v(0), rising: v(1), falling: v(2), right: v(3) },
+            "psigmoid" => Shape::PSigmoid { left: v(0), rising: v(1), falling: v(2), right: v(3) },
+            "s" => Shape::S { start: v(0), end: v(1) },
+            "z" => Shape::Z { start: v(0), end: v(1) },
+            "pi" => Shape::Pi { a: v(0), b: v(1), c: v(2), d: v(3) },
+            "singleton" => Shape::Singleton { x: v(0) },
+            _ => Shape::Constant { value: v(0) },
+        })
+    }
+
+    fn plain_number(&mut self, arg: &ast::Arg, keyword: &str) -> Option<f64> {
+        match arg {
+            ast::Arg::Sum(terms, _) if terms.len() == 1 && terms[0].variable.is_none() => Some(terms[0].coefficient),
+            ast::Arg::Sum(terms, span) => {
+                let help = if terms.iter().any(|t| t.variable.is_some()) {
+                    "only `linear(...)` terms may name inputs".to_string()
+                } else {
+                    "separate parameters with commas, as in `triangle(-1, 0, 1)`".to_string()
+                };
+                self.error(
+                    Diagnostic::new(Code::ShapeArgument, format!("parameters of `{keyword}` must be plain numbers"), *span)
+                        .with_primary("an expression, not a number")
+                        .with_help(help),
+                );
+                None
+            }
+            ast::Arg::Point(_, _, span) => {
+                self.error(
+                    Diagnostic::new(Code::ShapeArgument, format!("`{keyword}` takes numbers, not points"), *span)
+                        .with_primary("a point")
+                        .with_help("only `points(...)` takes `(x, y)` vertices"),
+                );
+                None
+            }
+        }
+    }
+
+    fn points(&mut self, t: &ast::Term) -> Option<Shape> {
+        let mut vertices = Vec::new();
+        let mut ok = true;
+        for arg in &t.args {
+            match arg {
+                ast::Arg::Point(x, y, _) => vertices.push((x.value, y.value)),
+                other => {
+                    ok = false;
+                    self.error(
+                        Diagnostic::new(Code::ShapeArgument, "`points` takes `(x, y)` vertices", other.span())
+                            .with_primary("not a vertex")
+                            .with_help("write `points((0, 0), (1, 1), (2, 0))`"),
+                    );
+                }
+            }
+        }
+        if ok && vertices.len() < 2 {
+            self.error(
+                Diagnostic::new(
+                    Code::ShapeArity,
+                    format!("`points` takes at least 2 vertices, found {}", vertices.len()),
+                    t.call_span,
+                )
+                .with_primary("too few vertices")
+                .with_help("write `points((x1, y1), (x2, y2), ...)`"),
+            );
+            ok = false;
+        }
+        ok.then_some(Shape::Points(vertices))
+    }
+
+    fn linear(&mut self, t: &ast::Term, scope: &Scope<'_>) -> Option<Shape> {
+        let [ast::Arg::Sum(terms, _)] = t.args.as_slice() else {
+            self.error(
+                Diagnostic::new(Code::ShapeArity, "`linear` takes one sum of input terms", t.call_span)
+                    .with_primary("not a single sum")
+                    .with_help("write `linear(2 * error - 0.5 * rate + 1)`"),
+            );
+            return None;
+        };
+        let mut coefficients = vec![0.0; scope.inputs.len()];
+        let mut written: Vec<Option<Span>> = vec![None; scope.inputs.len()];
+        let mut constant = 0.0;
+        let mut ok = true;
+        for term in terms {
+            let Some(var) = &term.variable else {
+                constant += term.coefficient;
+                continue;
+            };
+            match scope.input(&var.text) {
+                Some((id, _)) => {
+                    if let Some(first) = written[id.index()] {
+                        ok = false;
+                        self.error(
+                            Diagnostic::new(Code::ShapeArgument, format!("input `{}` appears twice in `linear`", var.text), term.span)
+                                .with_primary("second coefficient")
+                                .with_label(first, "first coefficient")
+                                .with_help("add the two coefficients into one"),
+                        );
+                    }
+                    written[id.index()] = Some(term.span);
+                    coefficients[id.index()] = term.coefficient;
+                }
+                None => {
+                    ok = false;
+                    self.unknown_input(var, scope);
+                }
+            }
+        }
+        ok.then_some(Shape::Linear { coefficients, constant })
+    }
+
+    fn unknown_input(&mut self, var: &ast::Name, scope: &Scope<'_>) {
+        let d = if scope.output(&var.text).is_some() {
+            Diagnostic::new(Code::WrongRole, format!("`{}` is an output, not an input", var.text), var.span)
+                .with_primary("an output here")
+                .with_help("conditions and `linear` terms read inputs; outputs appear after `then`")
+        } else {
+            self.unknown_variable(var, scope, "input")
+        };
+        self.error(d);
+    }
+
+    fn unknown_variable(&self, var: &ast::Name, scope: &Scope<'_>, role: &str) -> Diagnostic {
+        let d = Diagnostic::new(Code::UnknownVariable, format!("unknown variable `{}`", var.text), var.span)
+            .with_primary(format!("no {role} of this name"));
+        match did_you_mean(&var.text, scope.all_names()) {
+            Some(close) => d.with_help(format!("did you mean `{close}`?")),
+            None => d.with_help(format!("declare it with `{role} {} in [lo, hi] {{ ... }}`", var.text)),
+        }
+    }
+
+    fn resolve_term(&mut self, v: &ast::Variable, term: &ast::Name) -> Option<TermId> {
+        if let Some(i) = v.terms.iter().position(|t| t.name.text == term.text) {
+            return Some(TermId(i as u32));
+        }
+        let known = v.terms.iter().map(|t| format!("`{}`", t.name.text)).collect::<Vec<_>>().join(", ");
+        let d = Diagnostic::new(
+            Code::UnknownTerm,
+            format!("`{}` is not a term of `{}`", term.text, v.name.text),
+            term.span,
+        )
+        .with_primary("unknown term")
+        .with_label(v.name.span, format!("`{}` is declared here", v.name.text));
+        let d = match did_you_mean(&term.text, v.terms.iter().map(|t| t.name.text.as_str())) {
+            Some(close) => d.with_help(format!("did you mean `{close}`?")),
+            None if known.is_empty() => d.with_help(format!("`{}` has no terms", v.name.text)),
+            None => d.with_help(format!("the terms of `{}` are {known}", v.name.text)),
+        };
+        self.error(d);
+        None
+    }
+
+    fn resolve_input(&mut self, var: &ast::Name, scope: &Scope<'_>) -> Option<(InputId, usize)> {
+        match scope.input(&var.text) {
+            Some((id, _)) => Some((id, id.index())),
+            None => {
+                self.unknown_input(var, scope);
+                None
+            }
+        }
+    }
+
+    fn resolve_output(&mut self, var: &ast::Name, scope: &Scope<'_>) -> Option<OutputId> {
+        if let Some((id, _)) = scope.output(&var.text) {
+            return Some(id);
+        }
+        let d = if scope.input(&var.text).is_some() {
+            Diagnostic::new(Code::WrongRole, format!("`{}` is an input, not an output", var.text), var.span)
+                .with_primary("an input here")
+                .with_help("conclusions after `then` set outputs; inputs belong in the condition")
+        } else {
+            self.unknown_variable(var, scope, "output")
+        };
+        self.error(d);
+        None
+    }
+
+    /// The term's id on an input (reporting unknown names); `None` leaves the item out.
+    fn proposition(&mut self, var: &ast::Name, term: &ast::Name, scope: &Scope<'_>) -> Option<(InputId, TermId)> {
+        let (id, index) = self.resolve_input(var, scope)?;
+        let term = self.resolve_term(scope.inputs[index], term)?;
+        Some((id, term))
+    }
+
+    fn expr(&mut self, e: &ast::Expr, scope: &Scope<'_>) -> Option<Expr> {
+        Some(match e {
+            ast::Expr::Is { variable, hedges, term, span } => {
+                let (input, term) = self.proposition(variable, term, scope)?;
+                let hedges = hedges
+                    .iter()
+                    .map(|(h, _)| match h {
+                        ast::HedgeWord::Not => Hedge::Not,
+                        ast::HedgeWord::Very => Hedge::Very,
+                        ast::HedgeWord::Somewhat => Hedge::Somewhat,
+                        ast::HedgeWord::Extremely => Hedge::Extremely,
+                    })
+                    .collect();
+                Expr::Is { input, hedges, term, span: *span }
+            }
+            ast::Expr::And(items, span) => Expr::And(self.exprs(items, scope)?, *span),
+            ast::Expr::Or(items, span) => Expr::Or(self.exprs(items, scope)?, *span),
+            ast::Expr::Not(inner, span) => Expr::Not(Box::new(self.expr(inner, scope)?), *span),
+        })
+    }
+
+    /// Lowers every operand (so every error is seen) and fails if any failed.
+    fn exprs(&mut self, items: &[ast::Expr], scope: &Scope<'_>) -> Option<Vec<Expr>> {
+        let lowered: Vec<Option<Expr>> = items.iter().map(|e| self.expr(e, scope)).collect();
+        lowered.into_iter().collect()
+    }
+
+    fn rule(&mut self, r: &ast::Rule, scope: &Scope<'_>) -> Option<Rule> {
+        let antecedent = self.expr(&r.antecedent, scope);
+        let mut consequents = Vec::new();
+        let mut ok = true;
+        let mut concluded: BTreeMap<OutputId, Span> = BTreeMap::new();
+        for c in &r.consequents {
+            let Some(output) = self.resolve_output(&c.variable, scope) else {
+                ok = false;
+                continue;
+            };
+            let Some(term) = self.resolve_term(scope.outputs[output.index()], &c.term) else {
+                ok = false;
+                continue;
+            };
+            if let Some(first) = concluded.insert(output, c.span) {
+                ok = false;
+                self.error(
+                    Diagnostic::new(
+                        Code::DuplicateConsequent,
+                        format!("rule concludes `{}` twice", c.variable.text),
+                        c.span,
+                    )
+                    .with_primary("second conclusion")
+                    .with_label(first, "first conclusion")
+                    .with_help("split it into two rules if both conclusions are meant"),
+                );
+            }
+            consequents.push(Consequent {
+                output,
+                term,
+                weight: c.weight.map_or(1.0, |w| w.value),
+                span: c.span,
+            });
+        }
+        let antecedent = antecedent?;
+        ok.then(|| Rule { doc: r.doc.clone(), antecedent, consequents, span: r.span, origin: RuleOrigin::Written })
+    }
+
+    fn table(&mut self, t: &ast::Table, scope: &Scope<'_>) -> Vec<Rule> {
+        let output = self.resolve_output(&t.output, scope);
+        let row = self.resolve_input(&t.row_input, scope);
+        let column = self.resolve_input(&t.column_input, scope);
+        if let (Some((r, _)), Some((c, _))) = (row, column) {
+            if r == c {
+                self.error(
+                    Diagnostic::new(
+                        Code::TableSameInput,
+                        format!("table uses `{}` for both rows and columns", t.row_input.text),
+                        t.column_input.span,
+                    )
+                    .with_primary("same input again")
+                    .with_label(t.row_input.span, "rows")
+                    .with_help("a table crosses two different inputs"),
+                );
+                return Vec::new();
+            }
+        }
+        let columns: Vec<Option<TermId>> = match column {
+            Some((_, ci)) => self.labels(&t.columns, scope.inputs[ci], "column"),
+            None => Vec::new(),
+        };
+        let mut rules = Vec::new();
+        let mut seen_rows: BTreeMap<&str, Span> = BTreeMap::new();
+        for row_ast in &t.rows {
+            if let Some(first) = seen_rows.insert(&row_ast.label.text, row_ast.label.span) {
+                self.error(
+                    Diagnostic::new(Code::TableDuplicate, format!("row `{}` appears twice", row_ast.label.text), row_ast.label.span)
+                        .with_primary("second row")
+                        .with_label(first, "first row")
+                        .with_help("merge the two rows"),
+                );
+                continue;
+            }
+            if row_ast.cells.len() != t.columns.len() {
+                self.error(
+                    Diagnostic::new(
+                        Code::TableShape,
+                        format!(
+                            "row `{}` has {} cell{} but the table has {} column{}",
+                            row_ast.label.text,
+                            row_ast.cells.len(),
+                            plural(row_ast.cells.len()),
+                            t.columns.len(),
+                            plural(t.columns.len())
+                        ),
+                        row_ast.span,
+                    )
+                    .with_primary("this row")
+                    .with_label(t.columns.first().map_or(t.span, |f| f.span.join(t.columns.last().map_or(f.span, |l| l.span))), "the columns")
+                    .with_help("write one output term or `-` per column"),
+                );
+                continue;
+            }
+            let row_term = match row {
+                Some((_, ri)) => self.resolve_term(scope.inputs[ri], &row_ast.label),
+                None => None,
+            };
+            for (index, (cell, column_term)) in row_ast.cells.iter().zip(&columns).enumerate() {
+                let ast::Cell::Term(cell_term) = cell else { continue };
+                let out_term = output.and_then(|o| self.resolve_term(scope.outputs[o.index()], cell_term));
+                let (Some(output), Some(out_term), Some(row_term), Some(column_term), Some((r, _)), Some((c, _))) =
+                    (output, out_term, row_term, *column_term, row, column)
+                else {
+                    continue;
+                };
+                let column_span = t.columns[index].span;
+                rules.push(Rule {
+                    doc: Vec::new(),
+                    antecedent: Expr::And(
+                        vec![
+                            Expr::Is { input: r, hedges: Vec::new(), term: row_term, span: row_ast.label.span },
+                            Expr::Is { input: c, hedges: Vec::new(), term: column_term, span: column_span },
+                        ],
+                        cell_term.span,
+                    ),
+                    consequents: vec![Consequent { output, term: out_term, weight: 1.0, span: cell_term.span }],
+                    span: cell_term.span,
+                    origin: RuleOrigin::Table { table: t.span },
+                });
+            }
+        }
+        rules
+    }
+
+    /// Resolves column labels, reporting unknown and repeated ones.
+    fn labels(&mut self, labels: &[ast::Name], input: &ast::Variable, what: &str) -> Vec<Option<TermId>> {
+        let mut seen: BTreeMap<&str, Span> = BTreeMap::new();
+        let mut out = Vec::new();
+        for label in labels {
+            if let Some(first) = seen.insert(&label.text, label.span) {
+                self.error(
+                    Diagnostic::new(Code::TableDuplicate, format!("{what} `{}` appears twice", label.text), label.span)
+                        .with_primary(format!("second {what}"))
+                        .with_label(first, format!("first {what}"))
+                        .with_help(format!("merge the two {what}s")),
+                );
+                out.push(None);
+                continue;
+            }
+            out.push(self.resolve_term(input, label));
+        }
+        out
+    }
+}
+
+/// Settings written directly in a controller block.
+#[derive(Default)]
+struct ControllerSettings {
+    operators: Operators,
+    defuzzifier: Option<(Defuzzifier, Span)>,
+    default: Option<(f64, Span)>,
+}
+
+fn plural(n: usize) -> &'static str {
+    if n == 1 {
+        ""
+    } else {
+        "s"
+    }
+}

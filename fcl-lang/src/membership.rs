@@ -1,0 +1,196 @@
+//! Membership functions: the degree of a point in each shape, and the points where shapes bend.
+
+use crate::ir::Shape;
+
+fn sigmoid(x: f64, inflection: f64, slope: f64) -> f64 {
+    1.0 / (1.0 + (-slope * (x - inflection)).exp())
+}
+
+fn s_curve(x: f64, start: f64, end: f64) -> f64 {
+    if x <= start {
+        0.0
+    } else if x >= end {
+        1.0
+    } else if x <= 0.5 * (start + end) {
+        let t = (x - start) / (end - start);
+        2.0 * t * t
+    } else {
+        let t = (x - end) / (end - start);
+        1.0 - 2.0 * t * t
+    }
+}
+
+fn gauss(x: f64, mean: f64, sigma: f64) -> f64 {
+    let z = (x - mean) / sigma;
+    (-0.5 * z * z).exp()
+}
+
+impl Shape {
+    /// The membership degree of `x` (which must not be NaN) in this shape.
+    ///
+    /// Sugeno terms (`constant`, `linear`) have no membership function and return 0.
+    pub fn membership(&self, x: f64) -> f64 {
+        match *self {
+            Shape::Triangle { a, b, c } => {
+                if x < a || x > c {
+                    0.0
+                } else if x < b {
+                    (x - a) / (b - a)
+                } else if x > b {
+                    (c - x) / (c - b)
+                } else {
+                    1.0
+                }
+            }
+            Shape::Trapezoid { a, b, c, d } => {
+                if x < a || x > d {
+                    0.0
+                } else if x < b {
+                    (x - a) / (b - a)
+                } else if x > c {
+                    (d - x) / (d - c)
+                } else {
+                    1.0
+                }
+            }
+            Shape::Rectangle { start, end } => f64::from(u8::from(x >= start && x <= end)),
+            Shape::Ramp { start, end } => ((x - start) / (end - start)).clamp(0.0, 1.0),
+            Shape::Points(ref p) => points(p, x),
+            Shape::Gauss { mean, sigma } => gauss(x, mean, sigma),
+            Shape::Gauss2 { mean1, sigma1, mean2, sigma2 } => {
+                let left = if x < mean1 { gauss(x, mean1, sigma1) } else { 1.0 };
+                let right = if x > mean2 { gauss(x, mean2, sigma2) } else { 1.0 };
+                left * right
+            }
+            Shape::Bell { center, width, slope } => {
+                1.0 / (1.0 + ((x - center) / width).abs().powf(2.0 * slope))
+            }
+            Shape::Sigmoid { inflection, slope } => sigmoid(x, inflection, slope),
+            Shape::DSigmoid { left, rising, falling, right } => {
+                (sigmoid(x, left, rising) - sigmoid(x, right, falling)).abs()
+            }
+            Shape::PSigmoid { left, rising, falling, right } => {
+                sigmoid(x, left, rising) * sigmoid(x, right, falling)
+            }
+            Shape::S { start, end } => s_curve(x, start, end),
+            Shape::Z { start, end } => 1.0 - s_curve(x, start, end),
+            Shape::Pi { a, b, c, d } => {
+                if x <= c {
+                    s_curve(x, a, b)
+                } else {
+                    1.0 - s_curve(x, c, d)
+                }
+            }
+            Shape::Singleton { x: at } => f64::from(u8::from(x == at)),
+            Shape::Constant { .. } | Shape::Linear { .. } => 0.0,
+        }
+    }
+
+    /// The x where a piecewise-linear shape changes slope (its vertices), in increasing order.
+    ///
+    /// For curved shapes: the points where they change character (means, inflections, joins),
+    /// used to split numerical integration. Empty for Sugeno terms.
+    pub fn breakpoints(&self) -> Vec<f64> {
+        match *self {
+            Shape::Triangle { a, b, c } => vec![a, b, c],
+            Shape::Trapezoid { a, b, c, d } | Shape::Pi { a, b, c, d } => vec![a, b, c, d],
+            Shape::Rectangle { start, end } | Shape::S { start, end } | Shape::Z { start, end } => {
+                vec![start, 0.5 * (start + end), end]
+            }
+            Shape::Ramp { start, end } => vec![start.min(end), start.max(end)],
+            Shape::Points(ref p) => p.iter().map(|(x, _)| *x).collect(),
+            Shape::Gauss { mean, sigma } => {
+                vec![mean - 3.0 * sigma, mean - sigma, mean, mean + sigma, mean + 3.0 * sigma]
+            }
+            Shape::Gauss2 { mean1, sigma1, mean2, sigma2 } => {
+                vec![mean1 - 3.0 * sigma1, mean1 - sigma1, mean1, mean2, mean2 + sigma2, mean2 + 3.0 * sigma2]
+            }
+            Shape::Bell { center, width, .. } => {
+                vec![center - 2.0 * width, center - width, center, center + width, center + 2.0 * width]
+            }
+            Shape::Sigmoid { inflection, slope } => sigmoid_points(inflection, slope),
+            Shape::DSigmoid { left, rising, falling, right }
+            | Shape::PSigmoid { left, rising, falling, right } => {
+                let mut p = sigmoid_points(left, rising);
+                p.extend(sigmoid_points(right, falling));
+                p.sort_by(f64::total_cmp);
+                p
+            }
+            Shape::Singleton { x } => vec![x],
+            Shape::Constant { .. } | Shape::Linear { .. } => Vec::new(),
+        }
+    }
+}
+
+fn sigmoid_points(inflection: f64, slope: f64) -> Vec<f64> {
+    let w = 4.0 / slope.abs();
+    vec![inflection - w, inflection, inflection + w]
+}
+
+fn points(p: &[(f64, f64)], x: f64) -> f64 {
+    let (first, last) = (p[0], p[p.len() - 1]);
+    if x <= first.0 {
+        return first.1;
+    }
+    if x >= last.0 {
+        return last.1;
+    }
+    let i = p.partition_point(|(px, _)| *px <= x);
+    let (x0, y0) = p[i - 1];
+    let (x1, y1) = p[i];
+    y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn piecewise_linear_values() {
+        let t = Shape::Triangle { a: 0.0, b: 1.0, c: 3.0 };
+        assert_eq!(t.membership(-1.0), 0.0);
+        assert_eq!(t.membership(0.5), 0.5);
+        assert_eq!(t.membership(1.0), 1.0);
+        assert_eq!(t.membership(2.0), 0.5);
+        let shoulder = Shape::Triangle { a: 0.0, b: 0.0, c: 1.0 };
+        assert_eq!(shoulder.membership(0.0), 1.0);
+        assert_eq!(shoulder.membership(-0.1), 0.0);
+        let falling = Shape::Ramp { start: 2.0, end: 0.0 };
+        assert_eq!(falling.membership(3.0), 0.0);
+        assert_eq!(falling.membership(0.5), 0.75);
+        assert_eq!(falling.membership(-1.0), 1.0);
+        let p = Shape::Points(vec![(0.0, 0.2), (1.0, 1.0), (2.0, 0.0)]);
+        assert_eq!(p.membership(-5.0), 0.2);
+        assert!((p.membership(0.5) - 0.6).abs() < 1e-15);
+        assert_eq!(p.membership(1.0), 1.0);
+        assert_eq!(p.membership(7.0), 0.0);
+    }
+
+    #[test]
+    fn curved_values() {
+        assert_eq!(Shape::Gauss { mean: 1.0, sigma: 2.0 }.membership(1.0), 1.0);
+        assert!((Shape::Gauss { mean: 0.0, sigma: 1.0 }.membership(1.0) - (-0.5f64).exp()).abs() < 1e-15);
+        assert_eq!(Shape::Bell { center: 0.0, width: 2.0, slope: 3.0 }.membership(2.0), 0.5);
+        assert_eq!(Shape::Sigmoid { inflection: 1.0, slope: 5.0 }.membership(1.0), 0.5);
+        let s = Shape::S { start: 0.0, end: 2.0 };
+        assert_eq!(s.membership(0.5), 0.125);
+        assert_eq!(s.membership(1.0), 0.5);
+        assert_eq!(s.membership(1.5), 0.875);
+        assert_eq!(Shape::Z { start: 0.0, end: 2.0 }.membership(0.5), 0.875);
+        let pi = Shape::Pi { a: 0.0, b: 1.0, c: 2.0, d: 4.0 };
+        assert_eq!(pi.membership(1.5), 1.0);
+        assert_eq!(pi.membership(3.0), 0.5);
+        let g2 = Shape::Gauss2 { mean1: 0.0, sigma1: 1.0, mean2: 1.0, sigma2: 1.0 };
+        assert_eq!(g2.membership(0.5), 1.0);
+        assert!((g2.membership(2.0) - (-0.5f64).exp()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn huge_exponents_do_not_make_nan() {
+        let s = Shape::Sigmoid { inflection: 0.0, slope: 1e6 };
+        assert_eq!(s.membership(-1.0), 0.0);
+        assert_eq!(s.membership(1.0), 1.0);
+        let d = Shape::DSigmoid { left: -1.0, rising: 1e6, falling: 1e6, right: 1.0 };
+        assert_eq!(d.membership(0.0), 1.0);
+    }
+}

@@ -1,0 +1,418 @@
+//! Text to syntax tree: the pest parser and the translation of its errors into plain words.
+
+use pest::iterators::Pair;
+use pest::Parser as _;
+
+use crate::ast::*;
+use crate::diag::{Code, Diagnostic};
+use crate::span::{SourceFile, Span};
+
+mod grammar {
+    #![allow(missing_docs)]
+    #[derive(pest_derive::Parser)]
+    #[grammar = "grammar.pest"]
+    pub(super) struct FzParser;
+}
+use grammar::{FzParser, Rule};
+
+/// Parses a whole file, or returns the first syntax error.
+pub fn parse(file: &SourceFile) -> Result<File, Diagnostic> {
+    let mut pairs = FzParser::parse(Rule::file, &file.text).map_err(|e| syntax_error(file, &e))?;
+    let root = pairs.next().expect("the file rule always yields one pair");
+    let controllers = root
+        .into_inner()
+        .filter(|p| p.as_rule() == Rule::controller)
+        .map(controller)
+        .collect();
+    Ok(File { controllers })
+}
+
+fn name(pair: Pair<'_, Rule>) -> Name {
+    Name { text: pair.as_str().to_string(), span: pair.as_span().into() }
+}
+
+fn number(pair: Pair<'_, Rule>) -> Number {
+    // The grammar only admits decimal literals, which Rust's parser always accepts.
+    let value = pair.as_str().parse().unwrap_or(f64::NAN);
+    Number { value, span: pair.as_span().into() }
+}
+
+fn doc_text(pair: Pair<'_, Rule>) -> String {
+    let text = pair.into_inner().next().map_or("", |t| t.as_str());
+    text.strip_prefix(' ').unwrap_or(text).trim_end().to_string()
+}
+
+fn controller(pair: Pair<'_, Rule>) -> Controller {
+    let span = pair.as_span().into();
+    let mut doc = Vec::new();
+    let mut controller_name = None;
+    let mut items = Vec::new();
+    for p in pair.into_inner() {
+        match p.as_rule() {
+            Rule::doc => doc.push(doc_text(p)),
+            Rule::ident => controller_name = Some(name(p)),
+            Rule::variable => items.push(Item::Variable(variable(p))),
+            Rule::setting => items.push(Item::Setting(setting(p))),
+            Rule::rule_block => {
+                items.extend(p.into_inner().filter(|r| r.as_rule() == Rule::if_rule).map(|r| Item::Rule(rule(r))))
+            }
+            Rule::table => items.push(Item::Table(table(p))),
+            _ => {}
+        }
+    }
+    Controller { doc, name: controller_name.expect("grammar requires a name"), items, span }
+}
+
+fn variable(pair: Pair<'_, Rule>) -> Variable {
+    let span = pair.as_span().into();
+    let mut doc = Vec::new();
+    let mut kind = VarKind::Input;
+    let mut var_name = None;
+    let mut range = None;
+    let mut unit = None;
+    let mut terms = Vec::new();
+    let mut settings = Vec::new();
+    for p in pair.into_inner() {
+        match p.as_rule() {
+            Rule::doc => doc.push(doc_text(p)),
+            Rule::var_kind => {
+                kind = if p.as_str() == "input" { VarKind::Input } else { VarKind::Output }
+            }
+            Rule::ident => var_name = Some(name(p)),
+            Rule::range => {
+                let range_span: Span = p.as_span().into();
+                let mut ends = p.into_inner().map(number);
+                let lo = ends.next().expect("grammar requires lo");
+                let hi = ends.next().expect("grammar requires hi");
+                range = Some((lo, hi, range_span));
+            }
+            Rule::unit => unit = Some(name(p)),
+            Rule::term => terms.push(term(p)),
+            Rule::setting => settings.push(setting(p)),
+            _ => {}
+        }
+    }
+    let (lo, hi, range_span) = range.expect("grammar requires a range");
+    Variable {
+        doc,
+        kind,
+        name: var_name.expect("grammar requires a name"),
+        lo,
+        hi,
+        range_span,
+        unit,
+        terms,
+        settings,
+        span,
+    }
+}
+
+fn term(pair: Pair<'_, Rule>) -> Term {
+    let mut doc = Vec::new();
+    let mut term_name = None;
+    let mut call = None;
+    for p in pair.into_inner() {
+        match p.as_rule() {
+            Rule::doc => doc.push(doc_text(p)),
+            Rule::ident => term_name = Some(name(p)),
+            Rule::shape => call = Some(p),
+            _ => {}
+        }
+    }
+    let call = call.expect("grammar requires a shape");
+    let call_span = call.as_span().into();
+    let mut inner = call.into_inner();
+    let shape = name(inner.next().expect("grammar requires a shape name"));
+    let args = inner.map(arg).collect();
+    Term { doc, name: term_name.expect("grammar requires a name"), shape, args, call_span }
+}
+
+fn arg(pair: Pair<'_, Rule>) -> Arg {
+    let span: Span = pair.as_span().into();
+    match pair.as_rule() {
+        Rule::point => {
+            let mut coords = pair.into_inner().map(number);
+            let x = coords.next().expect("grammar requires x");
+            let y = coords.next().expect("grammar requires y");
+            Arg::Point(x, y, span)
+        }
+        _ => {
+            let mut terms = Vec::new();
+            let mut negate = false;
+            for p in pair.into_inner() {
+                match p.as_rule() {
+                    Rule::add_op => negate = p.as_str() == "-",
+                    Rule::linear_term => {
+                        let term_span = p.as_span().into();
+                        let mut parts = p.into_inner();
+                        let coefficient = number(parts.next().expect("grammar requires a number")).value;
+                        let variable = parts.next().map(name);
+                        let coefficient = if negate { -coefficient } else { coefficient };
+                        terms.push(SumTerm { coefficient, variable, span: term_span });
+                    }
+                    _ => {}
+                }
+            }
+            Arg::Sum(terms, span)
+        }
+    }
+}
+
+fn setting(pair: Pair<'_, Rule>) -> Setting {
+    let span = pair.as_span().into();
+    let mut inner = pair.into_inner();
+    let key = name(inner.next().expect("grammar requires a key"));
+    let value = inner.next().expect("grammar requires a value");
+    let value = match value.as_rule() {
+        Rule::number => SettingValue::Number(number(value)),
+        _ => SettingValue::Name(name(value)),
+    };
+    Setting { key, value, span }
+}
+
+fn rule(pair: Pair<'_, Rule>) -> crate::ast::Rule {
+    let span = pair.as_span().into();
+    let mut doc = Vec::new();
+    let mut antecedent = None;
+    let mut consequents = Vec::new();
+    for p in pair.into_inner() {
+        match p.as_rule() {
+            Rule::doc => doc.push(doc_text(p)),
+            Rule::expr => antecedent = Some(expr(p)),
+            Rule::consequent => consequents.push(consequent(p)),
+            _ => {}
+        }
+    }
+    crate::ast::Rule { doc, antecedent: antecedent.expect("grammar requires a condition"), consequents, span }
+}
+
+fn expr(pair: Pair<'_, Rule>) -> Expr {
+    let span: Span = pair.as_span().into();
+    match pair.as_rule() {
+        Rule::expr | Rule::conjunction => {
+            let is_or = pair.as_rule() == Rule::expr;
+            let mut operands: Vec<Expr> = pair
+                .into_inner()
+                .filter(|p| !matches!(p.as_rule(), Rule::kw_or | Rule::kw_and))
+                .map(expr)
+                .collect();
+            if operands.len() == 1 {
+                operands.pop().expect("one operand")
+            } else if is_or {
+                Expr::Or(operands, span)
+            } else {
+                Expr::And(operands, span)
+            }
+        }
+        Rule::negation => {
+            let inner = pair.into_inner().find(|p| p.as_rule() == Rule::expr).expect("grammar requires a group");
+            Expr::Not(Box::new(expr(inner)), span)
+        }
+        _ => {
+            let mut parts = pair.into_inner().filter(|p| p.as_rule() != Rule::kw_is);
+            let variable = name(parts.next().expect("grammar requires a variable"));
+            let mut hedges = Vec::new();
+            let mut term = None;
+            for p in parts {
+                if p.as_rule() == Rule::hedge {
+                    let word = match p.as_str() {
+                        "not" => HedgeWord::Not,
+                        "very" => HedgeWord::Very,
+                        "somewhat" => HedgeWord::Somewhat,
+                        _ => HedgeWord::Extremely,
+                    };
+                    hedges.push((word, p.as_span().into()));
+                } else {
+                    term = Some(name(p));
+                }
+            }
+            Expr::Is { variable, hedges, term: term.expect("grammar requires a term"), span }
+        }
+    }
+}
+
+fn consequent(pair: Pair<'_, Rule>) -> Consequent {
+    let span = pair.as_span().into();
+    let mut variable = None;
+    let mut term = None;
+    let mut weight = None;
+    for p in pair.into_inner() {
+        match p.as_rule() {
+            Rule::ident if variable.is_none() => variable = Some(name(p)),
+            Rule::ident => term = Some(name(p)),
+            Rule::number => weight = Some(number(p)),
+            _ => {}
+        }
+    }
+    Consequent {
+        variable: variable.expect("grammar requires an output"),
+        term: term.expect("grammar requires a term"),
+        weight,
+        span,
+    }
+}
+
+fn table(pair: Pair<'_, Rule>) -> Table {
+    let span = pair.as_span().into();
+    let mut doc = Vec::new();
+    let mut names = Vec::new();
+    let mut columns = Vec::new();
+    let mut rows = Vec::new();
+    for p in pair.into_inner() {
+        match p.as_rule() {
+            Rule::doc => doc.push(doc_text(p)),
+            Rule::ident => names.push(name(p)),
+            Rule::table_header => {
+                columns = p.into_inner().filter_map(|c| c.into_inner().next()).map(name).collect()
+            }
+            Rule::table_row => {
+                let row_span = p.as_span().into();
+                let mut inner = p.into_inner();
+                let label = name(inner.next().expect("grammar requires a row label"));
+                let cells = inner
+                    .map(|cell| {
+                        let content = cell.into_inner().next().expect("a cell holds a term or `-`");
+                        match content.as_rule() {
+                            Rule::no_rule => Cell::Empty(content.as_span().into()),
+                            _ => Cell::Term(name(content)),
+                        }
+                    })
+                    .collect();
+                rows.push(Row { label, cells, span: row_span });
+            }
+            _ => {}
+        }
+    }
+    let mut names = names.into_iter();
+    let output = names.next().expect("grammar requires an output");
+    let row_input = names.next().expect("grammar requires a row input");
+    let column_input = names.next().expect("grammar requires a column input");
+    Table { doc, output, row_input, column_input, columns, rows, span }
+}
+
+/// Human words for what a grammar rule stands for, used in "expected ..." messages.
+fn describe(rule: Rule) -> &'static str {
+    match rule {
+        Rule::EOI => "end of file",
+        Rule::controller | Rule::kw_controller => "`controller NAME { ... }`",
+        Rule::doc => "a `///` doc comment",
+        Rule::variable | Rule::var_kind => "`input` or `output`",
+        Rule::range => "a range such as `[-1, 1]`",
+        Rule::unit => "a unit such as `m/s`",
+        Rule::term => "a term such as `cold = triangle(0, 10, 20)`",
+        Rule::shape => "a term shape such as `triangle(a, b, c)`",
+        Rule::point => "a point `(x, y)`",
+        Rule::linear | Rule::linear_term => "a number",
+        Rule::add_op => "`+` or `-`",
+        Rule::setting | Rule::setting_key => "a setting such as `and = min`",
+        Rule::rule_block | Rule::kw_rules => "`rules { ... }`",
+        Rule::if_rule | Rule::kw_if => "a rule `if ... then ...`",
+        Rule::expr | Rule::conjunction | Rule::proposition => "a condition such as `error is small`",
+        Rule::negation | Rule::kw_not => "`not (...)`",
+        Rule::hedge => "a hedge (`not`, `very`, `somewhat`, `extremely`)",
+        Rule::consequent => "a conclusion such as `power is high`",
+        Rule::table | Rule::kw_table => "`table OUTPUT(ROW_INPUT, COLUMN_INPUT) { ... }`",
+        Rule::table_header | Rule::column_label => "column labels (terms of the column input)",
+        Rule::table_row => "a table row such as `small: low high -`",
+        Rule::table_cell | Rule::no_rule => "an output term or `-`",
+        Rule::number => "a number",
+        Rule::ident => "a name",
+        Rule::kw_in => "`in`",
+        Rule::kw_then => "`then`",
+        Rule::kw_is => "`is`",
+        Rule::kw_and => "`and`",
+        Rule::kw_or => "`or`",
+        Rule::kw_with => "`with`",
+        Rule::file
+        | Rule::WHITESPACE
+        | Rule::COMMENT
+        | Rule::doc_text
+        | Rule::controller_item
+        | Rule::variable_item
+        | Rule::shape_arg
+        | Rule::setting_value
+        | Rule::factor
+        | Rule::ident_char
+        | Rule::keyword => "more input",
+    }
+}
+
+fn syntax_error(file: &SourceFile, error: &pest::error::Error<Rule>) -> Diagnostic {
+    let start = match error.location {
+        pest::error::InputLocation::Pos(p) => p,
+        pest::error::InputLocation::Span((s, _)) => s,
+    };
+    let found = token_at(&file.text, start);
+    let span = Span::new(start, start + found.len());
+    let (message, help) = match &error.variant {
+        pest::error::ErrorVariant::ParsingError { positives, .. } => {
+            let mut wanted: Vec<&str> = positives.iter().map(|r| describe(*r)).collect();
+            wanted.dedup();
+            let mut unique = Vec::new();
+            for w in wanted {
+                if !unique.contains(&w) {
+                    unique.push(w);
+                }
+            }
+            (format!("expected {}", join_or(&unique)), help_for(positives, found))
+        }
+        pest::error::ErrorVariant::CustomError { message } => (message.clone(), None),
+    };
+    let what = if found.is_empty() { "end of file".to_string() } else { format!("`{found}`") };
+    let mut d = Diagnostic::new(Code::Syntax, message, span).with_primary(format!("found {what}"));
+    if let Some(help) = help {
+        d = d.with_help(help);
+    }
+    d
+}
+
+fn help_for(positives: &[Rule], found: &str) -> Option<String> {
+    let keywords = [
+        "controller", "input", "output", "in", "rules", "table", "if", "then", "is", "and", "or",
+        "not", "very", "somewhat", "extremely", "with", "implication", "aggregation", "defuzzify",
+        "default",
+    ];
+    if positives.contains(&Rule::ident) && keywords.contains(&found) {
+        return Some(format!("`{found}` is a keyword and cannot be used as a name"));
+    }
+    let help = if positives.contains(&Rule::shape) {
+        "a term is written `name = shape(parameters)`, for example `cold = triangle(0, 10, 20)`"
+    } else if positives.contains(&Rule::range) {
+        "a variable is written `input NAME in [lo, hi] UNIT { terms }`"
+    } else if positives.contains(&Rule::kw_then) {
+        "a rule is written `if INPUT is TERM and ... then OUTPUT is TERM`"
+    } else if positives.contains(&Rule::consequent) {
+        "a conclusion is written `OUTPUT is TERM` or `OUTPUT is TERM with 0.5`"
+    } else if positives.contains(&Rule::proposition) || positives.contains(&Rule::expr) {
+        "a condition is written `INPUT is [not|very|somewhat|extremely] TERM`, joined by `and` / `or`"
+    } else if positives.contains(&Rule::table_cell) || positives.contains(&Rule::table_row) {
+        "a table row is a row term, `:`, then one output term or `-` per column"
+    } else if positives.contains(&Rule::controller) {
+        "a file holds `controller NAME { ... }` blocks"
+    } else if positives.contains(&Rule::variable) || positives.contains(&Rule::setting) {
+        "a controller holds `input`/`output` blocks, settings such as `and = min`, `rules { ... }` and `table` blocks"
+    } else {
+        return None;
+    };
+    Some(help.to_string())
+}
+
+fn join_or(items: &[&str]) -> String {
+    match items {
+        [] => "something else".to_string(),
+        [one] => one.to_string(),
+        [init @ .., last] => format!("{} or {last}", init.join(", ")),
+    }
+}
+
+/// The token starting at `offset`: a word, or one character, or nothing at the end.
+fn token_at(text: &str, offset: usize) -> &str {
+    let rest = &text[offset.min(text.len())..];
+    let word_len: usize =
+        rest.chars().take_while(|c| c.is_alphanumeric() || *c == '_').map(char::len_utf8).sum();
+    if word_len > 0 {
+        &rest[..word_len]
+    } else {
+        rest.chars().next().map_or("", |c| &rest[..c.len_utf8()])
+    }
+}

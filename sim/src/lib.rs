@@ -1,0 +1,3 @@
+//! Quadrotor simulator flown by fuzzy controllers.
+//!
+//! Not implemented yet: the crate is an empty placeholder so the workspace has its final shape.
