@@ -31,9 +31,13 @@ pub fn check(controllers: &[Controller]) -> Vec<Diagnostic> {
             for q in &r.consequents {
                 if !(0.0..=1.0).contains(&q.weight) {
                     errors.push(
-                        Diagnostic::new(Code::WeightOutOfRange, format!("rule weight {} is outside [0, 1]", q.weight), q.span)
-                            .with_primary("weight out of range")
-                            .with_help("a weight scales the rule's activation and must lie in [0, 1]"),
+                        Diagnostic::new(
+                            Code::WeightOutOfRange,
+                            format!("rule weight {} is outside [0, 1]", q.weight),
+                            q.span,
+                        )
+                        .with_primary("weight out of range")
+                        .with_help("a weight scales the rule's activation and must lie in [0, 1]"),
                     );
                 }
             }
@@ -54,9 +58,13 @@ fn check_variable(v: &Variable, errors: &mut Vec<Diagnostic>) {
             "is inverted"
         };
         errors.push(
-            Diagnostic::new(Code::BadRange, format!("range of `{}` {why}", v.name), r.span)
-                .with_primary(format!("[{}, {}]", r.lo, r.hi))
-                .with_help("write `[lo, hi]` with finite lo < hi"),
+            Diagnostic::new(
+                Code::BadRange,
+                format!("range of `{}` {why}", v.name),
+                r.span,
+            )
+            .with_primary(format!("[{}, {}]", r.lo, r.hi))
+            .with_help("write `[lo, hi]` with finite lo < hi"),
         );
     }
     for t in &v.terms {
@@ -106,7 +114,10 @@ fn check_output(o: &Output, errors: &mut Vec<Diagnostic>) {
         errors.push(
             Diagnostic::new(
                 Code::DefaultOutOfRange,
-                format!("default {} of `{}` is outside its range [{}, {}]", o.default, v.name, r.lo, r.hi),
+                format!(
+                    "default {} of `{}` is outside its range [{}, {}]",
+                    o.default, v.name, r.lo, r.hi
+                ),
                 span,
             )
             .with_primary("default out of range")
@@ -120,51 +131,79 @@ fn check_output(o: &Output, errors: &mut Vec<Diagnostic>) {
 fn shape_error(shape: &Shape, t: &Term) -> Option<Diagnostic> {
     let non_finite = match shape {
         Shape::Points(p) => p.iter().any(|(x, y)| !x.is_finite() || !y.is_finite()),
-        Shape::Linear { coefficients, constant } => {
-            !constant.is_finite() || coefficients.iter().any(|c| !c.is_finite())
-        }
+        Shape::Linear {
+            coefficients,
+            constant,
+        } => !constant.is_finite() || coefficients.iter().any(|c| !c.is_finite()),
         other => params(other).iter().any(|p| !p.is_finite()),
     };
     if non_finite {
         return Some(
-            Diagnostic::new(Code::NonFinite, format!("term `{}` has a parameter that is not finite", t.name), t.shape_span)
-                .with_primary("overflows to infinity")
-                .with_help("parameters must be finite numbers"),
+            Diagnostic::new(
+                Code::NonFinite,
+                format!("term `{}` has a parameter that is not finite", t.name),
+                t.shape_span,
+            )
+            .with_primary("overflows to infinity")
+            .with_help("parameters must be finite numbers"),
         );
     }
     let order = |what: &str, help: &str| {
         Some(
-            Diagnostic::new(Code::ShapeOrder, format!("parameters of `{}` are out of order: {what}", t.name), t.shape_span)
-                .with_primary(format!("`{}` parameters", shape.keyword()))
-                .with_help(help.to_string()),
+            Diagnostic::new(
+                Code::ShapeOrder,
+                format!("parameters of `{}` are out of order: {what}", t.name),
+                t.shape_span,
+            )
+            .with_primary(format!("`{}` parameters", shape.keyword()))
+            .with_help(help.to_string()),
         )
     };
     let degenerate = |what: &str, help: &str| {
         Some(
-            Diagnostic::new(Code::DegenerateShape, format!("term `{}` is degenerate: {what}", t.name), t.shape_span)
-                .with_primary(format!("degenerate `{}`", shape.keyword()))
-                .with_help(help.to_string()),
+            Diagnostic::new(
+                Code::DegenerateShape,
+                format!("term `{}` is degenerate: {what}", t.name),
+                t.shape_span,
+            )
+            .with_primary(format!("degenerate `{}`", shape.keyword()))
+            .with_help(help.to_string()),
         )
     };
     match *shape {
         Shape::Triangle { a, b, c } => {
             if !(a <= b && b <= c) {
-                return order("need a <= b <= c", "write `triangle(left foot, peak, right foot)`");
+                return order(
+                    "need a <= b <= c",
+                    "write `triangle(left foot, peak, right foot)`",
+                );
             }
             if a == c {
-                return degenerate("a == c gives zero width", "use `singleton(x)` for a single point");
+                return degenerate(
+                    "a == c gives zero width",
+                    "use `singleton(x)` for a single point",
+                );
             }
         }
         Shape::Trapezoid { a, b, c, d } | Shape::Pi { a, b, c, d } => {
             let pi = matches!(shape, Shape::Pi { .. });
             if !(a <= b && b <= c && c <= d) {
-                return order("need a <= b <= c <= d", "write the feet and shoulders left to right");
+                return order(
+                    "need a <= b <= c <= d",
+                    "write the feet and shoulders left to right",
+                );
             }
             if pi && (a == b || c == d) {
-                return degenerate("a pi shape needs a < b and c < d", "give both flanks a width");
+                return degenerate(
+                    "a pi shape needs a < b and c < d",
+                    "give both flanks a width",
+                );
             }
             if a == d {
-                return degenerate("a == d gives zero width", "use `singleton(x)` for a single point");
+                return degenerate(
+                    "a == d gives zero width",
+                    "use `singleton(x)` for a single point",
+                );
             }
         }
         Shape::Rectangle { start, end } | Shape::S { start, end } | Shape::Z { start, end } => {
@@ -177,12 +216,18 @@ fn shape_error(shape: &Shape, t: &Term) -> Option<Diagnostic> {
         }
         Shape::Ramp { start, end } => {
             if start == end {
-                return degenerate("start == end gives a vertical ramp", "give the ramp a width; `end` is where the membership reaches 1");
+                return degenerate(
+                    "start == end gives a vertical ramp",
+                    "give the ramp a width; `end` is where the membership reaches 1",
+                );
             }
         }
         Shape::Points(ref p) => {
             if p.windows(2).any(|w| w[0].0 >= w[1].0) {
-                return order("x must increase strictly from vertex to vertex", "list the vertices left to right, each x once");
+                return order(
+                    "x must increase strictly from vertex to vertex",
+                    "list the vertices left to right, each x once",
+                );
             }
             if p.iter().any(|(_, y)| !(0.0..=1.0).contains(y)) {
                 return Some(
@@ -198,12 +243,23 @@ fn shape_error(shape: &Shape, t: &Term) -> Option<Diagnostic> {
         }
         Shape::Gauss { sigma, .. } => {
             if sigma <= 0.0 {
-                return degenerate("sigma must be > 0", "write `gauss(mean, sigma)` with a positive sigma");
+                return degenerate(
+                    "sigma must be > 0",
+                    "write `gauss(mean, sigma)` with a positive sigma",
+                );
             }
         }
-        Shape::Gauss2 { mean1, sigma1, mean2, sigma2 } => {
+        Shape::Gauss2 {
+            mean1,
+            sigma1,
+            mean2,
+            sigma2,
+        } => {
             if sigma1 <= 0.0 || sigma2 <= 0.0 {
-                return degenerate("both sigmas must be > 0", "write `gauss2(mean1, sigma1, mean2, sigma2)` with positive sigmas");
+                return degenerate(
+                    "both sigmas must be > 0",
+                    "write `gauss2(mean1, sigma1, mean2, sigma2)` with positive sigmas",
+                );
             }
             if mean1 > mean2 {
                 return order("need mean1 <= mean2", "the left flank's mean comes first");
@@ -211,17 +267,31 @@ fn shape_error(shape: &Shape, t: &Term) -> Option<Diagnostic> {
         }
         Shape::Bell { width, slope, .. } => {
             if width <= 0.0 || slope <= 0.0 {
-                return degenerate("width and slope must be > 0", "write `bell(center, width, slope)` with positive width and slope");
+                return degenerate(
+                    "width and slope must be > 0",
+                    "write `bell(center, width, slope)` with positive width and slope",
+                );
             }
         }
         Shape::Sigmoid { slope, .. } => {
             if slope == 0.0 {
-                return degenerate("slope 0 is a constant 0.5", "use a positive slope to rise, a negative one to fall");
+                return degenerate(
+                    "slope 0 is a constant 0.5",
+                    "use a positive slope to rise, a negative one to fall",
+                );
             }
         }
-        Shape::DSigmoid { rising, falling, .. } | Shape::PSigmoid { rising, falling, .. } => {
+        Shape::DSigmoid {
+            rising, falling, ..
+        }
+        | Shape::PSigmoid {
+            rising, falling, ..
+        } => {
             if rising == 0.0 || falling == 0.0 {
-                return degenerate("slopes must be non-zero", "give both sigmoids a non-zero slope");
+                return degenerate(
+                    "slopes must be non-zero",
+                    "give both sigmoids a non-zero slope",
+                );
             }
         }
         Shape::Singleton { .. } | Shape::Constant { .. } | Shape::Linear { .. } => {}
@@ -234,14 +304,37 @@ fn params(shape: &Shape) -> Vec<f64> {
     match *shape {
         Shape::Triangle { a, b, c } => vec![a, b, c],
         Shape::Trapezoid { a, b, c, d } | Shape::Pi { a, b, c, d } => vec![a, b, c, d],
-        Shape::Rectangle { start, end } | Shape::Ramp { start, end } | Shape::S { start, end } | Shape::Z { start, end } => {
+        Shape::Rectangle { start, end }
+        | Shape::Ramp { start, end }
+        | Shape::S { start, end }
+        | Shape::Z { start, end } => {
             vec![start, end]
         }
         Shape::Gauss { mean, sigma } => vec![mean, sigma],
-        Shape::Gauss2 { mean1, sigma1, mean2, sigma2 } => vec![mean1, sigma1, mean2, sigma2],
-        Shape::Bell { center, width, slope } => vec![center, width, slope],
+        Shape::Gauss2 {
+            mean1,
+            sigma1,
+            mean2,
+            sigma2,
+        } => vec![mean1, sigma1, mean2, sigma2],
+        Shape::Bell {
+            center,
+            width,
+            slope,
+        } => vec![center, width, slope],
         Shape::Sigmoid { inflection, slope } => vec![inflection, slope],
-        Shape::DSigmoid { left, rising, falling, right } | Shape::PSigmoid { left, rising, falling, right } => {
+        Shape::DSigmoid {
+            left,
+            rising,
+            falling,
+            right,
+        }
+        | Shape::PSigmoid {
+            left,
+            rising,
+            falling,
+            right,
+        } => {
             vec![left, rising, falling, right]
         }
         Shape::Singleton { x } => vec![x],

@@ -189,7 +189,10 @@ impl Diagnostic {
 
     /// Adds a secondary label.
     pub fn with_label(mut self, span: Span, message: impl Into<String>) -> Self {
-        self.labels.push(Label { span, message: message.into() });
+        self.labels.push(Label {
+            span,
+            message: message.into(),
+        });
         self
     }
 
@@ -203,9 +206,9 @@ impl Diagnostic {
         let mut labels =
             vec![CsLabel::primary((), self.span.range()).with_message(&self.primary_label)];
         labels.extend(
-            self.labels
-                .iter()
-                .map(|label| CsLabel::secondary((), label.span.range()).with_message(&label.message)),
+            self.labels.iter().map(|label| {
+                CsLabel::secondary((), label.span.range()).with_message(&label.message)
+            }),
         );
         let mut notes = Vec::new();
         if let Some(help) = &self.help {
@@ -244,7 +247,12 @@ impl Diagnostic {
 
     // Only reached if a span lies outside the text, which the front end never produces.
     fn render_fallback(&self, file: &SourceFile) -> String {
-        format!("error[{}]: {}\n  --> {}\n", self.code, self.message, self.location(file))
+        format!(
+            "error[{}]: {}\n  --> {}\n",
+            self.code,
+            self.message,
+            self.location(file)
+        )
     }
 }
 
@@ -254,7 +262,10 @@ pub fn render_all_plain(diagnostics: &[Diagnostic], file: &SourceFile) -> String
 }
 
 /// The closest candidate to `name` by edit distance, if close enough to be a likely typo.
-pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+pub fn did_you_mean<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<&'a str> {
     let limit = (name.chars().count() / 3).max(1);
     candidates
         .into_iter()
@@ -293,7 +304,10 @@ mod tests {
 
     #[test]
     fn suggestions_catch_typos_only() {
-        assert_eq!(did_you_mean("triangel", ["triangle", "trapezoid"]), Some("triangle"));
+        assert_eq!(
+            did_you_mean("triangel", ["triangle", "trapezoid"]),
+            Some("triangle")
+        );
         assert_eq!(did_you_mean("xyz", ["triangle", "trapezoid"]), None);
     }
 }

@@ -58,12 +58,18 @@ pub struct Controller {
 impl Controller {
     /// The input with this name.
     pub fn input(&self, name: &str) -> Option<InputId> {
-        self.inputs.iter().position(|v| v.name == name).map(|i| InputId(i as u32))
+        self.inputs
+            .iter()
+            .position(|v| v.name == name)
+            .map(|i| InputId(i as u32))
     }
 
     /// The output with this name.
     pub fn output(&self, name: &str) -> Option<OutputId> {
-        self.outputs.iter().position(|o| o.variable.name == name).map(|i| OutputId(i as u32))
+        self.outputs
+            .iter()
+            .position(|o| o.variable.name == name)
+            .map(|i| OutputId(i as u32))
     }
 }
 
@@ -87,7 +93,10 @@ pub struct Variable {
 impl Variable {
     /// The term with this name.
     pub fn term(&self, name: &str) -> Option<TermId> {
-        self.terms.iter().position(|t| t.name == name).map(|i| TermId(i as u32))
+        self.terms
+            .iter()
+            .position(|t| t.name == name)
+            .map(|i| TermId(i as u32))
     }
 }
 
@@ -414,7 +423,10 @@ pub enum Defuzzifier {
 impl Defuzzifier {
     /// Whether it works on term values (Sugeno) rather than on the aggregated set's area.
     pub fn is_weighted(self) -> bool {
-        matches!(self, Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum)
+        matches!(
+            self,
+            Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum
+        )
     }
 }
 

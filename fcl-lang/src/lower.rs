@@ -30,7 +30,12 @@ pub fn lower(file: &ast::File) -> (Vec<Controller>, Vec<Diagnostic>) {
         } else {
             seen.insert(&c.name.text, c.name.span);
         }
-        controllers.push(Lowerer { errors: &mut errors }.controller(c));
+        controllers.push(
+            Lowerer {
+                errors: &mut errors,
+            }
+            .controller(c),
+        );
     }
     (controllers, errors)
 }
@@ -58,7 +63,8 @@ const SNORMS: &[(&str, SNorm)] = &[
     ("hamacher_sum", SNorm::HamacherSum),
     ("nilpotent_max", SNorm::NilpotentMax),
 ];
-const IMPLICATIONS: &[(&str, Implication)] = &[("min", Implication::Min), ("prod", Implication::Prod)];
+const IMPLICATIONS: &[(&str, Implication)] =
+    &[("min", Implication::Min), ("prod", Implication::Prod)];
 const AGGREGATIONS: &[(&str, Aggregation)] = &[
     ("max", Aggregation::Max),
     ("sum", Aggregation::Sum),
@@ -104,15 +110,24 @@ struct Scope<'a> {
 
 impl<'a> Scope<'a> {
     fn input(&self, name: &str) -> Option<(InputId, &'a ast::Variable)> {
-        self.inputs.iter().position(|v| v.name.text == name).map(|i| (InputId(i as u32), self.inputs[i]))
+        self.inputs
+            .iter()
+            .position(|v| v.name.text == name)
+            .map(|i| (InputId(i as u32), self.inputs[i]))
     }
 
     fn output(&self, name: &str) -> Option<(OutputId, &'a ast::Variable)> {
-        self.outputs.iter().position(|v| v.name.text == name).map(|i| (OutputId(i as u32), self.outputs[i]))
+        self.outputs
+            .iter()
+            .position(|v| v.name.text == name)
+            .map(|i| (OutputId(i as u32), self.outputs[i]))
     }
 
     fn all_names(&self) -> impl Iterator<Item = &'a str> + '_ {
-        self.inputs.iter().chain(&self.outputs).map(|v| v.name.text.as_str())
+        self.inputs
+            .iter()
+            .chain(&self.outputs)
+            .map(|v| v.name.text.as_str())
     }
 }
 
@@ -122,7 +137,10 @@ impl Lowerer<'_> {
     }
 
     fn controller(&mut self, c: &ast::Controller) -> Controller {
-        let mut scope = Scope { inputs: Vec::new(), outputs: Vec::new() };
+        let mut scope = Scope {
+            inputs: Vec::new(),
+            outputs: Vec::new(),
+        };
         let mut names: BTreeMap<&str, Span> = BTreeMap::new();
         for item in &c.items {
             if let ast::Item::Variable(v) = item {
@@ -130,7 +148,10 @@ impl Lowerer<'_> {
                     self.error(
                         Diagnostic::new(
                             Code::DuplicateVariable,
-                            format!("variable `{}` is declared twice in controller `{}`", v.name.text, c.name.text),
+                            format!(
+                                "variable `{}` is declared twice in controller `{}`",
+                                v.name.text, c.name.text
+                            ),
                             v.name.span,
                         )
                         .with_primary("second declaration")
@@ -147,7 +168,11 @@ impl Lowerer<'_> {
             }
         }
         if scope.inputs.is_empty() || scope.outputs.is_empty() {
-            let missing = if scope.inputs.is_empty() { "input" } else { "output" };
+            let missing = if scope.inputs.is_empty() {
+                "input"
+            } else {
+                "output"
+            };
             self.error(
                 Diagnostic::new(
                     Code::MissingVariables,
@@ -155,14 +180,23 @@ impl Lowerer<'_> {
                     c.name.span,
                 )
                 .with_primary(format!("no `{missing}` declared in this controller"))
-                .with_help(format!("declare one with `{missing} NAME in [lo, hi] {{ ... }}`")),
+                .with_help(format!(
+                    "declare one with `{missing} NAME in [lo, hi] {{ ... }}`"
+                )),
             );
         }
 
         let settings = self.settings(c);
-        let inputs = scope.inputs.iter().map(|v| self.variable(v, &scope)).collect();
-        let outputs =
-            scope.outputs.iter().map(|v| self.output(v, &scope, &settings)).collect();
+        let inputs = scope
+            .inputs
+            .iter()
+            .map(|v| self.variable(v, &scope))
+            .collect();
+        let outputs = scope
+            .outputs
+            .iter()
+            .map(|v| self.output(v, &scope, &settings))
+            .collect();
         let mut rules = Vec::new();
         for item in &c.items {
             match item {
@@ -187,7 +221,9 @@ impl Lowerer<'_> {
         let mut out = ControllerSettings::default();
         let mut seen: BTreeMap<&str, Span> = BTreeMap::new();
         for item in &c.items {
-            let ast::Item::Setting(s) = item else { continue };
+            let ast::Item::Setting(s) = item else {
+                continue;
+            };
             if !self.first_setting(&mut seen, s) {
                 continue;
             }
@@ -208,13 +244,21 @@ impl Lowerer<'_> {
     }
 
     /// Records a setting key; reports and returns false when it was already set in this block.
-    fn first_setting<'s>(&mut self, seen: &mut BTreeMap<&'s str, Span>, s: &'s ast::Setting) -> bool {
+    fn first_setting<'s>(
+        &mut self,
+        seen: &mut BTreeMap<&'s str, Span>,
+        s: &'s ast::Setting,
+    ) -> bool {
         if let Some(first) = seen.get(s.key.text.as_str()) {
             self.error(
-                Diagnostic::new(Code::MisplacedSetting, format!("`{}` is set twice", s.key.text), s.span)
-                    .with_primary("second setting")
-                    .with_label(*first, "first set here")
-                    .with_help("keep one of the two settings"),
+                Diagnostic::new(
+                    Code::MisplacedSetting,
+                    format!("`{}` is set twice", s.key.text),
+                    s.span,
+                )
+                .with_primary("second setting")
+                .with_label(*first, "first set here")
+                .with_help("keep one of the two settings"),
             );
             return false;
         }
@@ -223,7 +267,11 @@ impl Lowerer<'_> {
     }
 
     fn named<T: Copy>(&mut self, s: &ast::Setting, table: &[(&str, T)]) -> Option<T> {
-        let allowed = table.iter().map(|(n, _)| format!("`{n}`")).collect::<Vec<_>>().join(", ");
+        let allowed = table
+            .iter()
+            .map(|(n, _)| format!("`{n}`"))
+            .collect::<Vec<_>>()
+            .join(", ");
         match &s.value {
             ast::SettingValue::Name(n) => {
                 if let Some((_, v)) = table.iter().find(|(name, _)| *name == n.text) {
@@ -236,7 +284,10 @@ impl Lowerer<'_> {
                 )
                 .with_primary("unknown value");
                 d = match did_you_mean(&n.text, table.iter().map(|(n, _)| *n)) {
-                    Some(close) => d.with_help(format!("did you mean `{close}`? `{}` takes one of {allowed}", s.key.text)),
+                    Some(close) => d.with_help(format!(
+                        "did you mean `{close}`? `{}` takes one of {allowed}",
+                        s.key.text
+                    )),
                     None => d.with_help(format!("`{}` takes one of {allowed}", s.key.text)),
                 };
                 self.error(d);
@@ -280,7 +331,10 @@ impl Lowerer<'_> {
                 self.error(
                     Diagnostic::new(
                         Code::DuplicateTerm,
-                        format!("term `{}` is defined twice in `{}`", t.name.text, v.name.text),
+                        format!(
+                            "term `{}` is defined twice in `{}`",
+                            t.name.text, v.name.text
+                        ),
                         t.name.span,
                     )
                     .with_primary("second definition")
@@ -317,13 +371,22 @@ impl Lowerer<'_> {
             name: v.name.text.clone(),
             name_span: v.name.span,
             doc: v.doc.clone(),
-            range: Range { lo: v.lo.value, hi: v.hi.value, span: v.range_span },
+            range: Range {
+                lo: v.lo.value,
+                hi: v.hi.value,
+                span: v.range_span,
+            },
             unit: v.unit.as_ref().map(|u| u.text.clone()),
             terms,
         }
     }
 
-    fn output(&mut self, v: &ast::Variable, scope: &Scope<'_>, settings: &ControllerSettings) -> Output {
+    fn output(
+        &mut self,
+        v: &ast::Variable,
+        scope: &Scope<'_>,
+        settings: &ControllerSettings,
+    ) -> Output {
         let variable = self.variable(v, scope);
         let mut defuzzifier = settings.defuzzifier;
         let mut default = settings.default;
@@ -333,12 +396,24 @@ impl Lowerer<'_> {
                 continue;
             }
             match s.key.text.as_str() {
-                "defuzzify" => defuzzifier = self.named(s, DEFUZZIFIERS).map(|d| (d, s.span)).or(defuzzifier),
+                "defuzzify" => {
+                    defuzzifier = self
+                        .named(s, DEFUZZIFIERS)
+                        .map(|d| (d, s.span))
+                        .or(defuzzifier)
+                }
                 "default" => default = self.number(s).map(|d| (d, s.span)).or(default),
                 key => self.error(
-                    Diagnostic::new(Code::MisplacedSetting, format!("`{key}` cannot be set on an output"), s.span)
-                        .with_primary("setting inside an output block")
-                        .with_help(format!("`{key}` applies to the whole controller: move it out of `{}`", v.name.text)),
+                    Diagnostic::new(
+                        Code::MisplacedSetting,
+                        format!("`{key}` cannot be set on an output"),
+                        s.span,
+                    )
+                    .with_primary("setting inside an output block")
+                    .with_help(format!(
+                        "`{key}` applies to the whole controller: move it out of `{}`",
+                        v.name.text
+                    )),
                 ),
             }
         }
@@ -357,13 +432,21 @@ impl Lowerer<'_> {
     fn shape(&mut self, t: &ast::Term, scope: &Scope<'_>) -> Option<Shape> {
         let keyword = t.shape.text.as_str();
         let Some((_, params)) = SHAPES.iter().find(|(k, _)| *k == keyword) else {
-            let mut d = Diagnostic::new(Code::UnknownShape, format!("unknown term shape `{keyword}`"), t.shape.span)
-                .with_primary("not a shape");
+            let mut d = Diagnostic::new(
+                Code::UnknownShape,
+                format!("unknown term shape `{keyword}`"),
+                t.shape.span,
+            )
+            .with_primary("not a shape");
             d = match did_you_mean(keyword, SHAPES.iter().map(|(k, _)| *k)) {
                 Some(close) => d.with_help(format!("did you mean `{close}`?")),
                 None => d.with_help(format!(
                     "the shapes are {}",
-                    SHAPES.iter().map(|(k, _)| format!("`{k}`")).collect::<Vec<_>>().join(", ")
+                    SHAPES
+                        .iter()
+                        .map(|(k, _)| format!("`{k}`"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 )),
             };
             self.error(d);
@@ -379,10 +462,18 @@ impl Lowerer<'_> {
             self.error(
                 Diagnostic::new(
                     Code::ShapeArity,
-                    format!("`{keyword}` takes {arity} parameter{}, found {}", plural(arity), t.args.len()),
+                    format!(
+                        "`{keyword}` takes {arity} parameter{}, found {}",
+                        plural(arity),
+                        t.args.len()
+                    ),
                     t.call_span,
                 )
-                .with_primary(format!("{} parameter{} here", t.args.len(), plural(t.args.len())))
+                .with_primary(format!(
+                    "{} parameter{} here",
+                    t.args.len(),
+                    plural(t.args.len())
+                ))
                 .with_help(format!("write `{keyword}({params})`")),
             );
             return None;
@@ -393,19 +484,70 @@ impl Lowerer<'_> {
         }
         let v = |i: usize| values[i];
         Some(match keyword {
-            "triangle" => Shape::Triangle { a: v(0), b: v(1), c: v(2) },
-            "trapezoid" => Shape::Trapezoid { a: v(0), b: v(1), c: v(2), d: v(3) },
-            "rectangle" => Shape::Rectangle { start: v(0), end: v(1) },
-            "ramp" => Shape::Ramp { start: v(0), end: v(1) },
-            "gauss" => Shape::Gauss { mean: v(0), sigma: v(1) },
-            "gauss2" => Shape::Gauss2 { mean1: v(0), sigma1: v(1), mean2: v(2), sigma2: v(3) },
-            "bell" => Shape::Bell { center: v(0), width: v(1), slope: v(2) },
-            "sigmoid" => Shape::Sigmoid { inflection: v(0), slope: v(1) },
-            "dsigmoid" => Shape::DSigmoid { left: v(0), rising: v(1), falling: v(2), right: v(3) },
-            "psigmoid" => Shape::PSigmoid { left: v(0), rising: v(1), falling: v(2), right: v(3) },
-            "s" => Shape::S { start: v(0), end: v(1) },
-            "z" => Shape::Z { start: v(0), end: v(1) },
-            "pi" => Shape::Pi { a: v(0), b: v(1), c: v(2), d: v(3) },
+            "triangle" => Shape::Triangle {
+                a: v(0),
+                b: v(1),
+                c: v(2),
+            },
+            "trapezoid" => Shape::Trapezoid {
+                a: v(0),
+                b: v(1),
+                c: v(2),
+                d: v(3),
+            },
+            "rectangle" => Shape::Rectangle {
+                start: v(0),
+                end: v(1),
+            },
+            "ramp" => Shape::Ramp {
+                start: v(0),
+                end: v(1),
+            },
+            "gauss" => Shape::Gauss {
+                mean: v(0),
+                sigma: v(1),
+            },
+            "gauss2" => Shape::Gauss2 {
+                mean1: v(0),
+                sigma1: v(1),
+                mean2: v(2),
+                sigma2: v(3),
+            },
+            "bell" => Shape::Bell {
+                center: v(0),
+                width: v(1),
+                slope: v(2),
+            },
+            "sigmoid" => Shape::Sigmoid {
+                inflection: v(0),
+                slope: v(1),
+            },
+            "dsigmoid" => Shape::DSigmoid {
+                left: v(0),
+                rising: v(1),
+                falling: v(2),
+                right: v(3),
+            },
+            "psigmoid" => Shape::PSigmoid {
+                left: v(0),
+                rising: v(1),
+                falling: v(2),
+                right: v(3),
+            },
+            "s" => Shape::S {
+                start: v(0),
+                end: v(1),
+            },
+            "z" => Shape::Z {
+                start: v(0),
+                end: v(1),
+            },
+            "pi" => Shape::Pi {
+                a: v(0),
+                b: v(1),
+                c: v(2),
+                d: v(3),
+            },
             "singleton" => Shape::Singleton { x: v(0) },
             _ => Shape::Constant { value: v(0) },
         })
@@ -413,7 +555,9 @@ impl Lowerer<'_> {
 
     fn plain_number(&mut self, arg: &ast::Arg, keyword: &str) -> Option<f64> {
         match arg {
-            ast::Arg::Sum(terms, _) if terms.len() == 1 && terms[0].variable.is_none() => Some(terms[0].coefficient),
+            ast::Arg::Sum(terms, _) if terms.len() == 1 && terms[0].variable.is_none() => {
+                Some(terms[0].coefficient)
+            }
             ast::Arg::Sum(terms, span) => {
                 let help = if terms.iter().any(|t| t.variable.is_some()) {
                     "only `linear(...)` terms may name inputs".to_string()
@@ -421,17 +565,25 @@ impl Lowerer<'_> {
                     "separate parameters with commas, as in `triangle(-1, 0, 1)`".to_string()
                 };
                 self.error(
-                    Diagnostic::new(Code::ShapeArgument, format!("parameters of `{keyword}` must be plain numbers"), *span)
-                        .with_primary("an expression, not a number")
-                        .with_help(help),
+                    Diagnostic::new(
+                        Code::ShapeArgument,
+                        format!("parameters of `{keyword}` must be plain numbers"),
+                        *span,
+                    )
+                    .with_primary("an expression, not a number")
+                    .with_help(help),
                 );
                 None
             }
             ast::Arg::Point(_, _, span) => {
                 self.error(
-                    Diagnostic::new(Code::ShapeArgument, format!("`{keyword}` takes numbers, not points"), *span)
-                        .with_primary("a point")
-                        .with_help("only `points(...)` takes `(x, y)` vertices"),
+                    Diagnostic::new(
+                        Code::ShapeArgument,
+                        format!("`{keyword}` takes numbers, not points"),
+                        *span,
+                    )
+                    .with_primary("a point")
+                    .with_help("only `points(...)` takes `(x, y)` vertices"),
                 );
                 None
             }
@@ -447,9 +599,13 @@ impl Lowerer<'_> {
                 other => {
                     ok = false;
                     self.error(
-                        Diagnostic::new(Code::ShapeArgument, "`points` takes `(x, y)` vertices", other.span())
-                            .with_primary("not a vertex")
-                            .with_help("write `points((0, 0), (1, 1), (2, 0))`"),
+                        Diagnostic::new(
+                            Code::ShapeArgument,
+                            "`points` takes `(x, y)` vertices",
+                            other.span(),
+                        )
+                        .with_primary("not a vertex")
+                        .with_help("write `points((0, 0), (1, 1), (2, 0))`"),
                     );
                 }
             }
@@ -458,7 +614,10 @@ impl Lowerer<'_> {
             self.error(
                 Diagnostic::new(
                     Code::ShapeArity,
-                    format!("`points` takes at least 2 vertices, found {}", vertices.len()),
+                    format!(
+                        "`points` takes at least 2 vertices, found {}",
+                        vertices.len()
+                    ),
                     t.call_span,
                 )
                 .with_primary("too few vertices")
@@ -472,9 +631,13 @@ impl Lowerer<'_> {
     fn linear(&mut self, t: &ast::Term, scope: &Scope<'_>) -> Option<Shape> {
         let [ast::Arg::Sum(terms, _)] = t.args.as_slice() else {
             self.error(
-                Diagnostic::new(Code::ShapeArity, "`linear` takes one sum of input terms", t.call_span)
-                    .with_primary("not a single sum")
-                    .with_help("write `linear(2 * error - 0.5 * rate + 1)`"),
+                Diagnostic::new(
+                    Code::ShapeArity,
+                    "`linear` takes one sum of input terms",
+                    t.call_span,
+                )
+                .with_primary("not a single sum")
+                .with_help("write `linear(2 * error - 0.5 * rate + 1)`"),
             );
             return None;
         };
@@ -492,10 +655,14 @@ impl Lowerer<'_> {
                     if let Some(first) = written[id.index()] {
                         ok = false;
                         self.error(
-                            Diagnostic::new(Code::ShapeArgument, format!("input `{}` appears twice in `linear`", var.text), term.span)
-                                .with_primary("second coefficient")
-                                .with_label(first, "first coefficient")
-                                .with_help("add the two coefficients into one"),
+                            Diagnostic::new(
+                                Code::ShapeArgument,
+                                format!("input `{}` appears twice in `linear`", var.text),
+                                term.span,
+                            )
+                            .with_primary("second coefficient")
+                            .with_label(first, "first coefficient")
+                            .with_help("add the two coefficients into one"),
                         );
                     }
                     written[id.index()] = Some(term.span);
@@ -507,14 +674,21 @@ impl Lowerer<'_> {
                 }
             }
         }
-        ok.then_some(Shape::Linear { coefficients, constant })
+        ok.then_some(Shape::Linear {
+            coefficients,
+            constant,
+        })
     }
 
     fn unknown_input(&mut self, var: &ast::Name, scope: &Scope<'_>) {
         let d = if scope.output(&var.text).is_some() {
-            Diagnostic::new(Code::WrongRole, format!("`{}` is an output, not an input", var.text), var.span)
-                .with_primary("an output here")
-                .with_help("conditions and `linear` terms read inputs; outputs appear after `then`")
+            Diagnostic::new(
+                Code::WrongRole,
+                format!("`{}` is an output, not an input", var.text),
+                var.span,
+            )
+            .with_primary("an output here")
+            .with_help("conditions and `linear` terms read inputs; outputs appear after `then`")
         } else {
             self.unknown_variable(var, scope, "input")
         };
@@ -522,11 +696,18 @@ impl Lowerer<'_> {
     }
 
     fn unknown_variable(&self, var: &ast::Name, scope: &Scope<'_>, role: &str) -> Diagnostic {
-        let d = Diagnostic::new(Code::UnknownVariable, format!("unknown variable `{}`", var.text), var.span)
-            .with_primary(format!("no {role} of this name"));
+        let d = Diagnostic::new(
+            Code::UnknownVariable,
+            format!("unknown variable `{}`", var.text),
+            var.span,
+        )
+        .with_primary(format!("no {role} of this name"));
         match did_you_mean(&var.text, scope.all_names()) {
             Some(close) => d.with_help(format!("did you mean `{close}`?")),
-            None => d.with_help(format!("declare it with `{role} {} in [lo, hi] {{ ... }}`", var.text)),
+            None => d.with_help(format!(
+                "declare it with `{role} {} in [lo, hi] {{ ... }}`",
+                var.text
+            )),
         }
     }
 
@@ -534,7 +715,12 @@ impl Lowerer<'_> {
         if let Some(i) = v.terms.iter().position(|t| t.name.text == term.text) {
             return Some(TermId(i as u32));
         }
-        let known = v.terms.iter().map(|t| format!("`{}`", t.name.text)).collect::<Vec<_>>().join(", ");
+        let known = v
+            .terms
+            .iter()
+            .map(|t| format!("`{}`", t.name.text))
+            .collect::<Vec<_>>()
+            .join(", ");
         let d = Diagnostic::new(
             Code::UnknownTerm,
             format!("`{}` is not a term of `{}`", term.text, v.name.text),
@@ -566,9 +752,13 @@ impl Lowerer<'_> {
             return Some(id);
         }
         let d = if scope.input(&var.text).is_some() {
-            Diagnostic::new(Code::WrongRole, format!("`{}` is an input, not an output", var.text), var.span)
-                .with_primary("an input here")
-                .with_help("conclusions after `then` set outputs; inputs belong in the condition")
+            Diagnostic::new(
+                Code::WrongRole,
+                format!("`{}` is an input, not an output", var.text),
+                var.span,
+            )
+            .with_primary("an input here")
+            .with_help("conclusions after `then` set outputs; inputs belong in the condition")
         } else {
             self.unknown_variable(var, scope, "output")
         };
@@ -577,7 +767,12 @@ impl Lowerer<'_> {
     }
 
     /// The term's id on an input (reporting unknown names); `None` leaves the item out.
-    fn proposition(&mut self, var: &ast::Name, term: &ast::Name, scope: &Scope<'_>) -> Option<(InputId, TermId)> {
+    fn proposition(
+        &mut self,
+        var: &ast::Name,
+        term: &ast::Name,
+        scope: &Scope<'_>,
+    ) -> Option<(InputId, TermId)> {
         let (id, index) = self.resolve_input(var, scope)?;
         let term = self.resolve_term(scope.inputs[index], term)?;
         Some((id, term))
@@ -585,7 +780,12 @@ impl Lowerer<'_> {
 
     fn expr(&mut self, e: &ast::Expr, scope: &Scope<'_>) -> Option<Expr> {
         Some(match e {
-            ast::Expr::Is { variable, hedges, term, span } => {
+            ast::Expr::Is {
+                variable,
+                hedges,
+                term,
+                span,
+            } => {
                 let (input, term) = self.proposition(variable, term, scope)?;
                 let hedges = hedges
                     .iter()
@@ -596,7 +796,12 @@ impl Lowerer<'_> {
                         ast::HedgeWord::Extremely => Hedge::Extremely,
                     })
                     .collect();
-                Expr::Is { input, hedges, term, span: *span }
+                Expr::Is {
+                    input,
+                    hedges,
+                    term,
+                    span: *span,
+                }
             }
             ast::Expr::And(items, span) => Expr::And(self.exprs(items, scope)?, *span),
             ast::Expr::Or(items, span) => Expr::Or(self.exprs(items, scope)?, *span),
@@ -645,7 +850,13 @@ impl Lowerer<'_> {
             });
         }
         let antecedent = antecedent?;
-        ok.then(|| Rule { doc: r.doc.clone(), antecedent, consequents, span: r.span, origin: RuleOrigin::Written })
+        ok.then(|| Rule {
+            doc: r.doc.clone(),
+            antecedent,
+            consequents,
+            span: r.span,
+            origin: RuleOrigin::Written,
+        })
     }
 
     fn table(&mut self, t: &ast::Table, scope: &Scope<'_>) -> Vec<Rule> {
@@ -657,7 +868,10 @@ impl Lowerer<'_> {
                 self.error(
                     Diagnostic::new(
                         Code::TableSameInput,
-                        format!("table uses `{}` for both rows and columns", t.row_input.text),
+                        format!(
+                            "table uses `{}` for both rows and columns",
+                            t.row_input.text
+                        ),
                         t.column_input.span,
                     )
                     .with_primary("same input again")
@@ -676,10 +890,14 @@ impl Lowerer<'_> {
         for row_ast in &t.rows {
             if let Some(first) = seen_rows.insert(&row_ast.label.text, row_ast.label.span) {
                 self.error(
-                    Diagnostic::new(Code::TableDuplicate, format!("row `{}` appears twice", row_ast.label.text), row_ast.label.span)
-                        .with_primary("second row")
-                        .with_label(first, "first row")
-                        .with_help("merge the two rows"),
+                    Diagnostic::new(
+                        Code::TableDuplicate,
+                        format!("row `{}` appears twice", row_ast.label.text),
+                        row_ast.label.span,
+                    )
+                    .with_primary("second row")
+                    .with_label(first, "first row")
+                    .with_help("merge the two rows"),
                 );
                 continue;
             }
@@ -698,7 +916,12 @@ impl Lowerer<'_> {
                         row_ast.span,
                     )
                     .with_primary("this row")
-                    .with_label(t.columns.first().map_or(t.span, |f| f.span.join(t.columns.last().map_or(f.span, |l| l.span))), "the columns")
+                    .with_label(
+                        t.columns.first().map_or(t.span, |f| {
+                            f.span.join(t.columns.last().map_or(f.span, |l| l.span))
+                        }),
+                        "the columns",
+                    )
                     .with_help("write one output term or `-` per column"),
                 );
                 continue;
@@ -708,10 +931,19 @@ impl Lowerer<'_> {
                 None => None,
             };
             for (index, (cell, column_term)) in row_ast.cells.iter().zip(&columns).enumerate() {
-                let ast::Cell::Term(cell_term) = cell else { continue };
-                let out_term = output.and_then(|o| self.resolve_term(scope.outputs[o.index()], cell_term));
-                let (Some(output), Some(out_term), Some(row_term), Some(column_term), Some((r, _)), Some((c, _))) =
-                    (output, out_term, row_term, *column_term, row, column)
+                let ast::Cell::Term(cell_term) = cell else {
+                    continue;
+                };
+                let out_term =
+                    output.and_then(|o| self.resolve_term(scope.outputs[o.index()], cell_term));
+                let (
+                    Some(output),
+                    Some(out_term),
+                    Some(row_term),
+                    Some(column_term),
+                    Some((r, _)),
+                    Some((c, _)),
+                ) = (output, out_term, row_term, *column_term, row, column)
                 else {
                     continue;
                 };
@@ -720,12 +952,27 @@ impl Lowerer<'_> {
                     doc: Vec::new(),
                     antecedent: Expr::And(
                         vec![
-                            Expr::Is { input: r, hedges: Vec::new(), term: row_term, span: row_ast.label.span },
-                            Expr::Is { input: c, hedges: Vec::new(), term: column_term, span: column_span },
+                            Expr::Is {
+                                input: r,
+                                hedges: Vec::new(),
+                                term: row_term,
+                                span: row_ast.label.span,
+                            },
+                            Expr::Is {
+                                input: c,
+                                hedges: Vec::new(),
+                                term: column_term,
+                                span: column_span,
+                            },
                         ],
                         cell_term.span,
                     ),
-                    consequents: vec![Consequent { output, term: out_term, weight: 1.0, span: cell_term.span }],
+                    consequents: vec![Consequent {
+                        output,
+                        term: out_term,
+                        weight: 1.0,
+                        span: cell_term.span,
+                    }],
                     span: cell_term.span,
                     origin: RuleOrigin::Table { table: t.span },
                 });
@@ -735,16 +982,25 @@ impl Lowerer<'_> {
     }
 
     /// Resolves column labels, reporting unknown and repeated ones.
-    fn labels(&mut self, labels: &[ast::Name], input: &ast::Variable, what: &str) -> Vec<Option<TermId>> {
+    fn labels(
+        &mut self,
+        labels: &[ast::Name],
+        input: &ast::Variable,
+        what: &str,
+    ) -> Vec<Option<TermId>> {
         let mut seen: BTreeMap<&str, Span> = BTreeMap::new();
         let mut out = Vec::new();
         for label in labels {
             if let Some(first) = seen.insert(&label.text, label.span) {
                 self.error(
-                    Diagnostic::new(Code::TableDuplicate, format!("{what} `{}` appears twice", label.text), label.span)
-                        .with_primary(format!("second {what}"))
-                        .with_label(first, format!("first {what}"))
-                        .with_help(format!("merge the two {what}s")),
+                    Diagnostic::new(
+                        Code::TableDuplicate,
+                        format!("{what} `{}` appears twice", label.text),
+                        label.span,
+                    )
+                    .with_primary(format!("second {what}"))
+                    .with_label(first, format!("first {what}"))
+                    .with_help(format!("merge the two {what}s")),
                 );
                 out.push(None);
                 continue;

@@ -57,21 +57,42 @@ impl Shape {
             Shape::Ramp { start, end } => ((x - start) / (end - start)).clamp(0.0, 1.0),
             Shape::Points(ref p) => points(p, x),
             Shape::Gauss { mean, sigma } => gauss(x, mean, sigma),
-            Shape::Gauss2 { mean1, sigma1, mean2, sigma2 } => {
-                let left = if x < mean1 { gauss(x, mean1, sigma1) } else { 1.0 };
-                let right = if x > mean2 { gauss(x, mean2, sigma2) } else { 1.0 };
+            Shape::Gauss2 {
+                mean1,
+                sigma1,
+                mean2,
+                sigma2,
+            } => {
+                let left = if x < mean1 {
+                    gauss(x, mean1, sigma1)
+                } else {
+                    1.0
+                };
+                let right = if x > mean2 {
+                    gauss(x, mean2, sigma2)
+                } else {
+                    1.0
+                };
                 left * right
             }
-            Shape::Bell { center, width, slope } => {
-                1.0 / (1.0 + ((x - center) / width).abs().powf(2.0 * slope))
-            }
+            Shape::Bell {
+                center,
+                width,
+                slope,
+            } => 1.0 / (1.0 + ((x - center) / width).abs().powf(2.0 * slope)),
             Shape::Sigmoid { inflection, slope } => sigmoid(x, inflection, slope),
-            Shape::DSigmoid { left, rising, falling, right } => {
-                (sigmoid(x, left, rising) - sigmoid(x, right, falling)).abs()
-            }
-            Shape::PSigmoid { left, rising, falling, right } => {
-                sigmoid(x, left, rising) * sigmoid(x, right, falling)
-            }
+            Shape::DSigmoid {
+                left,
+                rising,
+                falling,
+                right,
+            } => (sigmoid(x, left, rising) - sigmoid(x, right, falling)).abs(),
+            Shape::PSigmoid {
+                left,
+                rising,
+                falling,
+                right,
+            } => sigmoid(x, left, rising) * sigmoid(x, right, falling),
             Shape::S { start, end } => s_curve(x, start, end),
             Shape::Z { start, end } => 1.0 - s_curve(x, start, end),
             Shape::Pi { a, b, c, d } => {
@@ -100,17 +121,51 @@ impl Shape {
             Shape::Ramp { start, end } => vec![start.min(end), start.max(end)],
             Shape::Points(ref p) => p.iter().map(|(x, _)| *x).collect(),
             Shape::Gauss { mean, sigma } => {
-                vec![mean - 3.0 * sigma, mean - sigma, mean, mean + sigma, mean + 3.0 * sigma]
+                vec![
+                    mean - 3.0 * sigma,
+                    mean - sigma,
+                    mean,
+                    mean + sigma,
+                    mean + 3.0 * sigma,
+                ]
             }
-            Shape::Gauss2 { mean1, sigma1, mean2, sigma2 } => {
-                vec![mean1 - 3.0 * sigma1, mean1 - sigma1, mean1, mean2, mean2 + sigma2, mean2 + 3.0 * sigma2]
+            Shape::Gauss2 {
+                mean1,
+                sigma1,
+                mean2,
+                sigma2,
+            } => {
+                vec![
+                    mean1 - 3.0 * sigma1,
+                    mean1 - sigma1,
+                    mean1,
+                    mean2,
+                    mean2 + sigma2,
+                    mean2 + 3.0 * sigma2,
+                ]
             }
             Shape::Bell { center, width, .. } => {
-                vec![center - 2.0 * width, center - width, center, center + width, center + 2.0 * width]
+                vec![
+                    center - 2.0 * width,
+                    center - width,
+                    center,
+                    center + width,
+                    center + 2.0 * width,
+                ]
             }
             Shape::Sigmoid { inflection, slope } => sigmoid_points(inflection, slope),
-            Shape::DSigmoid { left, rising, falling, right }
-            | Shape::PSigmoid { left, rising, falling, right } => {
+            Shape::DSigmoid {
+                left,
+                rising,
+                falling,
+                right,
+            }
+            | Shape::PSigmoid {
+                left,
+                rising,
+                falling,
+                right,
+            } => {
                 let mut p = sigmoid_points(left, rising);
                 p.extend(sigmoid_points(right, falling));
                 p.sort_by(f64::total_cmp);
@@ -147,15 +202,26 @@ mod tests {
 
     #[test]
     fn piecewise_linear_values() {
-        let t = Shape::Triangle { a: 0.0, b: 1.0, c: 3.0 };
+        let t = Shape::Triangle {
+            a: 0.0,
+            b: 1.0,
+            c: 3.0,
+        };
         assert_eq!(t.membership(-1.0), 0.0);
         assert_eq!(t.membership(0.5), 0.5);
         assert_eq!(t.membership(1.0), 1.0);
         assert_eq!(t.membership(2.0), 0.5);
-        let shoulder = Shape::Triangle { a: 0.0, b: 0.0, c: 1.0 };
+        let shoulder = Shape::Triangle {
+            a: 0.0,
+            b: 0.0,
+            c: 1.0,
+        };
         assert_eq!(shoulder.membership(0.0), 1.0);
         assert_eq!(shoulder.membership(-0.1), 0.0);
-        let falling = Shape::Ramp { start: 2.0, end: 0.0 };
+        let falling = Shape::Ramp {
+            start: 2.0,
+            end: 0.0,
+        };
         assert_eq!(falling.membership(3.0), 0.0);
         assert_eq!(falling.membership(0.5), 0.75);
         assert_eq!(falling.membership(-1.0), 1.0);
@@ -168,29 +234,88 @@ mod tests {
 
     #[test]
     fn curved_values() {
-        assert_eq!(Shape::Gauss { mean: 1.0, sigma: 2.0 }.membership(1.0), 1.0);
-        assert!((Shape::Gauss { mean: 0.0, sigma: 1.0 }.membership(1.0) - (-0.5f64).exp()).abs() < 1e-15);
-        assert_eq!(Shape::Bell { center: 0.0, width: 2.0, slope: 3.0 }.membership(2.0), 0.5);
-        assert_eq!(Shape::Sigmoid { inflection: 1.0, slope: 5.0 }.membership(1.0), 0.5);
-        let s = Shape::S { start: 0.0, end: 2.0 };
+        assert_eq!(
+            Shape::Gauss {
+                mean: 1.0,
+                sigma: 2.0
+            }
+            .membership(1.0),
+            1.0
+        );
+        assert!(
+            (Shape::Gauss {
+                mean: 0.0,
+                sigma: 1.0
+            }
+            .membership(1.0)
+                - (-0.5f64).exp())
+            .abs()
+                < 1e-15
+        );
+        assert_eq!(
+            Shape::Bell {
+                center: 0.0,
+                width: 2.0,
+                slope: 3.0
+            }
+            .membership(2.0),
+            0.5
+        );
+        assert_eq!(
+            Shape::Sigmoid {
+                inflection: 1.0,
+                slope: 5.0
+            }
+            .membership(1.0),
+            0.5
+        );
+        let s = Shape::S {
+            start: 0.0,
+            end: 2.0,
+        };
         assert_eq!(s.membership(0.5), 0.125);
         assert_eq!(s.membership(1.0), 0.5);
         assert_eq!(s.membership(1.5), 0.875);
-        assert_eq!(Shape::Z { start: 0.0, end: 2.0 }.membership(0.5), 0.875);
-        let pi = Shape::Pi { a: 0.0, b: 1.0, c: 2.0, d: 4.0 };
+        assert_eq!(
+            Shape::Z {
+                start: 0.0,
+                end: 2.0
+            }
+            .membership(0.5),
+            0.875
+        );
+        let pi = Shape::Pi {
+            a: 0.0,
+            b: 1.0,
+            c: 2.0,
+            d: 4.0,
+        };
         assert_eq!(pi.membership(1.5), 1.0);
         assert_eq!(pi.membership(3.0), 0.5);
-        let g2 = Shape::Gauss2 { mean1: 0.0, sigma1: 1.0, mean2: 1.0, sigma2: 1.0 };
+        let g2 = Shape::Gauss2 {
+            mean1: 0.0,
+            sigma1: 1.0,
+            mean2: 1.0,
+            sigma2: 1.0,
+        };
         assert_eq!(g2.membership(0.5), 1.0);
         assert!((g2.membership(2.0) - (-0.5f64).exp()).abs() < 1e-15);
     }
 
     #[test]
     fn huge_exponents_do_not_make_nan() {
-        let s = Shape::Sigmoid { inflection: 0.0, slope: 1e6 };
+        let s = Shape::Sigmoid {
+            inflection: 0.0,
+            slope: 1e6,
+        };
         assert_eq!(s.membership(-1.0), 0.0);
         assert_eq!(s.membership(1.0), 1.0);
-        let d = Shape::DSigmoid { left: -1.0, rising: 1e6, falling: 1e6, right: 1.0 };
+        let d = Shape::DSigmoid {
+            left: -1.0,
+            rising: 1e6,
+            falling: 1e6,
+            right: 1.0,
+        };
         assert_eq!(d.membership(0.0), 1.0);
     }
 }

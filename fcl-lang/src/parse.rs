@@ -28,18 +28,27 @@ pub fn parse(file: &SourceFile) -> Result<File, Diagnostic> {
 }
 
 fn name(pair: Pair<'_, Rule>) -> Name {
-    Name { text: pair.as_str().to_string(), span: pair.as_span().into() }
+    Name {
+        text: pair.as_str().to_string(),
+        span: pair.as_span().into(),
+    }
 }
 
 fn number(pair: Pair<'_, Rule>) -> Number {
     // The grammar only admits decimal literals, which Rust's parser always accepts.
     let value = pair.as_str().parse().unwrap_or(f64::NAN);
-    Number { value, span: pair.as_span().into() }
+    Number {
+        value,
+        span: pair.as_span().into(),
+    }
 }
 
 fn doc_text(pair: Pair<'_, Rule>) -> String {
     let text = pair.into_inner().next().map_or("", |t| t.as_str());
-    text.strip_prefix(' ').unwrap_or(text).trim_end().to_string()
+    text.strip_prefix(' ')
+        .unwrap_or(text)
+        .trim_end()
+        .to_string()
 }
 
 fn controller(pair: Pair<'_, Rule>) -> Controller {
@@ -53,14 +62,21 @@ fn controller(pair: Pair<'_, Rule>) -> Controller {
             Rule::ident => controller_name = Some(name(p)),
             Rule::variable => items.push(Item::Variable(variable(p))),
             Rule::setting => items.push(Item::Setting(setting(p))),
-            Rule::rule_block => {
-                items.extend(p.into_inner().filter(|r| r.as_rule() == Rule::if_rule).map(|r| Item::Rule(rule(r))))
-            }
+            Rule::rule_block => items.extend(
+                p.into_inner()
+                    .filter(|r| r.as_rule() == Rule::if_rule)
+                    .map(|r| Item::Rule(rule(r))),
+            ),
             Rule::table => items.push(Item::Table(table(p))),
             _ => {}
         }
     }
-    Controller { doc, name: controller_name.expect("grammar requires a name"), items, span }
+    Controller {
+        doc,
+        name: controller_name.expect("grammar requires a name"),
+        items,
+        span,
+    }
 }
 
 fn variable(pair: Pair<'_, Rule>) -> Variable {
@@ -76,7 +92,11 @@ fn variable(pair: Pair<'_, Rule>) -> Variable {
         match p.as_rule() {
             Rule::doc => doc.push(doc_text(p)),
             Rule::var_kind => {
-                kind = if p.as_str() == "input" { VarKind::Input } else { VarKind::Output }
+                kind = if p.as_str() == "input" {
+                    VarKind::Input
+                } else {
+                    VarKind::Output
+                }
             }
             Rule::ident => var_name = Some(name(p)),
             Rule::range => {
@@ -124,7 +144,13 @@ fn term(pair: Pair<'_, Rule>) -> Term {
     let mut inner = call.into_inner();
     let shape = name(inner.next().expect("grammar requires a shape name"));
     let args = inner.map(arg).collect();
-    Term { doc, name: term_name.expect("grammar requires a name"), shape, args, call_span }
+    Term {
+        doc,
+        name: term_name.expect("grammar requires a name"),
+        shape,
+        args,
+        call_span,
+    }
 }
 
 fn arg(pair: Pair<'_, Rule>) -> Arg {
@@ -145,10 +171,15 @@ fn arg(pair: Pair<'_, Rule>) -> Arg {
                     Rule::linear_term => {
                         let term_span = p.as_span().into();
                         let mut parts = p.into_inner();
-                        let coefficient = number(parts.next().expect("grammar requires a number")).value;
+                        let coefficient =
+                            number(parts.next().expect("grammar requires a number")).value;
                         let variable = parts.next().map(name);
                         let coefficient = if negate { -coefficient } else { coefficient };
-                        terms.push(SumTerm { coefficient, variable, span: term_span });
+                        terms.push(SumTerm {
+                            coefficient,
+                            variable,
+                            span: term_span,
+                        });
                     }
                     _ => {}
                 }
@@ -183,7 +214,12 @@ fn rule(pair: Pair<'_, Rule>) -> crate::ast::Rule {
             _ => {}
         }
     }
-    crate::ast::Rule { doc, antecedent: antecedent.expect("grammar requires a condition"), consequents, span }
+    crate::ast::Rule {
+        doc,
+        antecedent: antecedent.expect("grammar requires a condition"),
+        consequents,
+        span,
+    }
 }
 
 fn expr(pair: Pair<'_, Rule>) -> Expr {
@@ -205,7 +241,10 @@ fn expr(pair: Pair<'_, Rule>) -> Expr {
             }
         }
         Rule::negation => {
-            let inner = pair.into_inner().find(|p| p.as_rule() == Rule::expr).expect("grammar requires a group");
+            let inner = pair
+                .into_inner()
+                .find(|p| p.as_rule() == Rule::expr)
+                .expect("grammar requires a group");
             Expr::Not(Box::new(expr(inner)), span)
         }
         _ => {
@@ -226,7 +265,12 @@ fn expr(pair: Pair<'_, Rule>) -> Expr {
                     term = Some(name(p));
                 }
             }
-            Expr::Is { variable, hedges, term: term.expect("grammar requires a term"), span }
+            Expr::Is {
+                variable,
+                hedges,
+                term: term.expect("grammar requires a term"),
+                span,
+            }
         }
     }
 }
@@ -263,7 +307,11 @@ fn table(pair: Pair<'_, Rule>) -> Table {
             Rule::doc => doc.push(doc_text(p)),
             Rule::ident => names.push(name(p)),
             Rule::table_header => {
-                columns = p.into_inner().filter_map(|c| c.into_inner().next()).map(name).collect()
+                columns = p
+                    .into_inner()
+                    .filter_map(|c| c.into_inner().next())
+                    .map(name)
+                    .collect()
             }
             Rule::table_row => {
                 let row_span = p.as_span().into();
@@ -271,14 +319,21 @@ fn table(pair: Pair<'_, Rule>) -> Table {
                 let label = name(inner.next().expect("grammar requires a row label"));
                 let cells = inner
                     .map(|cell| {
-                        let content = cell.into_inner().next().expect("a cell holds a term or `-`");
+                        let content = cell
+                            .into_inner()
+                            .next()
+                            .expect("a cell holds a term or `-`");
                         match content.as_rule() {
                             Rule::no_rule => Cell::Empty(content.as_span().into()),
                             _ => Cell::Term(name(content)),
                         }
                     })
                     .collect();
-                rows.push(Row { label, cells, span: row_span });
+                rows.push(Row {
+                    label,
+                    cells,
+                    span: row_span,
+                });
             }
             _ => {}
         }
@@ -287,7 +342,15 @@ fn table(pair: Pair<'_, Rule>) -> Table {
     let output = names.next().expect("grammar requires an output");
     let row_input = names.next().expect("grammar requires a row input");
     let column_input = names.next().expect("grammar requires a column input");
-    Table { doc, output, row_input, column_input, columns, rows, span }
+    Table {
+        doc,
+        output,
+        row_input,
+        column_input,
+        columns,
+        rows,
+        span,
+    }
 }
 
 /// Human words for what a grammar rule stands for, used in "expected ..." messages.
@@ -307,7 +370,9 @@ fn describe(rule: Rule) -> &'static str {
         Rule::setting | Rule::setting_key => "a setting such as `and = min`",
         Rule::rule_block | Rule::kw_rules => "`rules { ... }`",
         Rule::if_rule | Rule::kw_if => "a rule `if ... then ...`",
-        Rule::expr | Rule::conjunction | Rule::proposition => "a condition such as `error is small`",
+        Rule::expr | Rule::conjunction | Rule::proposition => {
+            "a condition such as `error is small`"
+        }
         Rule::negation | Rule::kw_not => "`not (...)`",
         Rule::hedge => "a hedge (`not`, `very`, `somewhat`, `extremely`)",
         Rule::consequent => "a conclusion such as `power is high`",
@@ -354,11 +419,18 @@ fn syntax_error(file: &SourceFile, error: &pest::error::Error<Rule>) -> Diagnost
                     unique.push(w);
                 }
             }
-            (format!("expected {}", join_or(&unique)), help_for(positives, found))
+            (
+                format!("expected {}", join_or(&unique)),
+                help_for(positives, found),
+            )
         }
         pest::error::ErrorVariant::CustomError { message } => (message.clone(), None),
     };
-    let what = if found.is_empty() { "end of file".to_string() } else { format!("`{found}`") };
+    let what = if found.is_empty() {
+        "end of file".to_string()
+    } else {
+        format!("`{found}`")
+    };
     let mut d = Diagnostic::new(Code::Syntax, message, span).with_primary(format!("found {what}"));
     if let Some(help) = help {
         d = d.with_help(help);
@@ -368,12 +440,31 @@ fn syntax_error(file: &SourceFile, error: &pest::error::Error<Rule>) -> Diagnost
 
 fn help_for(positives: &[Rule], found: &str) -> Option<String> {
     let keywords = [
-        "controller", "input", "output", "in", "rules", "table", "if", "then", "is", "and", "or",
-        "not", "very", "somewhat", "extremely", "with", "implication", "aggregation", "defuzzify",
+        "controller",
+        "input",
+        "output",
+        "in",
+        "rules",
+        "table",
+        "if",
+        "then",
+        "is",
+        "and",
+        "or",
+        "not",
+        "very",
+        "somewhat",
+        "extremely",
+        "with",
+        "implication",
+        "aggregation",
+        "defuzzify",
         "default",
     ];
     if positives.contains(&Rule::ident) && keywords.contains(&found) {
-        return Some(format!("`{found}` is a keyword and cannot be used as a name"));
+        return Some(format!(
+            "`{found}` is a keyword and cannot be used as a name"
+        ));
     }
     let help = if positives.contains(&Rule::shape) {
         "a term is written `name = shape(parameters)`, for example `cold = triangle(0, 10, 20)`"
@@ -408,8 +499,11 @@ fn join_or(items: &[&str]) -> String {
 /// The token starting at `offset`: a word, or one character, or nothing at the end.
 fn token_at(text: &str, offset: usize) -> &str {
     let rest = &text[offset.min(text.len())..];
-    let word_len: usize =
-        rest.chars().take_while(|c| c.is_alphanumeric() || *c == '_').map(char::len_utf8).sum();
+    let word_len: usize = rest
+        .chars()
+        .take_while(|c| c.is_alphanumeric() || *c == '_')
+        .map(char::len_utf8)
+        .sum();
     if word_len > 0 {
         &rest[..word_len]
     } else {

@@ -41,8 +41,13 @@ enum Command {
 }
 
 fn parse_assignment(text: &str) -> Result<(String, f64), String> {
-    let (name, value) = text.split_once('=').ok_or_else(|| format!("expected NAME=VALUE, found `{text}`"))?;
-    let value = value.trim().parse::<f64>().map_err(|_| format!("`{value}` is not a number"))?;
+    let (name, value) = text
+        .split_once('=')
+        .ok_or_else(|| format!("expected NAME=VALUE, found `{text}`"))?;
+    let value = value
+        .trim()
+        .parse::<f64>()
+        .map_err(|_| format!("`{value}` is not a number"))?;
     Ok((name.trim().to_string(), value))
 }
 
@@ -53,7 +58,12 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Check { files } => check(&files),
-        Command::Eval { file, controller, inputs, trace } => eval(&file, controller.as_deref(), &inputs, trace),
+        Command::Eval {
+            file,
+            controller,
+            inputs,
+            trace,
+        } => eval(&file, controller.as_deref(), &inputs, trace),
     }
 }
 
@@ -79,7 +89,12 @@ fn load(path: &PathBuf) -> Option<Vec<Controller>> {
                 let _ = d.emit(&file, &mut stderr);
             }
             let n = diagnostics.len();
-            let _ = writeln!(stderr, "{}: {n} error{}", path.display(), if n == 1 { "" } else { "s" });
+            let _ = writeln!(
+                stderr,
+                "{}: {n} error{}",
+                path.display(),
+                if n == 1 { "" } else { "s" }
+            );
             None
         }
     }
@@ -105,12 +120,19 @@ fn check(files: &[PathBuf]) -> ExitCode {
 
 fn eval(path: &PathBuf, name: Option<&str>, inputs: &[(String, f64)], trace: bool) -> ExitCode {
     let usage = ExitCode::from(64);
-    let Some(controllers) = load(path) else { return ExitCode::from(EXIT_ERRORS) };
+    let Some(controllers) = load(path) else {
+        return ExitCode::from(EXIT_ERRORS);
+    };
     let controller = match (name, controllers.as_slice()) {
         (None, [only]) => only,
         (None, _) => {
             let names: Vec<&str> = controllers.iter().map(|c| c.name.as_str()).collect();
-            eprintln!("error: {} has {} controllers; choose one with --controller ({})", path.display(), names.len(), names.join(", "));
+            eprintln!(
+                "error: {} has {} controllers; choose one with --controller ({})",
+                path.display(),
+                names.len(),
+                names.join(", ")
+            );
             return usage;
         }
         (Some(n), all) => match all.iter().find(|c| c.name == n) {
@@ -124,7 +146,10 @@ fn eval(path: &PathBuf, name: Option<&str>, inputs: &[(String, f64)], trace: boo
     let named: Vec<(&str, f64)> = inputs.iter().map(|(n, v)| (n.as_str(), *v)).collect();
     for v in &controller.inputs {
         if !inputs.iter().any(|(n, _)| *n == v.name) {
-            eprintln!("warning: input `{}` not given; it is NaN (membership 0 in every term)", v.name);
+            eprintln!(
+                "warning: input `{}` not given; it is NaN (membership 0 in every term)",
+                v.name
+            );
         }
     }
     let engine = Engine::new(controller);
@@ -147,8 +172,15 @@ fn eval(path: &PathBuf, name: Option<&str>, inputs: &[(String, f64)], trace: boo
         }
         if let Ok(evaluation) = engine.eval_traced(&x) {
             let file = read(path).ok();
-            for (i, (rule, strength)) in controller.rules.iter().zip(&evaluation.rule_strengths).enumerate() {
-                let text = file.as_ref().map_or("", |f| f.text[rule.span.range()].trim());
+            for (i, (rule, strength)) in controller
+                .rules
+                .iter()
+                .zip(&evaluation.rule_strengths)
+                .enumerate()
+            {
+                let text = file
+                    .as_ref()
+                    .map_or("", |f| f.text[rule.span.range()].trim());
                 println!("rule {:>3}  {strength:.6}  {text}", i + 1);
             }
             for (o, terms) in controller.outputs.iter().zip(&evaluation.term_activations) {

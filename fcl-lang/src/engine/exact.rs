@@ -27,7 +27,10 @@ impl Piece {
 
     /// The value at `a + t`.
     pub fn at(&self, t: f64) -> f64 {
-        self.poly.iter().rev().fold(0.0, |acc, c| acc.mul_add(t, *c))
+        self.poly
+            .iter()
+            .rev()
+            .fold(0.0, |acc, c| acc.mul_add(t, *c))
     }
 
     /// `integral_0^s P(t) dt`.
@@ -82,7 +85,12 @@ pub fn aggregate(
 ) -> Vec<Piece> {
     let mut cuts = vec![range.lo, range.hi];
     for act in activations {
-        cuts.extend(act.shape.breakpoints().into_iter().filter(|x| *x > range.lo && *x < range.hi));
+        cuts.extend(
+            act.shape
+                .breakpoints()
+                .into_iter()
+                .filter(|x| *x > range.lo && *x < range.hi),
+        );
     }
     cuts.sort_by(f64::total_cmp);
     cuts.dedup();
@@ -102,7 +110,11 @@ pub fn aggregate(
                 let m1 = act.shape.membership(p + 0.25 * h);
                 let m2 = act.shape.membership(p + 0.75 * h);
                 let slope = (m2 - m1) * 2.0;
-                Line { at_p: m1 - 0.25 * slope, slope, degree: act.degree }
+                Line {
+                    at_p: m1 - 0.25 * slope,
+                    slope,
+                    degree: act.degree,
+                }
             })
             .collect();
         let mut splits = vec![0.0, 1.0];
@@ -111,8 +123,10 @@ pub fn aggregate(
         }
         sorted_unique(&mut splits);
         for s in splits.windows(2) {
-            let implied: Vec<Segment> =
-                lines.iter().map(|l| l.implied(implication, s[0], s[1])).collect();
+            let implied: Vec<Segment> = lines
+                .iter()
+                .map(|l| l.implied(implication, s[0], s[1]))
+                .collect();
             aggregate_segment(p, h, s[0], s[1], &implied, aggregation, &mut pieces);
         }
     }
@@ -141,12 +155,21 @@ impl Line {
     /// The implied set on `[u0, u1]`, where it is linear.
     fn implied(&self, implication: Implication, u0: f64, u1: f64) -> Segment {
         match implication {
-            Implication::Prod => Segment { v0: self.degree * self.at(u0), v1: self.degree * self.at(u1) },
+            Implication::Prod => Segment {
+                v0: self.degree * self.at(u0),
+                v1: self.degree * self.at(u1),
+            },
             Implication::Min => {
                 if self.at(0.5 * (u0 + u1)) >= self.degree {
-                    Segment { v0: self.degree, v1: self.degree }
+                    Segment {
+                        v0: self.degree,
+                        v1: self.degree,
+                    }
                 } else {
-                    Segment { v0: self.at(u0).min(self.degree), v1: self.at(u1).min(self.degree) }
+                    Segment {
+                        v0: self.at(u0).min(self.degree),
+                        v1: self.at(u1).min(self.degree),
+                    }
                 }
             }
         }
@@ -206,7 +229,9 @@ fn aggregate_segment(
             }
         }
         Aggregation::BoundedSum => {
-            let (s0, s1): (f64, f64) = implied.iter().fold((0.0, 0.0), |(a, b), s| (a + s.v0, b + s.v1));
+            let (s0, s1): (f64, f64) = implied
+                .iter()
+                .fold((0.0, 0.0), |(a, b), s| (a + s.v0, b + s.v1));
             let (d0, d1) = (s0 - 1.0, s1 - 1.0);
             if d0 * d1 < 0.0 {
                 splits.push(d0 / (d0 - d1));
@@ -217,8 +242,16 @@ fn aggregate_segment(
     sorted_unique(&mut splits);
     for f in splits.windows(2) {
         let (f0, f1) = (f[0], f[1]);
-        let a = if f0 == 0.0 { x0 } else { f0.mul_add(x1 - x0, x0) };
-        let b = if f1 == 1.0 { x1 } else { f1.mul_add(x1 - x0, x0) };
+        let a = if f0 == 0.0 {
+            x0
+        } else {
+            f0.mul_add(x1 - x0, x0)
+        };
+        let b = if f1 == 1.0 {
+            x1
+        } else {
+            f1.mul_add(x1 - x0, x0)
+        };
         if b <= a {
             continue;
         }
@@ -238,7 +271,9 @@ fn aggregate_segment(
                 }
             }
             Aggregation::Sum => {
-                let (v0, v1) = implied.iter().fold((0.0, 0.0), |(a, b), s| (a + s.at(f0), b + s.at(f1)));
+                let (v0, v1) = implied
+                    .iter()
+                    .fold((0.0, 0.0), |(a, b), s| (a + s.at(f0), b + s.at(f1)));
                 linear(v0, v1)
             }
             Aggregation::BoundedSum => {
@@ -246,7 +281,9 @@ fn aggregate_segment(
                 if sum_mid >= 1.0 {
                     vec![1.0]
                 } else {
-                    let (v0, v1) = implied.iter().fold((0.0, 0.0), |(a, b), s| (a + s.at(f0), b + s.at(f1)));
+                    let (v0, v1) = implied
+                        .iter()
+                        .fold((0.0, 0.0), |(a, b), s| (a + s.at(f0), b + s.at(f1)));
                     linear(v0.min(1.0), v1.min(1.0))
                 }
             }
@@ -350,7 +387,10 @@ fn solve_partial_area(piece: &Piece, target: f64) -> f64 {
 /// height count as the height, which absorbs rounding in sums of linear pieces.
 pub fn maximum(pieces: &[Piece]) -> Option<(f64, f64)> {
     let ends = |p: &Piece| (p.at(0.0), p.at(p.width()));
-    let height = pieces.iter().map(|p| ends(p).0.max(ends(p).1)).fold(0.0, f64::max);
+    let height = pieces
+        .iter()
+        .map(|p| ends(p).0.max(ends(p).1))
+        .fold(0.0, f64::max);
     if height <= 0.0 {
         return None;
     }

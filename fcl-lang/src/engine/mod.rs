@@ -88,10 +88,13 @@ impl<'c> Engine<'c> {
     pub fn eval_named(&self, inputs: &[(&str, f64)]) -> Result<Vec<f64>, EngineError> {
         let mut values = vec![f64::NAN; self.controller.inputs.len()];
         for (name, value) in inputs {
-            let id = self.controller.input(name).ok_or_else(|| EngineError::UnknownInput {
-                controller: self.controller.name.clone(),
-                name: name.to_string(),
-            })?;
+            let id = self
+                .controller
+                .input(name)
+                .ok_or_else(|| EngineError::UnknownInput {
+                    controller: self.controller.name.clone(),
+                    name: name.to_string(),
+                })?;
             values[id.index()] = *value;
         }
         self.eval(&values)
@@ -107,21 +110,40 @@ impl<'c> Engine<'c> {
                 found: inputs.len(),
             });
         }
-        let clamped: Vec<f64> = inputs.iter().zip(&c.inputs).map(|(x, v)| v.range.clamp(*x)).collect();
+        let clamped: Vec<f64> = inputs
+            .iter()
+            .zip(&c.inputs)
+            .map(|(x, v)| v.range.clamp(*x))
+            .collect();
         let memberships: Vec<Vec<f64>> = clamped
             .iter()
             .zip(&c.inputs)
             .map(|(x, v)| {
-                v.terms.iter().map(|t| if x.is_nan() { 0.0 } else { t.shape.membership(*x) }).collect()
+                v.terms
+                    .iter()
+                    .map(|t| {
+                        if x.is_nan() {
+                            0.0
+                        } else {
+                            t.shape.membership(*x)
+                        }
+                    })
+                    .collect()
             })
             .collect();
-        let rule_strengths: Vec<f64> =
-            c.rules.iter().map(|r| self.strength(&r.antecedent, &memberships)).collect();
+        let rule_strengths: Vec<f64> = c
+            .rules
+            .iter()
+            .map(|r| self.strength(&r.antecedent, &memberships))
+            .collect();
 
         let aggregation = c.operators.aggregation;
         let mut activations: Vec<Vec<Activation<'c>>> = vec![Vec::new(); c.outputs.len()];
-        let mut term_activations: Vec<Vec<f64>> =
-            c.outputs.iter().map(|o| vec![0.0; o.variable.terms.len()]).collect();
+        let mut term_activations: Vec<Vec<f64>> = c
+            .outputs
+            .iter()
+            .map(|o| vec![0.0; o.variable.terms.len()])
+            .collect();
         for (rule, strength) in c.rules.iter().zip(&rule_strengths) {
             for q in &rule.consequents {
                 let degree = strength * q.weight;
@@ -143,13 +165,22 @@ impl<'c> Engine<'c> {
             .zip(&term_activations)
             .map(|((o, acts), terms)| self.output(o, acts, terms, &clamped))
             .collect();
-        Ok(Evaluation { outputs, rule_strengths, term_activations })
+        Ok(Evaluation {
+            outputs,
+            rule_strengths,
+            term_activations,
+        })
     }
 
     fn strength(&self, e: &Expr, memberships: &[Vec<f64>]) -> f64 {
         let ops = self.controller.operators;
         match e {
-            Expr::Is { input, hedges, term, .. } => hedges
+            Expr::Is {
+                input,
+                hedges,
+                term,
+                ..
+            } => hedges
                 .iter()
                 .rev()
                 .fold(memberships[input.index()][term.index()], |m, h| h.apply(m)),
@@ -167,7 +198,13 @@ impl<'c> Engine<'c> {
         }
     }
 
-    fn output(&self, o: &Output, activations: &[Activation<'_>], term_weights: &[f64], inputs: &[f64]) -> f64 {
+    fn output(
+        &self,
+        o: &Output,
+        activations: &[Activation<'_>],
+        term_weights: &[f64],
+        inputs: &[f64],
+    ) -> f64 {
         if activations.is_empty() {
             return o.default;
         }
@@ -176,11 +213,27 @@ impl<'c> Engine<'c> {
             weighted(o, term_weights, inputs)
         } else {
             let ops = self.controller.operators;
-            let piecewise_linear = o.variable.terms.iter().all(|t| t.shape.is_piecewise_linear());
+            let piecewise_linear = o
+                .variable
+                .terms
+                .iter()
+                .all(|t| t.shape.is_piecewise_linear());
             if piecewise_linear {
-                exact::defuzzify(range, activations, ops.implication, ops.aggregation, o.defuzzifier)
+                exact::defuzzify(
+                    range,
+                    activations,
+                    ops.implication,
+                    ops.aggregation,
+                    o.defuzzifier,
+                )
             } else {
-                numeric::defuzzify(range, activations, ops.implication, ops.aggregation, o.defuzzifier)
+                numeric::defuzzify(
+                    range,
+                    activations,
+                    ops.implication,
+                    ops.aggregation,
+                    o.defuzzifier,
+                )
             }
         };
         match value {
@@ -195,7 +248,10 @@ pub fn sugeno_value(shape: &Shape, inputs: &[f64]) -> f64 {
     match shape {
         Shape::Constant { value } => *value,
         Shape::Singleton { x } => *x,
-        Shape::Linear { coefficients, constant } => coefficients
+        Shape::Linear {
+            coefficients,
+            constant,
+        } => coefficients
             .iter()
             .zip(inputs)
             .filter(|(_, x)| !x.is_nan())

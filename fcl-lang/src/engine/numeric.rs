@@ -49,7 +49,12 @@ const WG: [f64; 4] = [
 const MAX_DEPTH: u32 = 48;
 
 /// The aggregated membership at `x`.
-pub fn aggregated(x: f64, activations: &[Activation<'_>], implication: Implication, aggregation: Aggregation) -> f64 {
+pub fn aggregated(
+    x: f64,
+    activations: &[Activation<'_>],
+    implication: Implication,
+    aggregation: Aggregation,
+) -> f64 {
     activations
         .iter()
         .map(|a| implication.apply(a.degree, a.shape.membership(x)))
@@ -86,11 +91,20 @@ fn gk15(f: &impl Fn(f64) -> f64, a: f64, b: f64, origin: f64) -> (f64, f64, f64)
             }
         }
     }
-    let error = ((k_area - g_area) * half).abs() + ((k_moment - g_moment) * half).abs() / (b - a).max(f64::MIN_POSITIVE);
+    let error = ((k_area - g_area) * half).abs()
+        + ((k_moment - g_moment) * half).abs() / (b - a).max(f64::MIN_POSITIVE);
     (k_area * half, k_moment * half, error)
 }
 
-fn integrate(f: &impl Fn(f64) -> f64, a: f64, b: f64, origin: f64, tolerance_per_width: f64, depth: u32, leaves: &mut Vec<Leaf>) {
+fn integrate(
+    f: &impl Fn(f64) -> f64,
+    a: f64,
+    b: f64,
+    origin: f64,
+    tolerance_per_width: f64,
+    depth: u32,
+    leaves: &mut Vec<Leaf>,
+) {
     let (area, moment, error) = gk15(f, a, b, origin);
     let mid = 0.5 * (a + b);
     if error <= tolerance_per_width * (b - a) || depth >= MAX_DEPTH || mid <= a || mid >= b {
@@ -104,7 +118,12 @@ fn integrate(f: &impl Fn(f64) -> f64, a: f64, b: f64, origin: f64, tolerance_per
 fn cuts(range: Range, activations: &[Activation<'_>]) -> Vec<f64> {
     let mut cuts = vec![range.lo, range.hi];
     for act in activations {
-        cuts.extend(act.shape.breakpoints().into_iter().filter(|x| *x > range.lo && *x < range.hi));
+        cuts.extend(
+            act.shape
+                .breakpoints()
+                .into_iter()
+                .filter(|x| *x > range.lo && *x < range.hi),
+        );
     }
     cuts.sort_by(f64::total_cmp);
     cuts.dedup();
@@ -134,7 +153,9 @@ pub fn defuzzify(
             }
             bisector(&f, &leaves, range, area)
         }
-        Defuzzifier::SmallestOfMaximum | Defuzzifier::LargestOfMaximum | Defuzzifier::MeanOfMaximum => {
+        Defuzzifier::SmallestOfMaximum
+        | Defuzzifier::LargestOfMaximum
+        | Defuzzifier::MeanOfMaximum => {
             let (som, lom) = maximum(&f, range, &cuts)?;
             Some(match defuzzifier {
                 Defuzzifier::SmallestOfMaximum => som,
@@ -147,7 +168,10 @@ pub fn defuzzify(
 }
 
 fn leaves(f: &impl Fn(f64) -> f64, range: Range, cuts: &[f64]) -> Vec<Leaf> {
-    let coarse: f64 = cuts.windows(2).map(|w| gk15(f, w[0], w[1], range.lo).0).sum();
+    let coarse: f64 = cuts
+        .windows(2)
+        .map(|w| gk15(f, w[0], w[1], range.lo).0)
+        .sum();
     let tolerance_per_width = 1e-13 * coarse.max(f64::MIN_POSITIVE) / range.width();
     let mut leaves = Vec::new();
     for w in cuts.windows(2) {
@@ -193,12 +217,18 @@ fn maximum(f: &impl Fn(f64) -> f64, range: Range, cuts: &[f64]) -> Option<(f64, 
     }
     grid.push(range.hi);
     let values: Vec<f64> = grid.iter().map(|x| f(*x)).collect();
-    let (best, &sampled_height) = values.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1))?;
+    let (best, &sampled_height) = values
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))?;
     if sampled_height <= 0.0 {
         return None;
     }
     // Refine the height between the best sample's neighbours (golden-section search).
-    let (mut a, mut b) = (grid[best.saturating_sub(1)], grid[(best + 1).min(grid.len() - 1)]);
+    let (mut a, mut b) = (
+        grid[best.saturating_sub(1)],
+        grid[(best + 1).min(grid.len() - 1)],
+    );
     let ratio = 0.5 * (5f64.sqrt() - 1.0);
     for _ in 0..100 {
         let c = b - ratio * (b - a);
@@ -253,11 +283,15 @@ mod tests {
 
     #[test]
     fn gauss_kronrod_is_exact_for_low_degree_polynomials() {
-        let (area, moment, error) = gk15(&|x: f64| x.powi(6) - 2.0 * x.powi(3) + 1.0, -1.0, 2.0, 0.0);
+        let (area, moment, error) =
+            gk15(&|x: f64| x.powi(6) - 2.0 * x.powi(3) + 1.0, -1.0, 2.0, 0.0);
         let exact_area = (2f64.powi(7) + 1.0) / 7.0 - (2f64.powi(4) - 1.0) / 2.0 + 3.0;
         let exact_moment = (2f64.powi(8) - 1.0) / 8.0 - 2.0 * (2f64.powi(5) + 1.0) / 5.0 + 1.5;
         assert!((area - exact_area).abs() < 1e-12, "{area} vs {exact_area}");
-        assert!((moment - exact_moment).abs() < 1e-12, "{moment} vs {exact_moment}");
+        assert!(
+            (moment - exact_moment).abs() < 1e-12,
+            "{moment} vs {exact_moment}"
+        );
         assert!(error < 1e-10);
     }
 }
