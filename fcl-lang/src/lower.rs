@@ -715,12 +715,15 @@ impl Lowerer<'_> {
         if let Some(i) = v.terms.iter().position(|t| t.name.text == term.text) {
             return Some(TermId(i as u32));
         }
-        let known = v
-            .terms
-            .iter()
-            .map(|t| format!("`{}`", t.name.text))
-            .collect::<Vec<_>>()
-            .join(", ");
+        let mut known: Vec<String> = Vec::new();
+        for t in &v.terms {
+            let quoted = format!("`{}`", t.name.text);
+            // A term defined twice (already reported) is listed once.
+            if !known.contains(&quoted) {
+                known.push(quoted);
+            }
+        }
+        let known = known.join(", ");
         let d = Diagnostic::new(
             Code::UnknownTerm,
             format!("`{}` is not a term of `{}`", term.text, v.name.text),
@@ -922,7 +925,12 @@ impl Lowerer<'_> {
                         }),
                         "the columns",
                     )
-                    .with_help("write one output term or `-` per column"),
+                    .with_help(if row_ast.cells.len() > t.columns.len() {
+                        "write one output term or `-` per column; a row label without its `:` \
+                         is read as a cell of the row above"
+                    } else {
+                        "write one output term or `-` per column"
+                    }),
                 );
                 continue;
             }

@@ -163,17 +163,20 @@ fn arg(pair: Pair<'_, Rule>) -> Arg {
             Arg::Point(x, y, span)
         }
         _ => {
-            let mut terms = Vec::new();
+            let mut terms: Vec<SumTerm> = Vec::new();
             let mut negate = false;
             for p in pair.into_inner() {
                 match p.as_rule() {
                     Rule::add_op => negate = p.as_str() == "-",
                     Rule::linear_term => {
-                        let term_span = p.as_span().into();
                         let mut parts = p.into_inner();
-                        let coefficient =
-                            number(parts.next().expect("grammar requires a number")).value;
+                        let coefficient = number(parts.next().expect("grammar requires a number"));
                         let variable = parts.next().map(name);
+                        // Ends at the number or name, not at the blanks the pair runs on over.
+                        let term_span = variable
+                            .as_ref()
+                            .map_or(coefficient.span, |v| coefficient.span.join(v.span));
+                        let coefficient = coefficient.value;
                         let coefficient = if negate { -coefficient } else { coefficient };
                         terms.push(SumTerm {
                             coefficient,
@@ -184,6 +187,10 @@ fn arg(pair: Pair<'_, Rule>) -> Arg {
                     _ => {}
                 }
             }
+            let span = match (terms.first(), terms.last()) {
+                (Some(first), Some(last)) => first.span.join(last.span),
+                _ => span,
+            };
             Arg::Sum(terms, span)
         }
     }
@@ -202,7 +209,7 @@ fn setting(pair: Pair<'_, Rule>) -> Setting {
 }
 
 fn rule(pair: Pair<'_, Rule>) -> crate::ast::Rule {
-    let span = pair.as_span().into();
+    let mut span: Span = pair.as_span().into();
     let mut doc = Vec::new();
     let mut antecedent = None;
     let mut consequents = Vec::new();
@@ -213,6 +220,10 @@ fn rule(pair: Pair<'_, Rule>) -> crate::ast::Rule {
             Rule::consequent => consequents.push(consequent(p)),
             _ => {}
         }
+    }
+    // The pair's own span runs on over the blanks and comments after the last conclusion.
+    if let Some(last) = consequents.last() {
+        span.end = last.span.end;
     }
     crate::ast::Rule {
         doc,
@@ -232,6 +243,11 @@ fn expr(pair: Pair<'_, Rule>) -> Expr {
                 .filter(|p| !matches!(p.as_rule(), Rule::kw_or | Rule::kw_and))
                 .map(expr)
                 .collect();
+            // The pair's own span runs on over the blanks and comments after the last operand.
+            let span = match (operands.first(), operands.last()) {
+                (Some(first), Some(last)) => first.span().join(last.span()),
+                _ => span,
+            };
             if operands.len() == 1 {
                 operands.pop().expect("one operand")
             } else if is_or {
@@ -276,7 +292,6 @@ fn expr(pair: Pair<'_, Rule>) -> Expr {
 }
 
 fn consequent(pair: Pair<'_, Rule>) -> Consequent {
-    let span = pair.as_span().into();
     let mut variable = None;
     let mut term = None;
     let mut weight = None;
@@ -288,9 +303,15 @@ fn consequent(pair: Pair<'_, Rule>) -> Consequent {
             _ => {}
         }
     }
+    let variable = variable.expect("grammar requires an output");
+    let term = term.expect("grammar requires a term");
+    // Ends at the term or weight, not at the blanks and comments the pair runs on over.
+    let span = variable
+        .span
+        .join(weight.map_or(term.span, |w: Number| w.span));
     Consequent {
-        variable: variable.expect("grammar requires an output"),
-        term: term.expect("grammar requires a term"),
+        variable,
+        term,
         weight,
         span,
     }
@@ -314,7 +335,6 @@ fn table(pair: Pair<'_, Rule>) -> Table {
                     .collect()
             }
             Rule::table_row => {
-                let row_span = p.as_span().into();
                 let mut inner = p.into_inner();
                 let label = name(inner.next().expect("grammar requires a row label"));
                 let cells = inner
@@ -328,7 +348,12 @@ fn table(pair: Pair<'_, Rule>) -> Table {
                             _ => Cell::Term(name(content)),
                         }
                     })
-                    .collect();
+                    .collect::<Vec<_>>();
+                // From the label to the last cell, not over the blanks after it.
+                let row_span = cells.last().map_or(label.span, |c| match c {
+                    Cell::Term(n) => label.span.join(n.span),
+                    Cell::Empty(s) => label.span.join(*s),
+                });
                 rows.push(Row {
                     label,
                     cells,
@@ -359,14 +384,15 @@ fn describe(rule: Rule) -> &'static str {
         Rule::EOI => "end of file",
         Rule::controller | Rule::kw_controller => "`controller NAME { ... }`",
         Rule::doc => "a `///` doc comment",
-        Rule::variable | Rule::var_kind => "`input` or `output`",
+        Rule::variable | Rule::var_kind => "an `input` or `output` block",
         Rule::range => "a range such as `[-1, 1]`",
         Rule::unit => "a unit such as `m/s`",
         Rule::term => "a term such as `cold = triangle(0, 10, 20)`",
         Rule::shape => "a term shape such as `triangle(a, b, c)`",
         Rule::point => "a point `(x, y)`",
         Rule::linear | Rule::linear_term => "a number",
-        Rule::add_op => "`+` or `-`",
+        // Only reported after a shape parameter, where `,` and `)` (which pest does not list) fit.
+        Rule::add_op => "`,` or `)`",
         Rule::setting | Rule::setting_key => "a setting such as `and = min`",
         Rule::rule_block | Rule::kw_rules => "`rules { ... }`",
         Rule::if_rule | Rule::kw_if => "a rule `if ... then ...`",
@@ -402,72 +428,145 @@ fn describe(rule: Rule) -> &'static str {
     }
 }
 
+/// The words of the language, which cannot be names.
+const KEYWORDS: [&str; 20] = [
+    "controller",
+    "input",
+    "output",
+    "in",
+    "rules",
+    "table",
+    "if",
+    "then",
+    "is",
+    "and",
+    "or",
+    "not",
+    "very",
+    "somewhat",
+    "extremely",
+    "with",
+    "implication",
+    "aggregation",
+    "defuzzify",
+    "default",
+];
+
+/// Whether a rule pest reports starts an item of a `{ ... }` block, so that `}` is also valid there.
+fn starts_block_item(rule: Rule) -> bool {
+    matches!(
+        rule,
+        Rule::variable
+            | Rule::var_kind
+            | Rule::setting
+            | Rule::setting_key
+            | Rule::table
+            | Rule::kw_table
+            | Rule::rule_block
+            | Rule::kw_rules
+            | Rule::term
+            | Rule::if_rule
+            | Rule::kw_if
+            | Rule::table_row
+    )
+}
+
 fn syntax_error(file: &SourceFile, error: &pest::error::Error<Rule>) -> Diagnostic {
     let start = match error.location {
         pest::error::InputLocation::Pos(p) => p,
         pest::error::InputLocation::Span((s, _)) => s,
     };
+    let rest = file.text.get(start..).unwrap_or("");
+    // An unclosed `/*` cannot be skipped as a comment, so the parse stops right at it.
+    if rest.starts_with("/*") && !rest.contains("*/") {
+        return Diagnostic::new(
+            Code::Syntax,
+            "unterminated block comment",
+            Span::new(start, start + 2),
+        )
+        .with_primary("this `/*` is never closed")
+        .with_help("end the comment with `*/`");
+    }
     let found = token_at(&file.text, start);
     let span = Span::new(start, start + found.len());
+    let after = rest[found.len()..].trim_start();
     let (message, help) = match &error.variant {
         pest::error::ErrorVariant::ParsingError { positives, .. } => {
-            let mut wanted: Vec<&str> = positives.iter().map(|r| describe(*r)).collect();
-            wanted.dedup();
             let mut unique = Vec::new();
-            for w in wanted {
+            for w in positives.iter().map(|r| describe(*r)) {
                 if !unique.contains(&w) {
                     unique.push(w);
                 }
             }
+            // pest reports rules, not punctuation: add the closers the grammar also allows here.
+            if positives.contains(&Rule::kw_or) && !positives.contains(&Rule::kw_then) {
+                // `and`/`or` without `then` means inside `( ... )` or `not ( ... )`.
+                unique.push("`)`");
+            }
+            if positives.iter().any(|r| starts_block_item(*r)) {
+                unique.push("`}`");
+            }
             (
                 format!("expected {}", join_or(&unique)),
-                help_for(positives, found),
+                help_for(positives, found, after),
             )
         }
         pest::error::ErrorVariant::CustomError { message } => (message.clone(), None),
     };
-    let what = if found.is_empty() {
-        "end of file".to_string()
-    } else {
-        format!("`{found}`")
+    let primary = match &error.variant {
+        pest::error::ErrorVariant::ParsingError { positives, .. }
+            if positives.contains(&Rule::shape)
+                && crate::lower::SHAPES.iter().any(|(k, _)| *k == found)
+                && !after.starts_with('(') =>
+        {
+            format!("`{found}` without `(...)`")
+        }
+        _ if found.is_empty() => "found end of file".to_string(),
+        _ => format!("found `{found}`"),
     };
-    let mut d = Diagnostic::new(Code::Syntax, message, span).with_primary(format!("found {what}"));
+    let mut d = Diagnostic::new(Code::Syntax, message, span).with_primary(primary);
     if let Some(help) = help {
         d = d.with_help(help);
     }
     d
 }
 
-fn help_for(positives: &[Rule], found: &str) -> Option<String> {
-    let keywords = [
-        "controller",
-        "input",
-        "output",
-        "in",
-        "rules",
-        "table",
-        "if",
-        "then",
-        "is",
-        "and",
-        "or",
-        "not",
-        "very",
-        "somewhat",
-        "extremely",
-        "with",
-        "implication",
-        "aggregation",
-        "defuzzify",
-        "default",
-    ];
-    if positives.contains(&Rule::ident) && keywords.contains(&found) {
+/// A hint for the error; `found` is the token where parsing stopped, `after` the text after it.
+fn help_for(positives: &[Rule], found: &str, after: &str) -> Option<String> {
+    if KEYWORDS.contains(&found) {
+        if positives.contains(&Rule::ident) || after.starts_with('=') {
+            return Some(format!(
+                "`{found}` is a keyword and cannot be used as a name"
+            ));
+        }
+        let opens_item = matches!(found, "controller" | "input" | "output" | "rules" | "table");
+        if opens_item && positives.iter().any(|r| starts_block_item(*r)) {
+            return Some(format!(
+                "`{found}` cannot appear here: is the `}}` of the block before it missing?"
+            ));
+        }
+    }
+    if found == "if" && positives.contains(&Rule::kw_rules) {
+        return Some("rules are written inside a `rules { ... }` block".into());
+    }
+    if found.is_empty() && positives.iter().any(|r| starts_block_item(*r)) {
+        return Some("the file ends inside a `{ ... }` block: is a closing `}` missing?".into());
+    }
+    if found.starts_with(|c: char| !c.is_ascii()) && found.starts_with(char::is_alphanumeric) {
         return Some(format!(
-            "`{found}` is a keyword and cannot be used as a name"
+            "names are written with ASCII letters, digits and `_` only; `{}` cannot appear in one",
+            found.chars().next().unwrap_or_default()
         ));
     }
     let help = if positives.contains(&Rule::shape) {
-        "a term is written `name = shape(parameters)`, for example `cold = triangle(0, 10, 20)`"
+        if crate::lower::SHAPES.iter().any(|(k, _)| *k == found) || after.starts_with('(') {
+            "a term is written `name = shape(parameters)`, for example `cold = triangle(0, 10, 20)`"
+        } else {
+            "a term is written `name = shape(parameters)`, for example `cold = triangle(0, 10, 20)`; \
+             the settings are `and`, `or`, `implication`, `aggregation`, `defuzzify` and `default`"
+        }
+    } else if positives.contains(&Rule::add_op) {
+        "shape parameters are numbers separated by commas, as in `triangle(0, 5, 10)`"
     } else if positives.contains(&Rule::range) {
         "a variable is written `input NAME in [lo, hi] UNIT { terms }`"
     } else if positives.contains(&Rule::kw_then) {

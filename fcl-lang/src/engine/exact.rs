@@ -327,7 +327,11 @@ pub fn centroid(range: Range, pieces: &[Piece]) -> Option<f64> {
     (area > 0.0).then(|| range.lo + moment / area)
 }
 
-/// The smallest x with half the area to its left, or `None` for a set with no area.
+/// The bisector, or `None` for a set with no area.
+///
+/// It is the midpoint of the first x with half the area to its left and the last x with half
+/// the area to its right: one point unless a gap in the set straddles the half-way mark, in
+/// which case it is the middle of the gap (rounding cannot then push it to either edge).
 pub fn bisector(pieces: &[Piece]) -> Option<f64> {
     let areas: Vec<f64> = pieces.iter().map(|p| p.integral_to(p.width())).collect();
     let total: f64 = areas.iter().sum();
@@ -335,15 +339,26 @@ pub fn bisector(pieces: &[Piece]) -> Option<f64> {
         return None;
     }
     let half = 0.5 * total;
+    let reached = |cumulative: f64, area: f64| area > 0.0 && cumulative + area >= half * (1.0 - 1e-12);
+    let mut from_left = None;
     let mut cumulative = 0.0;
     for (piece, area) in pieces.iter().zip(&areas) {
-        if *area > 0.0 && cumulative + area >= half {
-            let s = solve_partial_area(piece, half - cumulative);
-            return Some(piece.a + s);
+        if reached(cumulative, *area) {
+            from_left = Some(piece.a + solve_partial_area(piece, half - cumulative));
+            break;
         }
         cumulative += area;
     }
-    pieces.last().map(|p| p.b)
+    let mut from_right = None;
+    cumulative = 0.0;
+    for (piece, area) in pieces.iter().zip(&areas).rev() {
+        if reached(cumulative, *area) {
+            from_right = Some(piece.a + solve_partial_area(piece, (area - (half - cumulative)).max(0.0)));
+            break;
+        }
+        cumulative += area;
+    }
+    Some(0.5 * (from_left? + from_right?))
 }
 
 /// `s` in `[0, w]` with `integral_0^s P = target`.
@@ -383,8 +398,8 @@ fn solve_partial_area(piece: &Piece, target: f64) -> f64 {
 /// The smallest and the largest x where the set reaches its height, or `None` if it is 0.
 ///
 /// Every piece takes its maximum at an end: linear pieces trivially, `probsum` pieces because
-/// a product of non-negative linear factors is log-concave. Values within 1e-12 relative of the
-/// height count as the height, which absorbs rounding in sums of linear pieces.
+/// a product of non-negative linear factors is log-concave. Values within 4 ulps (relative) of
+/// the height count as the height, which absorbs rounding in sums of linear pieces.
 pub fn maximum(pieces: &[Piece]) -> Option<(f64, f64)> {
     let ends = |p: &Piece| (p.at(0.0), p.at(p.width()));
     let height = pieces
@@ -394,7 +409,7 @@ pub fn maximum(pieces: &[Piece]) -> Option<(f64, f64)> {
     if height <= 0.0 {
         return None;
     }
-    let at_height = |v: f64| v >= height * (1.0 - 1e-12);
+    let at_height = |v: f64| v >= height * (1.0 - 4.0 * f64::EPSILON);
     let smallest = pieces.iter().find_map(|p| {
         let (v0, v1) = ends(p);
         if at_height(v0) {

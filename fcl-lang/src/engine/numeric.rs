@@ -180,29 +180,46 @@ fn leaves(f: &impl Fn(f64) -> f64, range: Range, cuts: &[f64]) -> Vec<Leaf> {
     leaves
 }
 
+/// The bisector, defined as in [`super::exact::bisector`]: the midpoint of the solutions found
+/// from the left and from the right.
 fn bisector(f: &impl Fn(f64) -> f64, leaves: &[Leaf], range: Range, area: f64) -> Option<f64> {
     let half = 0.5 * area;
-    let mut cumulative = 0.0;
-    for leaf in leaves {
-        if leaf.area > 0.0 && cumulative + leaf.area >= half {
-            let target = half - cumulative;
-            let (mut lo, mut hi) = (leaf.a, leaf.b);
-            for _ in 0..200 {
-                let mid = 0.5 * (lo + hi);
-                if mid <= lo || mid >= hi {
-                    break;
-                }
-                if gk15(f, leaf.a, mid, range.lo).0 < target {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
+    let reached = |cumulative: f64, leaf: &Leaf| leaf.area > 0.0 && cumulative + leaf.area >= half * (1.0 - 1e-12);
+    // The x in `leaf` whose partial area from the leaf's left end is `target`.
+    let solve = |leaf: &Leaf, target: f64| {
+        let (mut lo, mut hi) = (leaf.a, leaf.b);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
             }
-            return Some(0.5 * (lo + hi));
+            if gk15(f, leaf.a, mid, range.lo).0 < target {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    };
+    let mut cumulative = 0.0;
+    let mut from_left = None;
+    for leaf in leaves {
+        if reached(cumulative, leaf) {
+            from_left = Some(solve(leaf, half - cumulative));
+            break;
         }
         cumulative += leaf.area;
     }
-    leaves.last().map(|l| l.b)
+    cumulative = 0.0;
+    let mut from_right = None;
+    for leaf in leaves.iter().rev() {
+        if reached(cumulative, leaf) {
+            from_right = Some(solve(leaf, (leaf.area - (half - cumulative)).max(0.0)));
+            break;
+        }
+        cumulative += leaf.area;
+    }
+    Some(0.5 * (from_left? + from_right?))
 }
 
 /// Samples per cut when looking for the height of a curved set.
