@@ -5,11 +5,15 @@
 //! and defuzzified by summation. Agreement: 1e-6 x range for centroid and bisector; for the
 //! maximum defuzzifiers one sample spacing (1e-6 x range), the resolution of the reference itself.
 
+mod common;
+
+use common::{Reference, Sampled};
 use fcl_lang::{compile, Engine, SourceFile};
 
 const LO: f64 = 0.0;
 const HI: f64 = 10.0;
 const SAMPLES: usize = 1_000_000;
+
 
 /// Output terms per shape: three sets spread over [0, 10], some reaching past its ends.
 const SHAPES: &[(&str, [&str; 3])] = &[
@@ -65,142 +69,6 @@ fn source(terms: &[&str; 3], implication: &str, aggregation: &str) -> String {
     )
 }
 
-fn sigmoid(x: f64, c: f64, a: f64) -> f64 {
-    1.0 / (1.0 + (-a * (x - c)).exp())
-}
-
-fn smooth_step(x: f64, a: f64, b: f64) -> f64 {
-    let m = 0.5 * (a + b);
-    if x <= a {
-        0.0
-    } else if x <= m {
-        2.0 * ((x - a) / (b - a)).powi(2)
-    } else if x <= b {
-        1.0 - 2.0 * ((x - b) / (b - a)).powi(2)
-    } else {
-        1.0
-    }
-}
-
-fn interpolate(points: &[(f64, f64)], x: f64) -> f64 {
-    if x <= points[0].0 {
-        return points[0].1;
-    }
-    for w in points.windows(2) {
-        if x <= w[1].0 {
-            return w[0].1 + (w[1].1 - w[0].1) * (x - w[0].0) / (w[1].0 - w[0].0);
-        }
-    }
-    points[points.len() - 1].1
-}
-
-/// A term written as text, parsed once: its shape name and numbers.
-struct Reference {
-    name: String,
-    p: Vec<f64>,
-}
-
-impl Reference {
-    fn parse(term: &str) -> Self {
-        let (name, rest) = term.split_once('(').unwrap();
-        let body = rest.strip_suffix(')').unwrap().replace(['(', ')'], "");
-        let p = body.split(',').map(|n| n.trim().parse().unwrap()).collect();
-        Reference { name: name.to_string(), p }
-    }
-
-    /// The membership of `x`, from the textbook formulas.
-    fn membership(&self, x: f64) -> f64 {
-        let p = &self.p;
-        match self.name.as_str() {
-            "points" => {
-                let vertices: Vec<(f64, f64)> = p.chunks(2).map(|c| (c[0], c[1])).collect();
-                interpolate(&vertices, x)
-            }
-            "triangle" => interpolate(&[(p[0], 0.0), (p[1], 1.0), (p[2], 0.0)], x),
-            "trapezoid" => interpolate(&[(p[0], 0.0), (p[1], 1.0), (p[2], 1.0), (p[3], 0.0)], x),
-            "rectangle" => f64::from(u8::from(x >= p[0] && x <= p[1])),
-            "ramp" if p[0] < p[1] => interpolate(&[(p[0], 0.0), (p[1], 1.0)], x),
-            "ramp" => interpolate(&[(p[1], 1.0), (p[0], 0.0)], x),
-            "gauss" => (-(x - p[0]).powi(2) / (2.0 * p[1] * p[1])).exp(),
-            "gauss2" => {
-                let left = if x < p[0] { (-(x - p[0]).powi(2) / (2.0 * p[1] * p[1])).exp() } else { 1.0 };
-                let right = if x > p[2] { (-(x - p[2]).powi(2) / (2.0 * p[3] * p[3])).exp() } else { 1.0 };
-                left * right
-            }
-            "bell" => 1.0 / (1.0 + ((x - p[0]) / p[1]).abs().powf(2.0 * p[2])),
-            "sigmoid" => sigmoid(x, p[0], p[1]),
-            "dsigmoid" => (sigmoid(x, p[0], p[1]) - sigmoid(x, p[3], p[2])).abs(),
-            "psigmoid" => sigmoid(x, p[0], p[1]) * sigmoid(x, p[3], p[2]),
-            "s" => smooth_step(x, p[0], p[1]),
-            "z" => 1.0 - smooth_step(x, p[0], p[1]),
-            "pi" => {
-                if x <= p[2] {
-                    smooth_step(x, p[0], p[1])
-                } else {
-                    1.0 - smooth_step(x, p[2], p[3])
-                }
-            }
-            other => panic!("no reference for {other}"),
-        }
-    }
-}
-
-/// Brute-force defuzzification of sampled memberships on the midpoint grid.
-struct Sampled {
-    xs: Vec<f64>,
-    mu: Vec<f64>,
-    h: f64,
-}
-
-impl Sampled {
-    fn new(f: impl Fn(f64) -> f64) -> Self {
-        let h = (HI - LO) / SAMPLES as f64;
-        let xs: Vec<f64> = (0..SAMPLES).map(|i| LO + (i as f64 + 0.5) * h).collect();
-        let mu = xs.iter().map(|x| f(*x)).collect();
-        Sampled { xs, mu, h }
-    }
-
-    fn centroid(&self) -> f64 {
-        let area: f64 = self.mu.iter().sum();
-        let moment: f64 = self.xs.iter().zip(&self.mu).map(|(x, m)| x * m).sum();
-        moment / area
-    }
-
-    /// The midpoint of the first x with half the area to its left and the last x with half the
-    /// area to its right (they differ only when a gap in the set straddles the half-way point).
-    fn bisector(&self) -> f64 {
-        let half = 0.5 * self.mu.iter().sum::<f64>() * (1.0 - 1e-12);
-        let mut from_left = HI;
-        let mut cumulative = 0.0;
-        for (x, m) in self.xs.iter().zip(&self.mu) {
-            if cumulative + m >= half {
-                // Within one cell the membership is nearly constant: interpolate linearly.
-                from_left = x - 0.5 * self.h + self.h * (half - cumulative) / m;
-                break;
-            }
-            cumulative += m;
-        }
-        let mut from_right = LO;
-        cumulative = 0.0;
-        for (x, m) in self.xs.iter().zip(&self.mu).rev() {
-            if cumulative + m >= half {
-                from_right = x + 0.5 * self.h - self.h * (half - cumulative) / m;
-                break;
-            }
-            cumulative += m;
-        }
-        0.5 * (from_left + from_right)
-    }
-
-    fn maxima(&self) -> (f64, f64) {
-        let height = self.mu.iter().copied().fold(0.0, f64::max);
-        let threshold = height * (1.0 - 4.0 * f64::EPSILON);
-        let first = self.mu.iter().position(|m| *m >= threshold).unwrap();
-        let last = self.mu.iter().rposition(|m| *m >= threshold).unwrap();
-        (self.xs[first], self.xs[last])
-    }
-}
-
 fn run_shape(shape: &str, terms: &[&str; 3]) -> Vec<String> {
     let mut failures = Vec::new();
     for implication in IMPLICATIONS {
@@ -212,7 +80,7 @@ fn run_shape(shape: &str, terms: &[&str; 3]) -> Vec<String> {
                 let got = engine.eval(&[x]).unwrap();
                 let degrees = [1.0 - x, 1.0 - (2.0 * x - 1.0).abs(), x];
                 let references: Vec<Reference> = terms.iter().map(|t| Reference::parse(t)).collect();
-                let sampled = Sampled::new(|y| {
+                let sampled = Sampled::new(LO, HI, SAMPLES, |y| {
                     let implied = |d: f64, term: &Reference| {
                         let m = term.membership(y);
                         if implication == "min" {
