@@ -119,7 +119,12 @@ impl Range {
 
     /// `x` clamped to the range (NaN stays NaN).
     pub fn clamp(&self, x: f64) -> f64 {
-        x.max(self.lo).min(self.hi)
+        // `f64::max` would turn NaN into `lo`; NaN must reach the engine as "no membership".
+        if x.is_nan() {
+            x
+        } else {
+            x.max(self.lo).min(self.hi)
+        }
     }
 }
 

@@ -3,13 +3,15 @@
 //! The range is first cut at every term's characteristic points (means, inflections, joins,
 //! vertices). Each cut is integrated with a 7-point Gauss / 15-point Kronrod pair and bisected
 //! until the Gauss-Kronrod difference of both the area and the first moment is below
-//! `1e-13 x (coarse area) x (cut width / range width)`, at most 48 levels deep. The centroid's
-//! estimated error is then below 1e-12 x range, well inside the documented bound of 1e-9 x range;
-//! the tests check it against 10^6-point midpoint sums.
+//! `max(1e-13 x coarse area / range width, 1e-14 x ceiling) x interval width`, where the ceiling
+//! bounds the membership (the largest activation, or their sum for `sum` aggregation); at most
+//! 48 levels deep and 4096 intervals per cut. For a set whose area is at least 1e-4 x ceiling x
+//! range the centroid's estimated error is below 1e-10 x range, inside the documented bound of
+//! 1e-9 x range; the tests check it against 10^6-point midpoint sums.
 //!
-//! Maxima of curved sets are located by sampling every accepted cut at its Kronrod nodes,
-//! refining the best by golden-section search, and finding the first and last points at the
-//! height by bisection. A flat top (a clipped term) is found to rounding; a smooth peak, where
+//! Maxima of curved sets are located by sampling every cut at 512 points, refining the best
+//! sample by golden-section search, and finding the first and last points at the height by
+//! bisection. A flat top (a clipped term) is found to rounding; a smooth peak, where
 //! the set is within 4 ulps of its height over a width of about 3e-8 of the peak's scale, is
 //! found to that width.
 
@@ -96,23 +98,31 @@ fn gk15(f: &impl Fn(f64) -> f64, a: f64, b: f64, origin: f64) -> (f64, f64, f64)
     (k_area * half, k_moment * half, error)
 }
 
+/// Most accepted intervals per cut: a budget that bounds the work on pathological sets.
+const MAX_LEAVES_PER_CUT: usize = 4096;
+
 fn integrate(
     f: &impl Fn(f64) -> f64,
-    a: f64,
-    b: f64,
+    (a, b): (f64, f64),
     origin: f64,
     tolerance_per_width: f64,
-    depth: u32,
     leaves: &mut Vec<Leaf>,
 ) {
-    let (area, moment, error) = gk15(f, a, b, origin);
-    let mid = 0.5 * (a + b);
-    if error <= tolerance_per_width * (b - a) || depth >= MAX_DEPTH || mid <= a || mid >= b {
-        leaves.push(Leaf { a, b, area, moment });
-        return;
+    let budget = leaves.len() + MAX_LEAVES_PER_CUT;
+    let mut stack = vec![(a, b, 0u32)];
+    while let Some((a, b, depth)) = stack.pop() {
+        let (area, moment, error) = gk15(f, a, b, origin);
+        let mid = 0.5 * (a + b);
+        let settled = error <= tolerance_per_width * (b - a);
+        let exhausted = depth >= MAX_DEPTH || leaves.len() + stack.len() >= budget;
+        if settled || exhausted || mid <= a || mid >= b {
+            leaves.push(Leaf { a, b, area, moment });
+        } else {
+            // Right half first so that the left half is popped (and its leaves pushed) first.
+            stack.push((mid, b, depth + 1));
+            stack.push((a, mid, depth + 1));
+        }
     }
-    integrate(f, a, mid, origin, tolerance_per_width, depth + 1, leaves);
-    integrate(f, mid, b, origin, tolerance_per_width, depth + 1, leaves);
 }
 
 fn cuts(range: Range, activations: &[Activation<'_>]) -> Vec<f64> {
@@ -142,7 +152,12 @@ pub fn defuzzify(
     let cuts = cuts(range, activations);
     match defuzzifier {
         Defuzzifier::Centroid | Defuzzifier::Bisector => {
-            let leaves = leaves(&f, range, &cuts);
+            // An upper bound of the aggregated membership.
+            let ceiling = match aggregation {
+                Aggregation::Sum => activations.iter().map(|a| a.degree).sum(),
+                _ => activations.iter().map(|a| a.degree).fold(0.0, f64::max).min(1.0),
+            };
+            let leaves = leaves(&f, range, &cuts, ceiling);
             let area: f64 = leaves.iter().map(|l| l.area).sum();
             if area <= 0.0 {
                 return None;
@@ -167,15 +182,16 @@ pub fn defuzzify(
     }
 }
 
-fn leaves(f: &impl Fn(f64) -> f64, range: Range, cuts: &[f64]) -> Vec<Leaf> {
+fn leaves(f: &impl Fn(f64) -> f64, range: Range, cuts: &[f64], ceiling: f64) -> Vec<Leaf> {
     let coarse: f64 = cuts
         .windows(2)
         .map(|w| gk15(f, w[0], w[1], range.lo).0)
         .sum();
-    let tolerance_per_width = 1e-13 * coarse.max(f64::MIN_POSITIVE) / range.width();
+    // Relative to the area, but never below what rounding lets the estimate reach.
+    let tolerance_per_width = (1e-13 * coarse / range.width()).max(1e-14 * ceiling);
     let mut leaves = Vec::new();
     for w in cuts.windows(2) {
-        integrate(f, w[0], w[1], range.lo, tolerance_per_width, 0, &mut leaves);
+        integrate(f, (w[0], w[1]), range.lo, tolerance_per_width, &mut leaves);
     }
     leaves
 }
