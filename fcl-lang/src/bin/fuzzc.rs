@@ -1,6 +1,6 @@
 //! `fuzzc`: check and evaluate `.fz` rule files.
 
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -83,7 +83,13 @@ fn load(path: &PathBuf) -> Option<Vec<Controller>> {
     match compile(&file) {
         Ok(controllers) => Some(controllers),
         Err(diagnostics) => {
-            let mut stderr = StandardStream::stderr(ColorChoice::Auto);
+            // Colour only on a terminal; `Auto` still honours NO_COLOR and TERM=dumb there.
+            let choice = if std::io::stderr().is_terminal() {
+                ColorChoice::Auto
+            } else {
+                ColorChoice::Never
+            };
+            let mut stderr = StandardStream::stderr(choice);
             for d in &diagnostics {
                 // A failed write to stderr leaves nothing better to report to.
                 let _ = d.emit(&file, &mut stderr);
