@@ -20,6 +20,7 @@
 pub mod ast;
 pub mod check;
 pub mod diag;
+pub mod display;
 pub mod engine;
 pub mod ir;
 pub mod lower;

@@ -177,16 +177,13 @@ fn eval(path: &PathBuf, name: Option<&str>, inputs: &[(String, f64)], trace: boo
             }
         }
         if let Ok(evaluation) = engine.eval_traced(&x) {
-            let file = read(path).ok();
             for (i, (rule, strength)) in controller
                 .rules
                 .iter()
                 .zip(&evaluation.rule_strengths)
                 .enumerate()
             {
-                let text = file
-                    .as_ref()
-                    .map_or("", |f| f.text[rule.span.range()].trim());
+                let text = fcl_lang::display::rule_text(controller, rule);
                 println!("rule {:>3}  {strength:.6}  {text}", i + 1);
             }
             for (o, terms) in controller.outputs.iter().zip(&evaluation.term_activations) {

@@ -1,0 +1,95 @@
+//! Rules written back as `.fz` text from the IR, for traces and messages.
+
+use crate::ir::{Controller, Expr, Hedge, Rule};
+
+/// The rule as one line of `.fz` text: `if ... then ...`.
+pub fn rule_text(controller: &Controller, rule: &Rule) -> String {
+    let conclusions: Vec<String> = rule
+        .consequents
+        .iter()
+        .map(|q| {
+            let output = &controller.outputs[q.output.index()].variable;
+            let term = &output.terms[q.term.index()].name;
+            if q.weight == 1.0 {
+                format!("{} is {term}", output.name)
+            } else {
+                format!("{} is {term} with {}", output.name, q.weight)
+            }
+        })
+        .collect();
+    format!(
+        "if {} then {}",
+        expr_text(controller, &rule.antecedent),
+        conclusions.join(", ")
+    )
+}
+
+/// A condition as `.fz` text, with parentheses only where `or` sits inside `and`.
+pub fn expr_text(controller: &Controller, expr: &Expr) -> String {
+    match expr {
+        Expr::Is {
+            input,
+            hedges,
+            term,
+            ..
+        } => {
+            let variable = &controller.inputs[input.index()];
+            let mut words = vec![variable.name.clone(), "is".to_string()];
+            words.extend(hedges.iter().map(|h| hedge_word(*h).to_string()));
+            words.push(variable.terms[term.index()].name.clone());
+            words.join(" ")
+        }
+        Expr::And(items, _) => items
+            .iter()
+            .map(|e| match e {
+                Expr::Or(..) => format!("({})", expr_text(controller, e)),
+                _ => expr_text(controller, e),
+            })
+            .collect::<Vec<_>>()
+            .join(" and "),
+        Expr::Or(items, _) => items
+            .iter()
+            .map(|e| expr_text(controller, e))
+            .collect::<Vec<_>>()
+            .join(" or "),
+        Expr::Not(inner, _) => format!("not ({})", expr_text(controller, inner)),
+    }
+}
+
+fn hedge_word(hedge: Hedge) -> &'static str {
+    match hedge {
+        Hedge::Not => "not",
+        Hedge::Very => "very",
+        Hedge::Somewhat => "somewhat",
+        Hedge::Extremely => "extremely",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{compile, SourceFile};
+
+    #[test]
+    fn rules_read_back_as_written() {
+        let text = "controller c {
+            input a in [0, 1] { lo = ramp(1, 0)  hi = ramp(0, 1) }
+            input b in [0, 1] { lo = ramp(1, 0)  hi = ramp(0, 1) }
+            output y in [0, 1] { o = triangle(0, 0.5, 1)  p = triangle(0.5, 1, 1.5) }
+            rules {
+                if (a is lo or b is not very hi) and not (a is hi and b is lo) then y is o with 0.5
+            }
+            table y(a, b) { lo hi  lo: o -  hi: - p }
+        }";
+        let c = &compile(&SourceFile::new("t.fz", text)).unwrap()[0];
+        let lines: Vec<String> = c.rules.iter().map(|r| rule_text(c, r)).collect();
+        assert_eq!(
+            lines,
+            [
+                "if (a is lo or b is not very hi) and not (a is hi and b is lo) then y is o with 0.5",
+                "if a is lo and b is lo then y is o",
+                "if a is hi and b is hi then y is p",
+            ]
+        );
+    }
+}
