@@ -1,7 +1,7 @@
 //! Text to syntax tree: the pest parser and the translation of its errors into plain words.
 
 use pest::iterators::Pair;
-use pest::Parser as _;
+use pest::{Parser as _, Token};
 
 use crate::ast::*;
 use crate::diag::{Code, Diagnostic};
@@ -15,16 +15,57 @@ mod grammar {
 }
 use grammar::{FzParser, Rule};
 
+/// How deeply `( ... )` and `not ( ... )` groups may nest inside a condition.
+///
+/// Building the syntax tree and lowering it recurse once per level, so deeper nesting would
+/// overflow the stack; the grammar itself accepts any depth.
+pub const MAX_NESTING: usize = 64;
+
 /// Parses a whole file, or returns the first syntax error.
 pub fn parse(file: &SourceFile) -> Result<File, Diagnostic> {
     let mut pairs = FzParser::parse(Rule::file, &file.text).map_err(|e| syntax_error(file, &e))?;
     let root = pairs.next().expect("the file rule always yields one pair");
+    check_nesting(file, &root)?;
     let controllers = root
         .into_inner()
         .filter(|p| p.as_rule() == Rule::controller)
         .map(controller)
         .collect();
     Ok(File { controllers })
+}
+
+/// Rejects conditions nested deeper than [`MAX_NESTING`], without recursing.
+fn check_nesting(file: &SourceFile, root: &Pair<'_, Rule>) -> Result<(), Diagnostic> {
+    // The whole condition is one `expr`; each group inside it opens another.
+    let mut depth = 0usize;
+    for token in root.clone().tokens() {
+        match token {
+            Token::Start {
+                rule: Rule::expr,
+                pos,
+            } => {
+                depth += 1;
+                if depth > MAX_NESTING + 1 {
+                    let open = file.text[..pos.pos()].rfind('(').unwrap_or(pos.pos());
+                    return Err(Diagnostic::new(
+                        Code::Syntax,
+                        "condition nested too deeply",
+                        Span::new(open, open + 1),
+                    )
+                    .with_primary(format!("group nested more than {MAX_NESTING} deep"))
+                    .with_help(format!(
+                        "groups `( ... )` and `not ( ... )` may nest at most {MAX_NESTING} deep; \
+                         simplify the condition or split the rule"
+                    )));
+                }
+            }
+            Token::End {
+                rule: Rule::expr, ..
+            } => depth -= 1,
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 fn name(pair: Pair<'_, Rule>) -> Name {
@@ -509,6 +550,17 @@ fn syntax_error(file: &SourceFile, error: &pest::error::Error<Rule>) -> Diagnost
             (
                 format!("expected {}", join_or(&unique)),
                 help_for(positives, found, after),
+            )
+        }
+        // pest's own limits ("stack limit reached", "call limit reached") on very deep nesting.
+        pest::error::ErrorVariant::CustomError { message }
+            if message.ends_with("limit reached") =>
+        {
+            (
+                "text nested too deeply to parse".to_string(),
+                Some(format!(
+                    "groups `( ... )` and `not ( ... )` may nest at most {MAX_NESTING} deep"
+                )),
             )
         }
         pest::error::ErrorVariant::CustomError { message } => (message.clone(), None),

@@ -14,26 +14,76 @@ const LO: f64 = 0.0;
 const HI: f64 = 10.0;
 const SAMPLES: usize = 1_000_000;
 
-
 /// Output terms per shape: three sets spread over [0, 10], some reaching past its ends.
 const SHAPES: &[(&str, [&str; 3])] = &[
-    ("triangle", ["triangle(0, 2, 5)", "triangle(3, 5, 7)", "triangle(5, 8, 11)"]),
-    ("trapezoid", ["trapezoid(-1, 1, 2, 4)", "trapezoid(3, 4, 6, 7)", "trapezoid(6, 8, 9, 12)"]),
-    ("rectangle", ["rectangle(1, 3)", "rectangle(4, 6)", "rectangle(6.5, 9)"]),
+    (
+        "triangle",
+        [
+            "triangle(0, 2, 5)",
+            "triangle(3, 5, 7)",
+            "triangle(5, 8, 11)",
+        ],
+    ),
+    (
+        "trapezoid",
+        [
+            "trapezoid(-1, 1, 2, 4)",
+            "trapezoid(3, 4, 6, 7)",
+            "trapezoid(6, 8, 9, 12)",
+        ],
+    ),
+    (
+        "rectangle",
+        ["rectangle(1, 3)", "rectangle(4, 6)", "rectangle(6.5, 9)"],
+    ),
     ("ramp", ["ramp(4, 0)", "ramp(2, 8)", "ramp(6, 10)"]),
     (
         "points",
-        ["points((0, 0), (2, 1), (3, 0.4), (5, 0))", "points((3, 0), (5, 1), (7, 0))", "points((5, 0), (7, 0.5), (9, 1), (10, 1))"],
+        [
+            "points((0, 0), (2, 1), (3, 0.4), (5, 0))",
+            "points((3, 0), (5, 1), (7, 0))",
+            "points((5, 0), (7, 0.5), (9, 1), (10, 1))",
+        ],
     ),
     ("gauss", ["gauss(2, 1)", "gauss(5, 1.5)", "gauss(8, 0.8)"]),
-    ("gauss2", ["gauss2(1, 0.5, 2, 1)", "gauss2(4, 1, 6, 0.5)", "gauss2(8, 1, 9, 0.5)"]),
-    ("bell", ["bell(2, 1, 2)", "bell(5, 1.5, 3)", "bell(8, 1, 1.5)"]),
-    ("sigmoid", ["sigmoid(3, -2)", "sigmoid(5, 4)", "sigmoid(7, 3)"]),
-    ("dsigmoid", ["dsigmoid(1, 3, 3, 4)", "dsigmoid(4, 4, 4, 6)", "dsigmoid(6, 2, 2, 9)"]),
-    ("psigmoid", ["psigmoid(1, 3, -3, 4)", "psigmoid(4, 4, -4, 6)", "psigmoid(6, 2, -2, 9)"]),
+    (
+        "gauss2",
+        [
+            "gauss2(1, 0.5, 2, 1)",
+            "gauss2(4, 1, 6, 0.5)",
+            "gauss2(8, 1, 9, 0.5)",
+        ],
+    ),
+    (
+        "bell",
+        ["bell(2, 1, 2)", "bell(5, 1.5, 3)", "bell(8, 1, 1.5)"],
+    ),
+    (
+        "sigmoid",
+        ["sigmoid(3, -2)", "sigmoid(5, 4)", "sigmoid(7, 3)"],
+    ),
+    (
+        "dsigmoid",
+        [
+            "dsigmoid(1, 3, 3, 4)",
+            "dsigmoid(4, 4, 4, 6)",
+            "dsigmoid(6, 2, 2, 9)",
+        ],
+    ),
+    (
+        "psigmoid",
+        [
+            "psigmoid(1, 3, -3, 4)",
+            "psigmoid(4, 4, -4, 6)",
+            "psigmoid(6, 2, -2, 9)",
+        ],
+    ),
     ("s", ["s(1, 4)", "s(3, 7)", "s(6, 9)"]),
     ("z", ["z(1, 4)", "z(3, 7)", "z(6, 9)"]),
-    ("pi", ["pi(0, 1, 2, 4)", "pi(3, 4, 5, 7)", "pi(6, 8, 9, 10)"]),
+    (
+        "pi",
+        ["pi(0, 1, 2, 4)", "pi(3, 4, 5, 7)", "pi(6, 8, 9, 10)"],
+    ),
 ];
 const IMPLICATIONS: [&str; 2] = ["min", "prod"];
 const AGGREGATIONS: [&str; 4] = ["max", "sum", "probsum", "bounded_sum"];
@@ -73,13 +123,18 @@ fn run_shape(shape: &str, terms: &[&str; 3]) -> Vec<String> {
     let mut failures = Vec::new();
     for implication in IMPLICATIONS {
         for aggregation in AGGREGATIONS {
-            let file = SourceFile::new(format!("{shape}.fz"), source(terms, implication, aggregation));
-            let controllers = compile(&file).unwrap_or_else(|e| panic!("{}", e[0].render_plain(&file)));
+            let file = SourceFile::new(
+                format!("{shape}.fz"),
+                source(terms, implication, aggregation),
+            );
+            let controllers =
+                compile(&file).unwrap_or_else(|e| panic!("{}", e[0].render_plain(&file)));
             let engine = Engine::new(&controllers[0]);
             for x in POINTS {
                 let got = engine.eval(&[x]).unwrap();
                 let degrees = [1.0 - x, 1.0 - (2.0 * x - 1.0).abs(), x];
-                let references: Vec<Reference> = terms.iter().map(|t| Reference::parse(t)).collect();
+                let references: Vec<Reference> =
+                    terms.iter().map(|t| Reference::parse(t)).collect();
                 let sampled = Sampled::new(LO, HI, SAMPLES, |y| {
                     let implied = |d: f64, term: &Reference| {
                         let m = term.membership(y);
@@ -103,7 +158,13 @@ fn run_shape(shape: &str, terms: &[&str; 3]) -> Vec<String> {
                     })
                 });
                 let (som, lom) = sampled.maxima();
-                let expected = [sampled.centroid(), sampled.bisector(), 0.5 * (som + lom), som, lom];
+                let expected = [
+                    sampled.centroid(),
+                    sampled.bisector(),
+                    0.5 * (som + lom),
+                    som,
+                    lom,
+                ];
                 for ((d, got), want) in DEFUZZIFIERS.iter().zip(&got).zip(expected) {
                     let tolerance = if matches!(*d, "centroid" | "bisector") {
                         1e-6 * (HI - LO)

@@ -7,7 +7,8 @@ use fcl_lang::{compile, Controller, Engine, SourceFile};
 
 fn controllers(name: &str, text: &str) -> Vec<Controller> {
     let file = SourceFile::new(name, text);
-    compile(&file).unwrap_or_else(|errors| panic!("{}", fcl_lang::diag::render_all_plain(&errors, &file)))
+    compile(&file)
+        .unwrap_or_else(|errors| panic!("{}", fcl_lang::diag::render_all_plain(&errors, &file)))
 }
 
 fn rules_file(name: &str) -> Vec<Controller> {
@@ -64,7 +65,10 @@ fn tipper_matches_the_hand_formula() {
     for (service, food) in points {
         let got = engine.eval(&[service, food]).unwrap()[0];
         let want = hand(service, food);
-        assert!((got - want).abs() <= 1e-12 * 30.0, "tipper({service}, {food}) = {got}, hand {want}");
+        assert!(
+            (got - want).abs() <= 1e-12 * 30.0,
+            "tipper({service}, {food}) = {got}, hand {want}"
+        );
     }
 }
 
@@ -80,21 +84,67 @@ fn pd_matches_hand_drawn_polygons() {
         (1.0, 1.0, &[(0.5, 0.0), (1.0, 1.0), (1.0, 0.0)]),
         (-1.0, -1.0, &[(-1.0, 0.0), (-1.0, 1.0), (-0.5, 0.0)]),
         (0.5, 0.5, &[(0.5, 0.0), (1.0, 1.0), (1.0, 0.0)]),
-        (0.25, 0.0, &[(-0.5, 0.0), (-0.25, 0.5), (0.75, 0.5), (1.0, 0.0)]),
-        (0.25, 0.25, &[(-0.5, 0.0), (-0.25, 0.5), (1.0, 0.5), (1.0, 0.0)]),
-        (0.1, 0.0, &[(-0.5, 0.0), (-0.1, 0.8), (0.1, 0.8), (0.4, 0.2), (0.9, 0.2), (1.0, 0.0)]),
-        (-0.1, 0.0, &[(-1.0, 0.0), (-0.9, 0.2), (-0.4, 0.2), (-0.1, 0.8), (0.1, 0.8), (0.5, 0.0)]),
-        (0.75, 0.75, &[(0.5, 0.0), (0.75, 0.5), (1.0, 0.5), (1.0, 0.0)]),
+        (
+            0.25,
+            0.0,
+            &[(-0.5, 0.0), (-0.25, 0.5), (0.75, 0.5), (1.0, 0.0)],
+        ),
+        (
+            0.25,
+            0.25,
+            &[(-0.5, 0.0), (-0.25, 0.5), (1.0, 0.5), (1.0, 0.0)],
+        ),
+        (
+            0.1,
+            0.0,
+            &[
+                (-0.5, 0.0),
+                (-0.1, 0.8),
+                (0.1, 0.8),
+                (0.4, 0.2),
+                (0.9, 0.2),
+                (1.0, 0.0),
+            ],
+        ),
+        (
+            -0.1,
+            0.0,
+            &[
+                (-1.0, 0.0),
+                (-0.9, 0.2),
+                (-0.4, 0.2),
+                (-0.1, 0.8),
+                (0.1, 0.8),
+                (0.5, 0.0),
+            ],
+        ),
+        (
+            0.75,
+            0.75,
+            &[(0.5, 0.0), (0.75, 0.5), (1.0, 0.5), (1.0, 0.0)],
+        ),
         (
             0.2,
             0.1,
-            &[(-0.5, 0.0), (-0.2, 0.6), (0.2, 0.6), (0.3, 0.4), (0.8, 0.4), (0.9, 0.2), (1.0, 0.2), (1.0, 0.0)],
+            &[
+                (-0.5, 0.0),
+                (-0.2, 0.6),
+                (0.2, 0.6),
+                (0.3, 0.4),
+                (0.8, 0.4),
+                (0.9, 0.2),
+                (1.0, 0.2),
+                (1.0, 0.0),
+            ],
         ),
     ];
     for (error, rate, edge) in cases {
         let got = engine.eval(&[error, rate]).unwrap()[0];
         let want = polygon_centroid(edge);
-        assert!((got - want).abs() <= 1e-12 * 2.0, "pd({error}, {rate}) = {got}, hand {want}");
+        assert!(
+            (got - want).abs() <= 1e-12 * 2.0,
+            "pd({error}, {rate}) = {got}, hand {want}"
+        );
     }
     // (0.3, -0.3) fires ns and ps equally around a taller ze: the centroid is 0 by symmetry.
     assert!(engine.eval(&[0.3, -0.3]).unwrap()[0].abs() < 1e-15);
@@ -104,18 +154,41 @@ fn pd_matches_hand_drawn_polygons() {
 #[test]
 fn piecewise_linear_defuzzification_matches_ten_million_samples() {
     let sets: [(&str, [&str; 3]); 4] = [
-        ("triangle", ["triangle(0, 2, 5)", "triangle(3, 5, 7)", "triangle(5, 8, 11)"]),
-        ("trapezoid", ["trapezoid(-1, 1, 2, 4)", "trapezoid(3, 4, 6, 7)", "trapezoid(6, 8, 9, 12)"]),
+        (
+            "triangle",
+            [
+                "triangle(0, 2, 5)",
+                "triangle(3, 5, 7)",
+                "triangle(5, 8, 11)",
+            ],
+        ),
+        (
+            "trapezoid",
+            [
+                "trapezoid(-1, 1, 2, 4)",
+                "trapezoid(3, 4, 6, 7)",
+                "trapezoid(6, 8, 9, 12)",
+            ],
+        ),
         ("ramp", ["ramp(4, 0)", "ramp(2, 8)", "ramp(6, 10)"]),
         (
             "points",
-            ["points((0, 0), (2, 1), (3, 0.4), (5, 0))", "points((3, 0), (5, 1), (7, 0))", "points((5, 0), (7, 0.5), (9, 1), (10, 1))"],
+            [
+                "points((0, 0), (2, 1), (3, 0.4), (5, 0))",
+                "points((3, 0), (5, 1), (7, 0))",
+                "points((5, 0), (7, 0.5), (9, 1), (10, 1))",
+            ],
         ),
     ];
     let degrees = [0.7, 0.45, 0.9];
     let mut worst: f64 = 0.0;
     for (shape, terms) in sets {
-        for (implication, aggregation) in [("min", "max"), ("min", "sum"), ("prod", "probsum"), ("min", "bounded_sum")] {
+        for (implication, aggregation) in [
+            ("min", "max"),
+            ("min", "sum"),
+            ("prod", "probsum"),
+            ("min", "bounded_sum"),
+        ] {
             let text = format!(
                 "controller c {{
                     input a in [0, 1] {{ t = ramp(0, 1) }}
@@ -139,7 +212,13 @@ fn piecewise_linear_defuzzification_matches_ten_million_samples() {
                 let implied: Vec<f64> = references
                     .iter()
                     .zip(degrees)
-                    .map(|(r, d)| if implication == "min" { d.min(r.membership(y)) } else { d * r.membership(y) })
+                    .map(|(r, d)| {
+                        if implication == "min" {
+                            d.min(r.membership(y))
+                        } else {
+                            d * r.membership(y)
+                        }
+                    })
                     .collect();
                 implied.iter().fold(0.0, |a, b| match aggregation {
                     "max" => f64::max(a, *b),
@@ -148,7 +227,10 @@ fn piecewise_linear_defuzzification_matches_ten_million_samples() {
                     _ => (a + b).min(1.0),
                 })
             });
-            for (what, got, want) in [("centroid", got[0], sampled.centroid()), ("bisector", got[1], sampled.bisector())] {
+            for (what, got, want) in [
+                ("centroid", got[0], sampled.centroid()),
+                ("bisector", got[1], sampled.bisector()),
+            ] {
                 let diff = (got - want).abs();
                 worst = worst.max(diff / 10.0);
                 assert!(
@@ -174,7 +256,11 @@ fn rectangles_have_the_closed_form_centroid() {
     let c = &controllers("rect.fz", text)[0];
     let got = Engine::new(c).eval(&[1.0]).unwrap();
     let want = (0.5 * 2.0 * 2.0 + 1.0 * 2.0 * 5.0) / (0.5 * 2.0 + 2.0);
-    assert!((got[0] - want).abs() < 1e-14, "centroid {} vs {want}", got[0]);
+    assert!(
+        (got[0] - want).abs() < 1e-14,
+        "centroid {} vs {want}",
+        got[0]
+    );
     // Total area 3, half 1.5: 1 from the first rectangle, then 0.5 into the second.
     assert!((got[1] - 4.5).abs() < 1e-14, "bisector {}", got[1]);
 }
@@ -235,8 +321,17 @@ fn sugeno_outputs_by_hand() {
     let weighted: f64 = weights.iter().zip(values).map(|(w, v)| w * v).sum();
     let total: f64 = weights.iter().sum();
     let got = engine.eval(&[x]).unwrap();
-    assert!((got[0] - weighted / total).abs() < 1e-14, "{} vs {}", got[0], weighted / total);
-    assert!((got[1] - weighted).abs() < 1e-14, "{} vs {weighted}", got[1]);
+    assert!(
+        (got[0] - weighted / total).abs() < 1e-14,
+        "{} vs {}",
+        got[0],
+        weighted / total
+    );
+    assert!(
+        (got[1] - weighted).abs() < 1e-14,
+        "{} vs {weighted}",
+        got[1]
+    );
 }
 
 #[test]
@@ -256,21 +351,58 @@ fn operators_and_hedges_give_textbook_strengths() {
         ("min", |a, b| a.min(b)),
         ("prod", |a, b| a * b),
         ("lukasiewicz", |a, b| (a + b - 1.0).max(0.0)),
-        ("drastic", |a, b| if a == 1.0 { b } else if b == 1.0 { a } else { 0.0 }),
+        ("drastic", |a, b| {
+            if a == 1.0 {
+                b
+            } else if b == 1.0 {
+                a
+            } else {
+                0.0
+            }
+        }),
         ("einstein", |a, b| a * b / (2.0 - (a + b - a * b))),
-        ("hamacher", |a, b| if a + b == 0.0 { 0.0 } else { a * b / (a + b - a * b) }),
+        ("hamacher", |a, b| {
+            if a + b == 0.0 {
+                0.0
+            } else {
+                a * b / (a + b - a * b)
+            }
+        }),
         ("nilpotent", |a, b| if a + b > 1.0 { a.min(b) } else { 0.0 }),
     ];
     let snorms: [(&str, fn(f64, f64) -> f64); 7] = [
         ("max", |a, b| a.max(b)),
         ("probsum", |a, b| a + b - a * b),
         ("bounded_sum", |a, b| (a + b).min(1.0)),
-        ("drastic_sum", |a, b| if a == 0.0 { b } else if b == 0.0 { a } else { 1.0 }),
+        ("drastic_sum", |a, b| {
+            if a == 0.0 {
+                b
+            } else if b == 0.0 {
+                a
+            } else {
+                1.0
+            }
+        }),
         ("einstein_sum", |a, b| (a + b) / (1.0 + a * b)),
-        ("hamacher_sum", |a, b| if a * b == 1.0 { 1.0 } else { (a + b - 2.0 * a * b) / (1.0 - a * b) }),
-        ("nilpotent_max", |a, b| if a + b < 1.0 { a.max(b) } else { 1.0 }),
+        ("hamacher_sum", |a, b| {
+            if a * b == 1.0 {
+                1.0
+            } else {
+                (a + b - 2.0 * a * b) / (1.0 - a * b)
+            }
+        }),
+        (
+            "nilpotent_max",
+            |a, b| if a + b < 1.0 { a.max(b) } else { 1.0 },
+        ),
     ];
-    let extremely = |m: f64| if m <= 0.5 { 2.0 * m * m } else { 1.0 - 2.0 * (1.0 - m) * (1.0 - m) };
+    let extremely = |m: f64| {
+        if m <= 0.5 {
+            2.0 * m * m
+        } else {
+            1.0 - 2.0 * (1.0 - m) * (1.0 - m)
+        }
+    };
     let inputs = [(0.3, 0.6), (0.8, 0.9), (1.0, 0.4), (0.0, 0.7), (0.5, 0.5)];
     for ((and_name, and), (or_name, or)) in tnorms.iter().zip(&snorms) {
         let text = format!(
@@ -302,7 +434,11 @@ fn operators_and_hedges_give_textbook_strengths() {
                 and(or(a, 1.0 - b), b),
             ];
             for (i, (got, want)) in trace.rule_strengths.iter().zip(want).enumerate() {
-                assert!((got - want).abs() < 1e-15, "and={and_name} or={or_name} rule {} at ({a}, {b}): {got} vs {want}", i + 1);
+                assert!(
+                    (got - want).abs() < 1e-15,
+                    "and={and_name} or={or_name} rule {} at ({a}, {b}): {got} vs {want}",
+                    i + 1
+                );
             }
         }
     }

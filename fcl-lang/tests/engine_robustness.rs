@@ -25,7 +25,9 @@ const MIXED: &str = "controller mixed {
 }";
 
 fn mixed() -> Controller {
-    compile(&SourceFile::new("mixed.fz", MIXED)).unwrap().remove(0)
+    compile(&SourceFile::new("mixed.fz", MIXED))
+        .unwrap()
+        .remove(0)
 }
 
 /// Any f64 a caller might pass: ordinary values, huge values, infinities and NaN.
@@ -43,15 +45,39 @@ fn check_controller(c: &Controller, inputs: &[f64]) -> Result<(), TestCaseError>
     let engine = Engine::new(c);
     let outputs = engine.eval(inputs).unwrap();
     for (o, value) in c.outputs.iter().zip(&outputs) {
-        prop_assert!(value.is_finite(), "{} = {value} for {inputs:?}", o.variable.name);
+        prop_assert!(
+            value.is_finite(),
+            "{} = {value} for {inputs:?}",
+            o.variable.name
+        );
         let r = o.variable.range;
-        prop_assert!((r.lo..=r.hi).contains(value), "{} = {value} outside its range", o.variable.name);
+        prop_assert!(
+            (r.lo..=r.hi).contains(value),
+            "{} = {value} outside its range",
+            o.variable.name
+        );
     }
     // Out-of-range (and infinite) inputs give exactly the output of the clamped input.
-    let clamped: Vec<f64> = inputs.iter().zip(&c.inputs).map(|(x, v)| if x.is_nan() { *x } else { x.clamp(v.range.lo, v.range.hi) }).collect();
+    let clamped: Vec<f64> = inputs
+        .iter()
+        .zip(&c.inputs)
+        .map(|(x, v)| {
+            if x.is_nan() {
+                *x
+            } else {
+                x.clamp(v.range.lo, v.range.hi)
+            }
+        })
+        .collect();
     let at_clamped = engine.eval(&clamped).unwrap();
     for (a, b) in outputs.iter().zip(&at_clamped) {
-        prop_assert_eq!(a.to_bits(), b.to_bits(), "{:?} vs clamped {:?}", inputs, clamped);
+        prop_assert_eq!(
+            a.to_bits(),
+            b.to_bits(),
+            "{:?} vs clamped {:?}",
+            inputs,
+            clamped
+        );
     }
     Ok(())
 }
@@ -126,7 +152,10 @@ fn linear_terms_skip_nan_inputs() {
 fn wrong_input_count_is_an_error_not_a_panic() {
     let pd = rules_file("pd.fz");
     let err = Engine::new(&pd).eval(&[0.1]).unwrap_err();
-    assert_eq!(err.to_string(), "controller `pd` has 2 inputs, 1 values were given");
+    assert_eq!(
+        err.to_string(),
+        "controller `pd` has 2 inputs, 1 values were given"
+    );
     let err = Engine::new(&pd).eval_named(&[("errr", 0.1)]).unwrap_err();
     assert_eq!(err.to_string(), "controller `pd` has no input `errr`");
 }

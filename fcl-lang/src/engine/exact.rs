@@ -339,7 +339,8 @@ pub fn bisector(pieces: &[Piece]) -> Option<f64> {
         return None;
     }
     let half = 0.5 * total;
-    let reached = |cumulative: f64, area: f64| area > 0.0 && cumulative + area >= half * (1.0 - 1e-12);
+    let reached =
+        |cumulative: f64, area: f64| area > 0.0 && cumulative + area >= half * (1.0 - 1e-12);
     let mut from_left = None;
     let mut cumulative = 0.0;
     for (piece, area) in pieces.iter().zip(&areas) {
@@ -353,7 +354,8 @@ pub fn bisector(pieces: &[Piece]) -> Option<f64> {
     cumulative = 0.0;
     for (piece, area) in pieces.iter().zip(&areas).rev() {
         if reached(cumulative, *area) {
-            from_right = Some(piece.a + solve_partial_area(piece, (area - (half - cumulative)).max(0.0)));
+            from_right =
+                Some(piece.a + solve_partial_area(piece, (area - (half - cumulative)).max(0.0)));
             break;
         }
         cumulative += area;

@@ -155,7 +155,11 @@ pub fn defuzzify(
             // An upper bound of the aggregated membership.
             let ceiling = match aggregation {
                 Aggregation::Sum => activations.iter().map(|a| a.degree).sum(),
-                _ => activations.iter().map(|a| a.degree).fold(0.0, f64::max).min(1.0),
+                _ => activations
+                    .iter()
+                    .map(|a| a.degree)
+                    .fold(0.0, f64::max)
+                    .min(1.0),
             };
             let leaves = leaves(&f, range, &cuts, ceiling);
             let area: f64 = leaves.iter().map(|l| l.area).sum();
@@ -200,7 +204,9 @@ fn leaves(f: &impl Fn(f64) -> f64, range: Range, cuts: &[f64], ceiling: f64) -> 
 /// from the left and from the right.
 fn bisector(f: &impl Fn(f64) -> f64, leaves: &[Leaf], range: Range, area: f64) -> Option<f64> {
     let half = 0.5 * area;
-    let reached = |cumulative: f64, leaf: &Leaf| leaf.area > 0.0 && cumulative + leaf.area >= half * (1.0 - 1e-12);
+    let reached = |cumulative: f64, leaf: &Leaf| {
+        leaf.area > 0.0 && cumulative + leaf.area >= half * (1.0 - 1e-12)
+    };
     // The x in `leaf` whose partial area from the leaf's left end is `target`.
     let solve = |leaf: &Leaf, target: f64| {
         let (mut lo, mut hi) = (leaf.a, leaf.b);

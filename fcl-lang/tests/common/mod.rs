@@ -14,8 +14,11 @@ impl Accumulator {
     /// Adds one term.
     pub fn add(&mut self, v: f64) {
         let t = self.total + v;
-        self.compensation +=
-            if self.total.abs() >= v.abs() { (self.total - t) + v } else { (v - t) + self.total };
+        self.compensation += if self.total.abs() >= v.abs() {
+            (self.total - t) + v
+        } else {
+            (v - t) + self.total
+        };
         self.total = t;
     }
 
@@ -72,7 +75,10 @@ impl Reference {
         let (name, rest) = term.split_once('(').unwrap();
         let body = rest.strip_suffix(')').unwrap().replace(['(', ')'], "");
         let p = body.split(',').map(|n| n.trim().parse().unwrap()).collect();
-        Reference { name: name.to_string(), p }
+        Reference {
+            name: name.to_string(),
+            p,
+        }
     }
 
     /// The membership of `x`, from the textbook formulas.
@@ -90,8 +96,16 @@ impl Reference {
             "ramp" => interpolate(&[(p[1], 1.0), (p[0], 0.0)], x),
             "gauss" => (-(x - p[0]).powi(2) / (2.0 * p[1] * p[1])).exp(),
             "gauss2" => {
-                let left = if x < p[0] { (-(x - p[0]).powi(2) / (2.0 * p[1] * p[1])).exp() } else { 1.0 };
-                let right = if x > p[2] { (-(x - p[2]).powi(2) / (2.0 * p[3] * p[3])).exp() } else { 1.0 };
+                let left = if x < p[0] {
+                    (-(x - p[0]).powi(2) / (2.0 * p[1] * p[1])).exp()
+                } else {
+                    1.0
+                };
+                let right = if x > p[2] {
+                    (-(x - p[2]).powi(2) / (2.0 * p[3] * p[3])).exp()
+                } else {
+                    1.0
+                };
                 left * right
             }
             "bell" => 1.0 / (1.0 + ((x - p[0]) / p[1]).abs().powf(2.0 * p[2])),
@@ -155,7 +169,8 @@ impl Sampled {
             None
         };
         let (xl, fl) = crossing(&mut self.xs.iter().copied().zip(self.mu.iter().copied())).unwrap();
-        let (xr, fr) = crossing(&mut self.xs.iter().copied().zip(self.mu.iter().copied()).rev()).unwrap();
+        let (xr, fr) =
+            crossing(&mut self.xs.iter().copied().zip(self.mu.iter().copied()).rev()).unwrap();
         let from_left = xl - 0.5 * self.h + self.h * fl;
         let from_right = xr + 0.5 * self.h - self.h * fr;
         0.5 * (from_left + from_right)
@@ -170,4 +185,3 @@ impl Sampled {
         (self.xs[first], self.xs[last])
     }
 }
-
