@@ -106,6 +106,8 @@ pub(crate) const SHAPES: &[(&str, &str)] = &[
 struct Scope<'a> {
     inputs: Vec<&'a ast::Variable>,
     outputs: Vec<&'a ast::Variable>,
+    /// Per variable, the names of its terms as lowered: a term's id is its position here.
+    lowered_terms: BTreeMap<String, Vec<String>>,
 }
 
 impl<'a> Scope<'a> {
@@ -140,6 +142,7 @@ impl Lowerer<'_> {
         let mut scope = Scope {
             inputs: Vec::new(),
             outputs: Vec::new(),
+            lowered_terms: BTreeMap::new(),
         };
         let mut names: BTreeMap<&str, Span> = BTreeMap::new();
         for item in &c.items {
@@ -187,16 +190,21 @@ impl Lowerer<'_> {
         }
 
         let settings = self.settings(c);
-        let inputs = scope
+        let inputs: Vec<Variable> = scope
             .inputs
             .iter()
             .map(|v| self.variable(v, &scope))
             .collect();
-        let outputs = scope
+        let outputs: Vec<Output> = scope
             .outputs
             .iter()
             .map(|v| self.output(v, &scope, &settings))
             .collect();
+        // Duplicates and terms whose shape failed are not in the IR: ids come from what is.
+        for v in inputs.iter().chain(outputs.iter().map(|o| &o.variable)) {
+            let names = v.terms.iter().map(|t| t.name.clone()).collect();
+            scope.lowered_terms.insert(v.name.clone(), names);
+        }
         let mut rules = Vec::new();
         for item in &c.items {
             match item {
@@ -711,9 +719,19 @@ impl Lowerer<'_> {
         }
     }
 
-    fn resolve_term(&mut self, v: &ast::Variable, term: &ast::Name) -> Option<TermId> {
-        if let Some(i) = v.terms.iter().position(|t| t.name.text == term.text) {
+    fn resolve_term(
+        &mut self,
+        v: &ast::Variable,
+        term: &ast::Name,
+        scope: &Scope<'_>,
+    ) -> Option<TermId> {
+        let lowered = scope.lowered_terms.get(&v.name.text);
+        if let Some(i) = lowered.and_then(|names| names.iter().position(|n| *n == term.text)) {
             return Some(TermId(i as u32));
+        }
+        if v.terms.iter().any(|t| t.name.text == term.text) {
+            // The term exists but its shape was rejected, already reported: no cascade.
+            return None;
         }
         let mut known: Vec<String> = Vec::new();
         for t in &v.terms {
@@ -777,7 +795,7 @@ impl Lowerer<'_> {
         scope: &Scope<'_>,
     ) -> Option<(InputId, TermId)> {
         let (id, index) = self.resolve_input(var, scope)?;
-        let term = self.resolve_term(scope.inputs[index], term)?;
+        let term = self.resolve_term(scope.inputs[index], term, scope)?;
         Some((id, term))
     }
 
@@ -828,7 +846,8 @@ impl Lowerer<'_> {
                 ok = false;
                 continue;
             };
-            let Some(term) = self.resolve_term(scope.outputs[output.index()], &c.term) else {
+            let Some(term) = self.resolve_term(scope.outputs[output.index()], &c.term, scope)
+            else {
                 ok = false;
                 continue;
             };
@@ -885,7 +904,7 @@ impl Lowerer<'_> {
             }
         }
         let columns: Vec<Option<TermId>> = match column {
-            Some((_, ci)) => self.labels(&t.columns, scope.inputs[ci], "column"),
+            Some((_, ci)) => self.labels(&t.columns, scope.inputs[ci], "column", scope),
             None => Vec::new(),
         };
         let mut rules = Vec::new();
@@ -935,15 +954,15 @@ impl Lowerer<'_> {
                 continue;
             }
             let row_term = match row {
-                Some((_, ri)) => self.resolve_term(scope.inputs[ri], &row_ast.label),
+                Some((_, ri)) => self.resolve_term(scope.inputs[ri], &row_ast.label, scope),
                 None => None,
             };
             for (index, (cell, column_term)) in row_ast.cells.iter().zip(&columns).enumerate() {
                 let ast::Cell::Term(cell_term) = cell else {
                     continue;
                 };
-                let out_term =
-                    output.and_then(|o| self.resolve_term(scope.outputs[o.index()], cell_term));
+                let out_term = output
+                    .and_then(|o| self.resolve_term(scope.outputs[o.index()], cell_term, scope));
                 let (
                     Some(output),
                     Some(out_term),
@@ -995,6 +1014,7 @@ impl Lowerer<'_> {
         labels: &[ast::Name],
         input: &ast::Variable,
         what: &str,
+        scope: &Scope<'_>,
     ) -> Vec<Option<TermId>> {
         let mut seen: BTreeMap<&str, Span> = BTreeMap::new();
         let mut out = Vec::new();
@@ -1013,7 +1033,7 @@ impl Lowerer<'_> {
                 out.push(None);
                 continue;
             }
-            out.push(self.resolve_term(input, label));
+            out.push(self.resolve_term(input, label, scope));
         }
         out
     }
@@ -1032,5 +1052,32 @@ fn plural(n: usize) -> &'static str {
         ""
     } else {
         "s"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{parse::parse, SourceFile};
+
+    #[test]
+    fn term_ids_index_the_lowered_terms_even_when_some_are_rejected() {
+        let text = "controller c {
+            input x in [0, 1] { a = ramp(0, 1)  a = ramp(1, 0)  bad = nonsense(1)  b = triangle(0, 0.5, 1) }
+            output y in [0, 1] { o = triangle(0, 0.5, 1) }
+            rules { if x is b then y is o  if x is bad then y is o }
+        }";
+        let (controllers, errors) = lower(&parse(&SourceFile::new("t.fz", text)).unwrap());
+        let codes: Vec<Code> = errors.iter().map(|e| e.code).collect();
+        // The duplicate and the unknown shape are reported; `x is bad` is not reported again.
+        assert_eq!(codes, [Code::DuplicateTerm, Code::UnknownShape]);
+        let c = &controllers[0];
+        let names: Vec<&str> = c.inputs[0].terms.iter().map(|t| t.name.as_str()).collect();
+        assert_eq!(names, ["a", "b"]);
+        assert_eq!(c.rules.len(), 1);
+        let Expr::Is { term, .. } = &c.rules[0].antecedent else {
+            panic!("a proposition")
+        };
+        assert_eq!(c.inputs[0].terms[term.index()].name, "b");
     }
 }

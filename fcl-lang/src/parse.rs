@@ -30,7 +30,17 @@ pub fn parse(file: &SourceFile) -> Result<File, Diagnostic> {
         .into_inner()
         .filter(|p| p.as_rule() == Rule::controller)
         .map(controller)
-        .collect();
+        .collect::<Vec<_>>();
+    if controllers.is_empty() {
+        let end = file.text.len();
+        return Err(Diagnostic::new(
+            Code::Syntax,
+            "no controller in this file",
+            Span::new(end, end),
+        )
+        .with_primary("the file ends without a controller")
+        .with_help("a file holds one or more `controller NAME { ... }` blocks"));
+    }
     Ok(File { controllers })
 }
 
@@ -68,6 +78,16 @@ fn check_nesting(file: &SourceFile, root: &Pair<'_, Rule>) -> Result<(), Diagnos
     Ok(())
 }
 
+/// The pair's span without its leading `///` lines: what a snippet of the item should show.
+fn span_after_docs(pair: &Pair<'_, Rule>) -> Span {
+    let start = pair
+        .clone()
+        .into_inner()
+        .find(|p| p.as_rule() != Rule::doc)
+        .map_or(pair.as_span().start(), |p| p.as_span().start());
+    Span::new(start, pair.as_span().end())
+}
+
 fn name(pair: Pair<'_, Rule>) -> Name {
     Name {
         text: pair.as_str().to_string(),
@@ -93,7 +113,7 @@ fn doc_text(pair: Pair<'_, Rule>) -> String {
 }
 
 fn controller(pair: Pair<'_, Rule>) -> Controller {
-    let span = pair.as_span().into();
+    let span = span_after_docs(&pair);
     let mut doc = Vec::new();
     let mut controller_name = None;
     let mut items = Vec::new();
@@ -121,7 +141,7 @@ fn controller(pair: Pair<'_, Rule>) -> Controller {
 }
 
 fn variable(pair: Pair<'_, Rule>) -> Variable {
-    let span = pair.as_span().into();
+    let span = span_after_docs(&pair);
     let mut doc = Vec::new();
     let mut kind = VarKind::Input;
     let mut var_name = None;
@@ -250,7 +270,7 @@ fn setting(pair: Pair<'_, Rule>) -> Setting {
 }
 
 fn rule(pair: Pair<'_, Rule>) -> crate::ast::Rule {
-    let mut span: Span = pair.as_span().into();
+    let mut span = span_after_docs(&pair);
     let mut doc = Vec::new();
     let mut antecedent = None;
     let mut consequents = Vec::new();
@@ -359,7 +379,7 @@ fn consequent(pair: Pair<'_, Rule>) -> Consequent {
 }
 
 fn table(pair: Pair<'_, Rule>) -> Table {
-    let span = pair.as_span().into();
+    let span = span_after_docs(&pair);
     let mut doc = Vec::new();
     let mut names = Vec::new();
     let mut columns = Vec::new();

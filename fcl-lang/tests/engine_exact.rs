@@ -16,6 +16,12 @@ fn rules_file(name: &str) -> Vec<Controller> {
     controllers(name, &std::fs::read_to_string(path).unwrap())
 }
 
+/// Vertices of a polygon, in order.
+type Polygon = &'static [(f64, f64)];
+
+/// An operator's name in `.fz` and its textbook formula.
+type NamedNorm = (&'static str, fn(f64, f64) -> f64);
+
 /// Centroid of a polygon whose vertices run along the set's upper edge and back along y = 0.
 fn polygon_centroid(vertices: &[(f64, f64)]) -> f64 {
     let mut area = 0.0;
@@ -77,7 +83,7 @@ fn pd_matches_hand_drawn_polygons() {
     let pd = &rules_file("pd.fz")[0];
     let engine = Engine::new(pd);
     // (error, rate, upper edge of the aggregated set, drawn by hand from the Macvicar-Whelan table)
-    let cases: [(f64, f64, &[(f64, f64)]); 12] = [
+    let cases: [(f64, f64, Polygon); 12] = [
         (0.0, 0.0, &[(-0.5, 0.0), (0.0, 1.0), (0.5, 0.0)]),
         (0.5, 0.0, &[(0.0, 0.0), (0.5, 1.0), (1.0, 0.0)]),
         (-0.5, 0.0, &[(-1.0, 0.0), (-0.5, 1.0), (0.0, 0.0)]),
@@ -347,7 +353,7 @@ fn sugeno_results_are_clamped_to_the_range() {
 
 #[test]
 fn operators_and_hedges_give_textbook_strengths() {
-    let tnorms: [(&str, fn(f64, f64) -> f64); 7] = [
+    let tnorms: [NamedNorm; 7] = [
         ("min", |a, b| a.min(b)),
         ("prod", |a, b| a * b),
         ("lukasiewicz", |a, b| (a + b - 1.0).max(0.0)),
@@ -370,7 +376,7 @@ fn operators_and_hedges_give_textbook_strengths() {
         }),
         ("nilpotent", |a, b| if a + b > 1.0 { a.min(b) } else { 0.0 }),
     ];
-    let snorms: [(&str, fn(f64, f64) -> f64); 7] = [
+    let snorms: [NamedNorm; 7] = [
         ("max", |a, b| a.max(b)),
         ("probsum", |a, b| a + b - a * b),
         ("bounded_sum", |a, b| (a + b).min(1.0)),
