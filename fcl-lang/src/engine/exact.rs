@@ -329,44 +329,54 @@ pub fn centroid(range: Range, pieces: &[Piece]) -> Option<f64> {
 
 /// The bisector, or `None` for a set with no area.
 ///
-/// It is the midpoint of the first x with half the area to its left and the last x with half
-/// the area to its right: one point unless a gap in the set straddles the half-way mark, in
-/// which case it is the middle of the gap (rounding cannot then push it to either edge).
+/// It is the midpoint of a sweep from the left and a sweep from the right, each stopping where
+/// the area it has passed reaches half the total (less 1e-12 of it, so that rounding cannot
+/// carry a sweep across a gap). That is one point unless a gap in the set straddles the
+/// half-way mark, in which case it is the middle of the gap. Every piece contributes either its
+/// whole width or a partial one, so the same sum is computed without branches by the generator.
 pub fn bisector(pieces: &[Piece]) -> Option<f64> {
     let areas: Vec<f64> = pieces.iter().map(|p| p.integral_to(p.width())).collect();
     let total: f64 = areas.iter().sum();
-    if total <= 0.0 {
+    if total <= 0.0 || pieces.is_empty() {
         return None;
     }
-    let half = 0.5 * total;
-    let reached =
-        |cumulative: f64, area: f64| area > 0.0 && cumulative + area >= half * (1.0 - 1e-12);
-    let mut from_left = None;
+    let target = 0.5 * total * (1.0 - 1e-12);
+    let mut from_left = pieces[0].a;
     let mut cumulative = 0.0;
     for (piece, area) in pieces.iter().zip(&areas) {
-        if reached(cumulative, *area) {
-            from_left = Some(piece.a + solve_partial_area(piece, half - cumulative));
-            break;
-        }
+        let left = target - cumulative;
+        from_left += if left >= *area {
+            piece.width()
+        } else {
+            solve_partial_area(piece, left.max(0.0))
+        };
         cumulative += area;
     }
-    let mut from_right = None;
+    let mut from_right = pieces[pieces.len() - 1].b;
     cumulative = 0.0;
     for (piece, area) in pieces.iter().zip(&areas).rev() {
-        if reached(cumulative, *area) {
-            from_right =
-                Some(piece.a + solve_partial_area(piece, (area - (half - cumulative)).max(0.0)));
-            break;
-        }
+        let left = target - cumulative;
+        from_right -= if left >= *area {
+            piece.width()
+        } else if left <= 0.0 {
+            0.0
+        } else {
+            piece.width() - solve_partial_area(piece, area - left)
+        };
         cumulative += area;
     }
-    Some(0.5 * (from_left? + from_right?))
+    Some(0.5 * (from_left + from_right))
 }
 
 /// `s` in `[0, w]` with `integral_0^s P = target`.
 fn solve_partial_area(piece: &Piece, target: f64) -> f64 {
     let w = piece.width();
+    if target <= 0.0 {
+        return 0.0;
+    }
     let s = match piece.poly.as_slice() {
+        // A piece with no area cannot hold a positive target: it is passed whole.
+        [c0] if *c0 <= 0.0 => w,
         [c0] => target / c0,
         [c0, c1] => {
             // c0 s + c1 s^2 / 2 = target, in the form that does not cancel.

@@ -93,8 +93,12 @@ fn gk15(f: &impl Fn(f64) -> f64, a: f64, b: f64, origin: f64) -> (f64, f64, f64)
             }
         }
     }
-    let error = ((k_area - g_area) * half).abs()
-        + ((k_moment - g_moment) * half).abs() / (b - a).max(f64::MIN_POSITIVE);
+    // The moment's error, divided by the largest lever arm in the interval, is in area units.
+    let lever = (b - origin)
+        .abs()
+        .max((a - origin).abs())
+        .max(f64::MIN_POSITIVE);
+    let error = ((k_area - g_area) * half).abs() + ((k_moment - g_moment) * half).abs() / lever;
     (k_area * half, k_moment * half, error)
 }
 
