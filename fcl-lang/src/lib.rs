@@ -19,6 +19,8 @@
 
 pub mod ast;
 pub mod check;
+#[cfg(feature = "codegen")]
+pub mod codegen;
 pub mod diag;
 pub mod display;
 pub mod engine;

@@ -255,7 +255,7 @@ pub fn sugeno_value(shape: &Shape, inputs: &[f64]) -> f64 {
             .iter()
             .zip(inputs)
             .filter(|(_, x)| !x.is_nan())
-            .fold(*constant, |acc, (c, x)| c.mul_add(*x, acc)),
+            .fold(*constant, |acc, (c, x)| c * x + acc),
         _ => 0.0,
     }
 }

@@ -1,0 +1,459 @@
+//! Straight-line statements for one `eval`: inputs, memberships, rule strengths, Sugeno outputs.
+
+use proc_macro2::{Ident, Literal, TokenStream};
+use quote::{format_ident, quote};
+
+use super::{CodegenError, Float};
+use crate::ir::{Aggregation, Controller, Expr, Hedge, Output, SNorm, Shape, TNorm};
+
+/// Accumulates `let` statements with fresh names.
+pub(super) struct Emitter {
+    float: Float,
+    next: usize,
+    /// The statements of `eval_traced`, in order.
+    pub statements: Vec<TokenStream>,
+    needs_sqrt: bool,
+}
+
+/// What the body computes, as expressions over its statements' names.
+pub(super) struct Body {
+    /// One expression per output.
+    pub outputs: Vec<TokenStream>,
+    /// One expression per rule.
+    pub strengths: Vec<TokenStream>,
+}
+
+impl Emitter {
+    pub fn new(float: Float) -> Self {
+        Emitter {
+            float,
+            next: 0,
+            statements: Vec::new(),
+            needs_sqrt: false,
+        }
+    }
+
+    pub fn float_type(&self) -> TokenStream {
+        match self.float {
+            Float::F64 => quote!(f64),
+            Float::F32 => quote!(f32),
+        }
+    }
+
+    /// A typed literal.
+    pub fn lit(&self, value: f64) -> TokenStream {
+        let ty = self.float_type();
+        if value.is_infinite() {
+            return if value > 0.0 {
+                quote!(#ty::INFINITY)
+            } else {
+                quote!(#ty::NEG_INFINITY)
+            };
+        }
+        let literal = match self.float {
+            Float::F64 => Literal::f64_suffixed(value),
+            Float::F32 => Literal::f32_suffixed(value as f32),
+        };
+        quote!(#literal)
+    }
+
+    /// Binds `value` to a fresh name and returns the name.
+    pub fn bind(&mut self, value: TokenStream) -> Ident {
+        let name = format_ident!("v{}", self.next);
+        self.next += 1;
+        let ty = self.float_type();
+        self.statements.push(quote!(let #name: #ty = #value;));
+        name
+    }
+
+    /// `sqrt(x)` for `x >= 0` without `std`.
+    pub fn sqrt(&mut self, x: TokenStream) -> TokenStream {
+        self.needs_sqrt = true;
+        quote!(Self::__sqrt(#x))
+    }
+
+    /// Private helper functions the statements call.
+    pub fn helpers(&self) -> TokenStream {
+        if !self.needs_sqrt {
+            return TokenStream::new();
+        }
+        let ty = self.float_type();
+        // Reciprocal square root from the exponent bits, then Newton steps: full precision in
+        // a fixed number of operations, and `core` has no `sqrt`.
+        let (bits, magic, steps) = match self.float {
+            Float::F64 => (quote!(u64), quote!(0x5FE6_EB50_C7B5_37A9u64), 4),
+            Float::F32 => (quote!(u32), quote!(0x5F37_59DFu32), 3),
+        };
+        let newton = (0..steps).map(|_| quote!(let y = y * (1.5 - 0.5 * x * y * y);));
+        quote! {
+            #[inline(always)]
+            fn __sqrt(x: #ty) -> #ty {
+                let positive = x > 0.0;
+                let x = if positive { x } else { 1.0 };
+                let y = #ty::from_bits(#magic - (x.to_bits() >> 1) as #bits);
+                #(#newton)*
+                let r = x * y;
+                let r = r + 0.5 * y * (x - r * r);
+                if positive { r } else { 0.0 }
+            }
+        }
+    }
+
+    pub fn body(&mut self, c: &Controller, fields: &[Ident]) -> Result<Body, CodegenError> {
+        let zero = self.lit(0.0);
+        // Inputs: NaN flag, clamped value, memberships (0 for NaN).
+        let mut memberships: Vec<Vec<Ident>> = Vec::new();
+        let mut linear_inputs: Vec<Ident> = Vec::new();
+        for (v, field) in c.inputs.iter().zip(fields) {
+            let (lo, hi) = (self.lit(v.range.lo), self.lit(v.range.hi));
+            let raw = self.bind(quote!(input.#field));
+            let ok = format_ident!("{}_ok", raw);
+            self.statements.push(quote!(let #ok: bool = #raw == #raw;));
+            // `max` maps NaN to `lo`; the flag masks it.
+            let x = self.bind(quote!(#raw.max(#lo).min(#hi)));
+            linear_inputs.push(self.bind(quote!(if #ok { #x } else { #zero })));
+            let mut terms = Vec::new();
+            for t in &v.terms {
+                let m = membership(self, &t.shape, &quote!(#x));
+                terms.push(self.bind(quote!(if #ok { #m } else { #zero })));
+            }
+            memberships.push(terms);
+        }
+        let mut strengths = Vec::new();
+        for r in &c.rules {
+            let s = self.expr(&r.antecedent, &memberships, c.operators.and, c.operators.or);
+            strengths.push(self.bind(s));
+        }
+        let mut outputs = Vec::new();
+        for (index, o) in c.outputs.iter().enumerate() {
+            // Each conclusion for this output: (term index, activation).
+            let mut conclusions = Vec::new();
+            for (r, s) in c.rules.iter().zip(&strengths) {
+                for q in r.consequents.iter().filter(|q| q.output.index() == index) {
+                    let degree = if q.weight == 1.0 {
+                        quote!(#s)
+                    } else {
+                        let w = self.lit(q.weight);
+                        quote!(#s * #w)
+                    };
+                    conclusions.push((q.term.index(), self.bind(degree)));
+                }
+            }
+            let value = if o.defuzzifier.is_weighted() {
+                self.sugeno(o, &conclusions, c.operators.aggregation, &linear_inputs)
+            } else {
+                super::mamdani::generate(self, c, o, &conclusions)?
+            };
+            outputs.push(quote!(#value));
+        }
+        Ok(Body {
+            outputs,
+            strengths: strengths.iter().map(|s| quote!(#s)).collect(),
+        })
+    }
+
+    fn expr(&mut self, e: &Expr, m: &[Vec<Ident>], and: TNorm, or: SNorm) -> TokenStream {
+        match e {
+            Expr::Is {
+                input,
+                hedges,
+                term,
+                ..
+            } => {
+                let base = &m[input.index()][term.index()];
+                let mut value = quote!(#base);
+                for h in hedges.iter().rev() {
+                    let v = self.bind(value);
+                    value = self.hedge(*h, &v);
+                }
+                value
+            }
+            Expr::And(items, _) | Expr::Or(items, _) => {
+                let is_and = matches!(e, Expr::And(..));
+                let mut acc = {
+                    let first = self.expr(&items[0], m, and, or);
+                    self.bind(first)
+                };
+                for item in &items[1..] {
+                    let next = self.expr(item, m, and, or);
+                    let next = self.bind(next);
+                    let combined = if is_and {
+                        self.tnorm(and, &acc, &next)
+                    } else {
+                        self.snorm(or, &acc, &next)
+                    };
+                    acc = self.bind(combined);
+                }
+                quote!(#acc)
+            }
+            Expr::Not(inner, _) => {
+                let v = self.expr(inner, m, and, or);
+                let one = self.lit(1.0);
+                quote!(#one - (#v))
+            }
+        }
+    }
+
+    fn hedge(&mut self, h: Hedge, m: &Ident) -> TokenStream {
+        let (one, two, half) = (self.lit(1.0), self.lit(2.0), self.lit(0.5));
+        match h {
+            Hedge::Not => quote!(#one - #m),
+            Hedge::Very => quote!(#m * #m),
+            Hedge::Somewhat => self.sqrt(quote!(#m)),
+            Hedge::Extremely => {
+                let low = self.bind(quote!(#two * #m * #m));
+                let r = self.bind(quote!(#one - #m));
+                let high = self.bind(quote!(#one - #two * #r * #r));
+                quote!(if #m <= #half { #low } else { #high })
+            }
+        }
+    }
+
+    pub fn tnorm(&mut self, t: TNorm, a: &Ident, b: &Ident) -> TokenStream {
+        let (zero, one, two) = (self.lit(0.0), self.lit(1.0), self.lit(2.0));
+        match t {
+            TNorm::Min => quote!(#a.min(#b)),
+            TNorm::Prod => quote!(#a * #b),
+            TNorm::Lukasiewicz => quote!((#a + #b - #one).max(#zero)),
+            TNorm::Drastic => quote!(if #b == #one { #a } else if #a == #one { #b } else { #zero }),
+            TNorm::Einstein => quote!(#a * #b / (#two - (#a + #b - #a * #b))),
+            TNorm::Hamacher => {
+                let den = self.bind(quote!(#a + #b - #a * #b));
+                let q = self.bind(quote!(#a * #b / #den));
+                quote!(if #den == #zero { #zero } else { #q })
+            }
+            TNorm::Nilpotent => {
+                let m = self.bind(quote!(#a.min(#b)));
+                quote!(if #a + #b > #one { #m } else { #zero })
+            }
+        }
+    }
+
+    pub fn snorm(&mut self, s: SNorm, a: &Ident, b: &Ident) -> TokenStream {
+        let (zero, one, two) = (self.lit(0.0), self.lit(1.0), self.lit(2.0));
+        match s {
+            SNorm::Max => quote!(#a.max(#b)),
+            SNorm::ProbSum => quote!(#a + #b - #a * #b),
+            SNorm::BoundedSum => quote!((#a + #b).min(#one)),
+            SNorm::DrasticSum => {
+                quote!(if #b == #zero { #a } else if #a == #zero { #b } else { #one })
+            }
+            SNorm::EinsteinSum => quote!((#a + #b) / (#one + #a * #b)),
+            SNorm::HamacherSum => {
+                let den = self.bind(quote!(#one - #a * #b));
+                let q = self.bind(quote!((#a + #b - #two * #a * #b) / #den));
+                quote!(if #den == #zero { #one } else { #q })
+            }
+            SNorm::NilpotentMax => {
+                let m = self.bind(quote!(#a.max(#b)));
+                quote!(if #a + #b < #one { #m } else { #one })
+            }
+        }
+    }
+
+    /// Combines two implied degrees with the aggregation operator.
+    pub fn aggregate(&self, agg: Aggregation, a: &TokenStream, b: &TokenStream) -> TokenStream {
+        let one = self.lit(1.0);
+        match agg {
+            Aggregation::Max => quote!((#a).max(#b)),
+            Aggregation::Sum => quote!(#a + #b),
+            Aggregation::ProbSum => quote!(#a + #b - (#a) * (#b)),
+            Aggregation::BoundedSum => quote!((#a + #b).min(#one)),
+        }
+    }
+
+    fn sugeno(
+        &mut self,
+        o: &Output,
+        conclusions: &[(usize, Ident)],
+        agg: Aggregation,
+        inputs: &[Ident],
+    ) -> Ident {
+        let zero = self.lit(0.0);
+        let mut weight_sum = self.bind(quote!(#zero));
+        let mut weighted = self.bind(quote!(#zero));
+        for (t, term) in o.variable.terms.iter().enumerate() {
+            let mut w = self.bind(quote!(#zero));
+            for (_, d) in conclusions.iter().filter(|(ti, _)| *ti == t) {
+                let combined = self.aggregate(agg, &quote!(#w), &quote!(#d));
+                w = self.bind(combined);
+            }
+            let value = match &term.shape {
+                Shape::Constant { value } => self.lit(*value),
+                Shape::Singleton { x } => self.lit(*x),
+                Shape::Linear {
+                    coefficients,
+                    constant,
+                } => {
+                    let c0 = self.lit(*constant);
+                    let mut acc = quote!(#c0);
+                    for (c, x) in coefficients.iter().zip(inputs) {
+                        if *c != 0.0 {
+                            let c = self.lit(*c);
+                            acc = quote!(#c * #x + (#acc));
+                        }
+                    }
+                    acc
+                }
+                _ => quote!(#zero),
+            };
+            let value = self.bind(value);
+            weight_sum = self.bind(quote!(#weight_sum + #w));
+            weighted = self.bind(quote!(#weighted + #w * #value));
+        }
+        let (lo, hi, default) = (
+            self.lit(o.variable.range.lo),
+            self.lit(o.variable.range.hi),
+            self.lit(o.default),
+        );
+        let result = match o.defuzzifier {
+            crate::ir::Defuzzifier::WeightedSum => quote!(#weighted),
+            _ => quote!(#weighted / #weight_sum),
+        };
+        let result = self.bind(result);
+        self.bind(quote!(if #weight_sum > #zero { #result.max(#lo).min(#hi) } else { #default }))
+    }
+}
+
+/// The membership of the (clamped, non-NaN) value `x` in `shape`, as an expression.
+pub(super) fn membership(e: &mut Emitter, shape: &Shape, x: &TokenStream) -> TokenStream {
+    let l = |v: f64| e.lit(v);
+    let (zero, one, half, two) = (l(0.0), l(1.0), l(0.5), l(2.0));
+    let step_up = |a: f64, e: &Emitter| {
+        let a_l = e.lit(a);
+        quote!(if #x >= #a_l { #one } else { #zero })
+    };
+    let rising = |a: f64, b: f64, e: &Emitter| {
+        if a == b {
+            step_up(a, e)
+        } else {
+            let (a, ba) = (e.lit(a), e.lit(b - a));
+            quote!((#x - #a) / #ba)
+        }
+    };
+    let falling = |c: f64, d: f64, e: &Emitter| {
+        if c == d {
+            let d = e.lit(d);
+            quote!(if #x <= #d { #one } else { #zero })
+        } else {
+            let (d_l, dc) = (e.lit(d), e.lit(d - c));
+            quote!((#d_l - #x) / #dc)
+        }
+    };
+    match *shape {
+        Shape::Triangle { a, b, c } => {
+            let (r, f) = (rising(a, b, e), falling(b, c, e));
+            quote!((#r).min(#f).max(#zero))
+        }
+        Shape::Trapezoid { a, b, c, d } => {
+            let (r, f) = (rising(a, b, e), falling(c, d, e));
+            quote!((#r).min(#f).min(#one).max(#zero))
+        }
+        Shape::Rectangle { start, end } => {
+            let (s, t) = (l(start), l(end));
+            quote!(if #x >= #s && #x <= #t { #one } else { #zero })
+        }
+        Shape::Ramp { start, end } => {
+            let (s, w) = (l(start), l(end - start));
+            quote!(((#x - #s) / #w).max(#zero).min(#one))
+        }
+        Shape::Points(ref p) => {
+            // y0 + sum of each segment's rise times the clamped fraction of it covered.
+            let y0 = l(p[0].1);
+            let mut acc = quote!(#y0);
+            for w in p.windows(2) {
+                let ((x0, y0), (x1, y1)) = (w[0], w[1]);
+                if y1 == y0 {
+                    continue;
+                }
+                let (x0, dx, dy) = (l(x0), l(x1 - x0), l(y1 - y0));
+                acc = quote!(#acc + #dy * ((#x - #x0) / #dx).max(#zero).min(#one));
+            }
+            acc
+        }
+        Shape::Gauss { mean, sigma } => {
+            let (m, s) = (l(mean), l(sigma));
+            quote!({ let z = (#x - #m) / #s; (-#half * z * z).exp() })
+        }
+        Shape::Gauss2 {
+            mean1,
+            sigma1,
+            mean2,
+            sigma2,
+        } => {
+            let (m1, s1, m2, s2) = (l(mean1), l(sigma1), l(mean2), l(sigma2));
+            quote!({
+                let z1 = (#x - #m1) / #s1;
+                let z2 = (#x - #m2) / #s2;
+                let left = if #x < #m1 { (-#half * z1 * z1).exp() } else { #one };
+                let right = if #x > #m2 { (-#half * z2 * z2).exp() } else { #one };
+                left * right
+            })
+        }
+        Shape::Bell {
+            center,
+            width,
+            slope,
+        } => {
+            let (c, w, s) = (l(center), l(width), l(2.0 * slope));
+            quote!(#one / (#one + ((#x - #c) / #w).abs().powf(#s)))
+        }
+        Shape::Sigmoid { inflection, slope } => sigmoid(e, x, inflection, slope),
+        Shape::DSigmoid {
+            left,
+            rising,
+            falling,
+            right,
+        } => {
+            let (a, b) = (sigmoid(e, x, left, rising), sigmoid(e, x, right, falling));
+            quote!(((#a) - (#b)).abs())
+        }
+        Shape::PSigmoid {
+            left,
+            rising,
+            falling,
+            right,
+        } => {
+            let (a, b) = (sigmoid(e, x, left, rising), sigmoid(e, x, right, falling));
+            quote!((#a) * (#b))
+        }
+        Shape::S { start, end } => s_curve(e, x, start, end),
+        Shape::Z { start, end } => {
+            let s = s_curve(e, x, start, end);
+            quote!(#one - (#s))
+        }
+        Shape::Pi { a, b, c, d } => {
+            let (rise, fall) = (s_curve(e, x, a, b), s_curve(e, x, c, d));
+            let c = l(c);
+            quote!(if #x <= #c { #rise } else { #one - (#fall) })
+        }
+        Shape::Singleton { x: at } => {
+            let at = l(at);
+            quote!(if #x == #at { #one } else { #zero })
+        }
+        Shape::Constant { .. } | Shape::Linear { .. } => {
+            let _ = two;
+            quote!(#zero)
+        }
+    }
+}
+
+fn sigmoid(e: &Emitter, x: &TokenStream, inflection: f64, slope: f64) -> TokenStream {
+    let (one, c, a) = (e.lit(1.0), e.lit(inflection), e.lit(slope));
+    quote!(#one / (#one + (-#a * (#x - #c)).exp()))
+}
+
+fn s_curve(e: &Emitter, x: &TokenStream, start: f64, end: f64) -> TokenStream {
+    let (zero, one, two) = (e.lit(0.0), e.lit(1.0), e.lit(2.0));
+    let (a, b, m, w) = (
+        e.lit(start),
+        e.lit(end),
+        e.lit(0.5 * (start + end)),
+        e.lit(end - start),
+    );
+    quote!({
+        let t1 = (#x - #a) / #w;
+        let t2 = (#x - #b) / #w;
+        if #x <= #a { #zero } else if #x >= #b { #one } else if #x <= #m { #two * t1 * t1 } else { #one - #two * t2 * t2 }
+    })
+}

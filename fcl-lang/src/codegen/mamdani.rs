@@ -1,0 +1,438 @@
+//! Exact, branch-free defuzzification of piecewise-linear Mamdani outputs.
+
+use proc_macro2::{Ident, TokenStream};
+use quote::quote;
+
+use super::emit::Emitter;
+use super::CodegenError;
+use crate::ir::{Aggregation, Controller, Defuzzifier, Implication, Output, Shape};
+
+/// One term's membership on a cut `[p, q]`, where it is linear: its values at both ends.
+#[derive(Debug, Clone, Copy)]
+struct Line {
+    term: usize,
+    at_p: f64,
+    at_q: f64,
+}
+
+/// A piece of the aggregated set between two points, with its values there.
+struct Piece {
+    u: Ident,
+    v: Ident,
+    mu_u: Ident,
+    mu_v: Ident,
+}
+
+/// The value of this output, bound to a name in the emitter's statements.
+pub(super) fn generate(
+    e: &mut Emitter,
+    c: &Controller,
+    o: &Output,
+    conclusions: &[(usize, Ident)],
+) -> Result<Ident, CodegenError> {
+    let unsupported = |what: &str| CodegenError::Unsupported {
+        controller: c.name.clone(),
+        output: o.variable.name.clone(),
+        what: what.to_string(),
+    };
+    if let Some(t) = o
+        .variable
+        .terms
+        .iter()
+        .find(|t| !t.shape.is_piecewise_linear())
+    {
+        return Err(unsupported(&format!(
+            "the curved term `{}` ({})",
+            t.name,
+            t.shape.keyword()
+        )));
+    }
+    let ops = c.operators;
+    if ops.aggregation == Aggregation::ProbSum {
+        return Err(unsupported(
+            "`aggregation = probsum` (its pieces are not linear)",
+        ));
+    }
+    if !super::exact_defuzzifier(o.defuzzifier) {
+        return Err(unsupported("this defuzzifier"));
+    }
+    let range = o.variable.range;
+    let default = e.lit(o.default);
+    let mut used: Vec<usize> = conclusions.iter().map(|(t, _)| *t).collect();
+    used.sort_unstable();
+    used.dedup();
+    if used.is_empty() {
+        return Ok(e.bind(default));
+    }
+
+    // With max aggregation, conclusions naming one term combine into one degree first:
+    // max_r min(d_r, m) = min(max_r d_r, m), and likewise for the product.
+    let zero = e.lit(0.0);
+    let merged: Vec<(usize, Ident)> = if ops.aggregation == Aggregation::Max {
+        used.iter()
+            .map(|t| {
+                let mut d = e.bind(quote!(#zero));
+                for (_, degree) in conclusions.iter().filter(|(ti, _)| ti == t) {
+                    d = e.bind(quote!(#d.max(#degree)));
+                }
+                (*t, d)
+            })
+            .collect()
+    } else {
+        conclusions.to_vec()
+    };
+
+    let shapes: Vec<&Shape> = o.variable.terms.iter().map(|t| &t.shape).collect();
+    let cuts = static_cuts(
+        range.lo,
+        range.hi,
+        &used,
+        &shapes,
+        ops.aggregation == Aggregation::Max,
+    );
+    let lo = e.lit(range.lo);
+    let mut pieces: Vec<Piece> = Vec::new();
+    for w in cuts.windows(2) {
+        let (p, q) = (w[0], w[1]);
+        let lines: Vec<Line> = used
+            .iter()
+            .map(|t| line(shapes[*t], *t, p, q))
+            .filter(|l| l.at_p != 0.0 || l.at_q != 0.0)
+            .collect();
+        let (p_lit, q_lit) = (e.lit(p), e.lit(q));
+        let p_id = e.bind(quote!(#p_lit));
+        let q_id = e.bind(quote!(#q_lit));
+        if lines.is_empty() {
+            let z = e.bind(quote!(#zero));
+            pieces.push(Piece {
+                u: p_id,
+                v: q_id,
+                mu_u: z.clone(),
+                mu_v: z,
+            });
+            continue;
+        }
+        let candidates = candidates(e, &lines, &merged, ops.implication, ops.aggregation, p, q);
+        let sorted = sorting_network(e, candidates);
+        let mut points = vec![p_id];
+        points.extend(sorted);
+        points.push(q_id);
+        let values: Vec<Ident> = points
+            .iter()
+            .map(|x| {
+                let value = aggregated_at(
+                    e,
+                    &lines,
+                    &merged,
+                    ops.implication,
+                    ops.aggregation,
+                    p,
+                    q,
+                    x,
+                );
+                e.bind(value)
+            })
+            .collect();
+        for i in 0..points.len() - 1 {
+            let (u, v) = (points[i].clone(), points[i + 1].clone());
+            let (mu_u, mu_v) = (values[i].clone(), values[i + 1].clone());
+            if ops.aggregation == Aggregation::BoundedSum {
+                // The unbounded sum is linear on [u, v]; split where it crosses 1.
+                let one = e.lit(1.0);
+                let cross = e.bind(
+                    quote!((#u + (#one - #mu_u) * (#v - #u) / (#mu_v - #mu_u)).max(#u).min(#v)),
+                );
+                let at_cross =
+                    e.bind(quote!((#mu_u + (#mu_v - #mu_u) * (#cross - #u) / (#v - #u)).min(#one)));
+                let bu = e.bind(quote!(#mu_u.min(#one)));
+                let bv = e.bind(quote!(#mu_v.min(#one)));
+                pieces.push(Piece {
+                    u: u.clone(),
+                    v: cross.clone(),
+                    mu_u: bu,
+                    mu_v: at_cross.clone(),
+                });
+                pieces.push(Piece {
+                    u: cross,
+                    v,
+                    mu_u: at_cross,
+                    mu_v: bv,
+                });
+            } else {
+                pieces.push(Piece { u, v, mu_u, mu_v });
+            }
+        }
+    }
+
+    let (lo_v, hi_v) = (lo.clone(), e.lit(range.hi));
+    let value = match o.defuzzifier {
+        Defuzzifier::Centroid => {
+            let (half, sixth) = (e.lit(0.5), e.lit(1.0 / 6.0));
+            let two = e.lit(2.0);
+            let mut area = e.bind(quote!(#zero));
+            let mut moment = e.bind(quote!(#zero));
+            for Piece { u, v, mu_u, mu_v } in &pieces {
+                let h = e.bind(quote!(#v - #u));
+                area = e.bind(quote!(#area + #h * (#mu_u + #mu_v) * #half));
+                moment = e.bind(quote!(
+                    #moment + #h * #sixth * ((#u - #lo) * (#two * #mu_u + #mu_v) + (#v - #lo) * (#mu_u + #two * #mu_v))
+                ));
+            }
+            let centroid = e.bind(quote!(#lo + #moment / #area));
+            quote!(if #area > #zero { #centroid } else { #default })
+        }
+        Defuzzifier::Bisector => bisector(e, &pieces, &lo_v, &hi_v, &default),
+        _ => maxima(e, &pieces, o.defuzzifier, &default),
+    };
+    let value = e.bind(value);
+    Ok(e.bind(quote!(#value.max(#lo_v).min(#hi_v))))
+}
+
+/// Cut points known at compile time: the range's ends, the used terms' vertices inside it and,
+/// for max aggregation, the crossings of the terms' lines (where the upper envelope may switch).
+fn static_cuts(lo: f64, hi: f64, used: &[usize], shapes: &[&Shape], crossings: bool) -> Vec<f64> {
+    let mut cuts = vec![lo, hi];
+    for t in used {
+        cuts.extend(
+            shapes[*t]
+                .breakpoints()
+                .into_iter()
+                .filter(|x| *x > lo && *x < hi),
+        );
+    }
+    sort_unique(&mut cuts);
+    if crossings {
+        let mut extra = Vec::new();
+        for w in cuts.windows(2) {
+            let (p, q) = (w[0], w[1]);
+            let lines: Vec<Line> = used.iter().map(|t| line(shapes[*t], *t, p, q)).collect();
+            for (i, a) in lines.iter().enumerate() {
+                for b in &lines[i + 1..] {
+                    let (d0, d1) = (a.at_p - b.at_p, a.at_q - b.at_q);
+                    if d0 * d1 < 0.0 {
+                        extra.push(p + (q - p) * d0 / (d0 - d1));
+                    }
+                }
+            }
+        }
+        cuts.extend(extra.into_iter().filter(|x| *x > lo && *x < hi));
+        sort_unique(&mut cuts);
+    }
+    cuts
+}
+
+fn sort_unique(v: &mut Vec<f64>) {
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+}
+
+/// The term's line on `[p, q]`, read from two interior points so that vertical edges at the
+/// cut's ends do not leak in (as the reference engine does).
+fn line(shape: &Shape, term: usize, p: f64, q: f64) -> Line {
+    let h = q - p;
+    let m1 = shape.membership(p + 0.25 * h);
+    let m2 = shape.membership(p + 0.75 * h);
+    let slope = 2.0 * (m2 - m1);
+    let at_p = m1 - 0.25 * slope;
+    Line {
+        term,
+        at_p,
+        at_q: at_p + slope,
+    }
+}
+
+/// The points of `[p, q]` where the aggregate may kink, clamped into the cut.
+fn candidates(
+    e: &mut Emitter,
+    lines: &[Line],
+    degrees: &[(usize, Ident)],
+    implication: Implication,
+    aggregation: Aggregation,
+    p: f64,
+    q: f64,
+) -> Vec<Ident> {
+    let (p_l, q_l) = (e.lit(p), e.lit(q));
+    let mut out = Vec::new();
+    match implication {
+        Implication::Min => {
+            for l in lines.iter().filter(|l| l.at_q != l.at_p) {
+                let (at_p, per_unit) = (e.lit(l.at_p), e.lit((q - p) / (l.at_q - l.at_p)));
+                // Clip points: where this line meets a level. With max aggregation every level
+                // matters (a clipped neighbour's plateau), otherwise only the term's own.
+                let levels = degrees.iter().filter(|(t, _)| {
+                    aggregation == Aggregation::Max && lines.iter().any(|m| m.term == *t)
+                        || *t == l.term
+                });
+                for (_, d) in levels {
+                    out.push(e.bind(quote!((#p_l + (#d - #at_p) * #per_unit).max(#p_l).min(#q_l))));
+                }
+            }
+        }
+        Implication::Prod if aggregation == Aggregation::Max => {
+            let slope = |l: &Line| (l.at_q - l.at_p) / (q - p);
+            for (i, a) in lines.iter().enumerate() {
+                for b in &lines[i + 1..] {
+                    if a.at_p == b.at_p && a.at_q == b.at_q {
+                        continue;
+                    }
+                    let da = &degrees
+                        .iter()
+                        .find(|(t, _)| *t == a.term)
+                        .expect("every line has a degree")
+                        .1;
+                    let db = &degrees
+                        .iter()
+                        .find(|(t, _)| *t == b.term)
+                        .expect("every line has a degree")
+                        .1;
+                    let (ap, ak, bp, bk) = (
+                        e.lit(a.at_p),
+                        e.lit(slope(a)),
+                        e.lit(b.at_p),
+                        e.lit(slope(b)),
+                    );
+                    // d_a (ap + ak t) = d_b (bp + bk t), t = x - p; 0/0 clamps to p.
+                    out.push(e.bind(quote!(
+                        (#p_l + (#db * #bp - #da * #ap) / (#da * #ak - #db * #bk)).max(#p_l).min(#q_l)
+                    )));
+                }
+            }
+        }
+        Implication::Prod => {}
+    }
+    out
+}
+
+/// Orders values with compare-exchange steps of `min` / `max` (a bubble network).
+fn sorting_network(e: &mut Emitter, mut values: Vec<Ident>) -> Vec<Ident> {
+    let n = values.len();
+    for pass in 0..n {
+        for j in 0..n.saturating_sub(1 + pass) {
+            let (a, b) = (values[j].clone(), values[j + 1].clone());
+            values[j] = e.bind(quote!(#a.min(#b)));
+            values[j + 1] = e.bind(quote!(#a.max(#b)));
+        }
+    }
+    values
+}
+
+/// The aggregated membership at `x` in `[p, q]` (before `bounded_sum`'s cap).
+#[allow(clippy::too_many_arguments)]
+fn aggregated_at(
+    e: &mut Emitter,
+    lines: &[Line],
+    degrees: &[(usize, Ident)],
+    implication: Implication,
+    aggregation: Aggregation,
+    p: f64,
+    q: f64,
+    x: &Ident,
+) -> TokenStream {
+    let p_l = e.lit(p);
+    let mut terms = Vec::new();
+    for (t, d) in degrees {
+        let Some(l) = lines.iter().find(|l| l.term == *t) else {
+            continue;
+        };
+        let (at_p, slope) = (e.lit(l.at_p), e.lit((l.at_q - l.at_p) / (q - p)));
+        let m = quote!((#at_p + #slope * (#x - #p_l)));
+        terms.push(match implication {
+            Implication::Min => quote!(#d.min(#m)),
+            Implication::Prod => quote!(#d * #m),
+        });
+    }
+    let zero = e.lit(0.0);
+    terms
+        .into_iter()
+        .fold(quote!(#zero), |acc, t| match aggregation {
+            Aggregation::Max => quote!((#acc).max(#t)),
+            _ => quote!(#acc + #t),
+        })
+}
+
+/// Two sweeps that stop at half the area (less 1e-12 of it), as in the reference engine.
+fn bisector(
+    e: &mut Emitter,
+    pieces: &[Piece],
+    lo: &TokenStream,
+    hi: &TokenStream,
+    default: &TokenStream,
+) -> TokenStream {
+    let (zero, half, two) = (e.lit(0.0), e.lit(0.5), e.lit(2.0));
+    let shrink = e.lit(1.0 - 1e-12);
+    let areas: Vec<(Ident, Ident, Ident)> = pieces
+        .iter()
+        .map(|Piece { u, v, mu_u, mu_v }| {
+            let w = e.bind(quote!(#v - #u));
+            let area = e.bind(quote!(#w * (#mu_u + #mu_v) * #half));
+            // The slope; a zero-width piece has none.
+            let slope = e.bind(quote!(if #w > #zero { (#mu_v - #mu_u) / #w } else { #zero }));
+            (w, area, slope)
+        })
+        .collect();
+    let mut total = e.bind(quote!(#zero));
+    for (_, a, _) in &areas {
+        total = e.bind(quote!(#total + #a));
+    }
+    let target = e.bind(quote!(#total * #half * #shrink));
+    // s with c0 s + c1 s^2 / 2 = t, without cancellation; 0 when the piece has no value.
+    let solve = |e: &mut Emitter, c0: &Ident, c1: &Ident, t: &Ident, w: &Ident| {
+        let root = e.sqrt(quote!((#c0 * #c0 + #two * #c1 * #t).max(#zero)));
+        let den = e.bind(quote!(#c0 + #root));
+        let s = e.bind(quote!(#two * #t / #den));
+        e.bind(quote!(if #den > #zero { #s.max(#zero).min(#w) } else { #zero }))
+    };
+    let mut from_left = e.bind(quote!(#lo));
+    let mut cumulative = e.bind(quote!(#zero));
+    for (piece, (w, a, slope)) in pieces.iter().zip(&areas) {
+        let left = e.bind(quote!(#target - #cumulative));
+        let t = e.bind(quote!(#left.max(#zero)));
+        let s = solve(e, &piece.mu_u, slope, &t, w);
+        from_left = e.bind(quote!(#from_left + if #left >= #a { #w } else { #s }));
+        cumulative = e.bind(quote!(#cumulative + #a));
+    }
+    let mut from_right = e.bind(quote!(#hi));
+    cumulative = e.bind(quote!(#zero));
+    for (piece, (w, a, slope)) in pieces.iter().zip(&areas).rev() {
+        let left = e.bind(quote!(#target - #cumulative));
+        let t = e.bind(quote!((#a - #left).max(#zero)));
+        let s = solve(e, &piece.mu_u, slope, &t, w);
+        let partial = e.bind(quote!(if #left <= #zero { #zero } else { #w - #s }));
+        from_right = e.bind(quote!(#from_right - if #left >= #a { #w } else { #partial }));
+        cumulative = e.bind(quote!(#cumulative + #a));
+    }
+    let middle = e.bind(quote!((#from_left + #from_right) * #half));
+    quote!(if #total > #zero { #middle } else { #default })
+}
+
+/// Smallest, largest or mean of the points where the set is within 4 ulps of its height.
+fn maxima(e: &mut Emitter, pieces: &[Piece], d: Defuzzifier, default: &TokenStream) -> TokenStream {
+    let ty = e.float_type();
+    let zero = e.lit(0.0);
+    let mut points: Vec<(Ident, Ident)> = Vec::new();
+    for piece in pieces {
+        points.push((piece.u.clone(), piece.mu_u.clone()));
+        points.push((piece.v.clone(), piece.mu_v.clone()));
+    }
+    let mut height = e.bind(quote!(#zero));
+    for (_, m) in &points {
+        height = e.bind(quote!(#height.max(#m)));
+    }
+    let four = e.lit(4.0);
+    let threshold = e.bind(quote!(#height * (1.0 - #four * #ty::EPSILON)));
+    let mut smallest = e.bind(quote!(#ty::INFINITY));
+    let mut largest = e.bind(quote!(#ty::NEG_INFINITY));
+    for (x, m) in &points {
+        smallest = e.bind(quote!(#smallest.min(if #m >= #threshold { #x } else { #ty::INFINITY })));
+        largest =
+            e.bind(quote!(#largest.max(if #m >= #threshold { #x } else { #ty::NEG_INFINITY })));
+    }
+    let half = e.lit(0.5);
+    let value = match d {
+        Defuzzifier::SmallestOfMaximum => quote!(#smallest),
+        Defuzzifier::LargestOfMaximum => quote!(#largest),
+        _ => quote!((#smallest + #largest) * #half),
+    };
+    let value = e.bind(value);
+    quote!(if #height > #zero { #value } else { #default })
+}

@@ -1,0 +1,270 @@
+//! IR to Rust: the code generator behind `fuzzy_controller!` (feature `codegen`).
+//!
+//! The generated `eval` is straight-line code: arithmetic, `min`/`max` and selects between
+//! values already computed. Piecewise-linear Mamdani outputs are defuzzified exactly: the range
+//! is cut at compile time at the terms' vertices and the crossings of their lines; inside each
+//! cut, the points that depend on the activations (clip points, crossings of scaled sets) are
+//! clamped into the cut and ordered by a sorting network of `min`/`max`; between consecutive
+//! points the aggregated set is linear, so each piece's area and moment are exact trapezoids.
+//! The generated code names only `core` items; curved membership functions call `exp`/`powf`
+//! and so need `std`.
+
+mod emit;
+mod mamdani;
+
+use proc_macro2::{Ident, Span, TokenStream};
+use quote::{format_ident, quote};
+
+use crate::ir::{Controller, Defuzzifier};
+use emit::Emitter;
+
+/// The float type of the generated code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Float {
+    /// `f64` (the default).
+    #[default]
+    F64,
+    /// `f32`.
+    F32,
+}
+
+/// What to generate and how to name it.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// The name of the generated type, such as `Tipper`.
+    pub type_name: String,
+    /// The visibility of the generated items, such as `pub` (empty for private).
+    pub visibility: TokenStream,
+    /// The float type.
+    pub float: Float,
+    /// The rule file's absolute path, tied to the build with `include_bytes!` when given.
+    pub source_path: Option<String>,
+}
+
+/// Why a controller cannot be compiled to code.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum CodegenError {
+    /// A construct the generator does not handle yet.
+    #[error("output `{output}` of controller `{controller}`: {what} is not supported by the code generator yet; evaluate it with fcl_lang::Engine")]
+    Unsupported {
+        /// The controller.
+        controller: String,
+        /// The output.
+        output: String,
+        /// What is missing.
+        what: String,
+    },
+    /// The type name given is not a Rust identifier.
+    #[error("`{0}` is not a valid type name")]
+    BadName(String),
+}
+
+fn ident(name: &str) -> Result<Ident, CodegenError> {
+    syn_free_ident(name).ok_or_else(|| CodegenError::BadName(name.to_string()))
+}
+
+/// An identifier, or `None` if `name` is not one (raw identifiers for Rust keywords).
+fn syn_free_ident(name: &str) -> Option<Ident> {
+    let mut chars = name.chars();
+    let first = chars.next()?;
+    if !(first.is_ascii_alphabetic() || first == '_')
+        || !chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+    {
+        return None;
+    }
+    const KEYWORDS: &[&str] = &[
+        "as", "break", "const", "continue", "crate", "else", "enum", "extern", "false", "fn",
+        "for", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub", "ref",
+        "return", "self", "Self", "static", "struct", "super", "trait", "true", "type", "unsafe",
+        "use", "where", "while", "async", "await", "dyn", "abstract", "become", "box", "do",
+        "final", "macro", "override", "priv", "typeof", "unsized", "virtual", "yield", "try",
+        "gen",
+    ];
+    if matches!(name, "self" | "Self" | "super" | "crate" | "_") {
+        return None;
+    }
+    Some(if KEYWORDS.contains(&name) {
+        Ident::new_raw(name, Span::call_site())
+    } else {
+        Ident::new(name, Span::call_site())
+    })
+}
+
+fn doc_attrs(doc: &[String]) -> TokenStream {
+    let lines = doc.iter().map(|line| {
+        let text = format!(" {line}");
+        quote!(#[doc = #text])
+    });
+    quote!(#(#lines)*)
+}
+
+/// Generates the controller type, its input and output structs and `eval`.
+pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStream, CodegenError> {
+    let ty = ident(&options.type_name)?;
+    let input_ty = format_ident!("{}Input", ty);
+    let output_ty = format_ident!("{}Output", ty);
+    let vis = &options.visibility;
+    let mut e = Emitter::new(options.float);
+    let float = e.float_type();
+
+    let input_fields: Vec<Ident> = controller
+        .inputs
+        .iter()
+        .map(|v| ident(&v.name))
+        .collect::<Result<_, _>>()?;
+    let output_fields: Vec<Ident> = controller
+        .outputs
+        .iter()
+        .map(|o| ident(&o.variable.name))
+        .collect::<Result<_, _>>()?;
+
+    let body = e.body(controller, &input_fields)?;
+    let results = &body.outputs;
+    let strengths = &body.strengths;
+    let statements = &e.statements;
+    let helpers = e.helpers();
+
+    let n_rules = controller.rules.len();
+    let n_inputs = controller.inputs.len();
+    let n_outputs = controller.outputs.len();
+    let input_names = controller.inputs.iter().map(|v| v.name.as_str());
+    let output_names = controller.outputs.iter().map(|o| o.variable.name.as_str());
+    let input_ranges = controller.inputs.iter().map(|v| {
+        let (lo, hi) = (e.lit(v.range.lo), e.lit(v.range.hi));
+        quote!((#lo, #hi))
+    });
+    let output_ranges = controller.outputs.iter().map(|o| {
+        let (lo, hi) = (e.lit(o.variable.range.lo), e.lit(o.variable.range.hi));
+        quote!((#lo, #hi))
+    });
+    let input_docs = controller
+        .inputs
+        .iter()
+        .map(|v| field_doc(&v.doc, &v.name, v.range.lo, v.range.hi, v.unit.as_deref()));
+    let output_docs = controller.outputs.iter().map(|o| {
+        field_doc(
+            &o.variable.doc,
+            &o.variable.name,
+            o.variable.range.lo,
+            o.variable.range.hi,
+            o.variable.unit.as_deref(),
+        )
+    });
+    let type_doc = if controller.doc.is_empty() {
+        let text = format!(" The fuzzy controller `{}`.", controller.name);
+        quote!(#[doc = #text])
+    } else {
+        doc_attrs(&controller.doc)
+    };
+    let input_doc = format!(" Inputs of [`{ty}`].");
+    let output_doc = format!(" Outputs of [`{ty}`].");
+    let dependency = options.source_path.as_ref().map(|path| {
+        quote!(
+            const _: &[u8] = include_bytes!(#path);
+        )
+    });
+    let rule_texts = controller
+        .rules
+        .iter()
+        .map(|r| crate::display::rule_text(controller, r));
+
+    Ok(quote! {
+        #type_doc
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+        #vis struct #ty;
+
+        #[doc = #input_doc]
+        #[derive(Debug, Clone, Copy, PartialEq, Default)]
+        #vis struct #input_ty {
+            #( #input_docs pub #input_fields: #float, )*
+        }
+
+        #[doc = #output_doc]
+        #[derive(Debug, Clone, Copy, PartialEq, Default)]
+        #vis struct #output_ty {
+            #( #output_docs pub #output_fields: #float, )*
+        }
+
+        impl #ty {
+            /// The inputs' names, in declaration order.
+            pub const INPUTS: [&'static str; #n_inputs] = [#(#input_names),*];
+            /// The outputs' names, in declaration order.
+            pub const OUTPUTS: [&'static str; #n_outputs] = [#(#output_names),*];
+            /// The inputs' ranges `(lo, hi)`; inputs are clamped to them.
+            pub const INPUT_RANGES: [(#float, #float); #n_inputs] = [#(#input_ranges),*];
+            /// The outputs' ranges `(lo, hi)`.
+            pub const OUTPUT_RANGES: [(#float, #float); #n_outputs] = [#(#output_ranges),*];
+            /// The number of rules (table cells count one each).
+            pub const RULE_COUNT: usize = #n_rules;
+            /// The rules as text, in the order of `eval_traced`'s strengths.
+            pub const RULES: [&'static str; #n_rules] = [#(#rule_texts),*];
+
+            /// Evaluates the controller. NaN inputs have no membership in any term; inputs
+            /// outside their range are clamped; outputs no rule reaches take their default.
+            #[inline]
+            pub fn eval(input: &#input_ty) -> #output_ty {
+                Self::eval_traced(input).0
+            }
+
+            /// Evaluates the controller and returns each rule's firing strength too.
+            #[inline]
+            #[allow(clippy::all, unused_variables, unused_mut, non_snake_case)]
+            pub fn eval_traced(input: &#input_ty) -> (#output_ty, [#float; #n_rules]) {
+                #( #statements )*
+                (#output_ty { #( #output_fields: #results, )* }, [#(#strengths),*])
+            }
+
+            #helpers
+        }
+
+        #dependency
+    })
+}
+
+fn field_doc(doc: &[String], name: &str, lo: f64, hi: f64, unit: Option<&str>) -> TokenStream {
+    let mut lines = doc.to_vec();
+    let unit = unit.map_or(String::new(), |u| format!(" {u}"));
+    lines.push(format!("`{name}` in [{lo}, {hi}]{unit}."));
+    doc_attrs(&lines)
+}
+
+/// A `compile_error!` with this message, for the macro to emit instead of code.
+pub fn compile_error(message: &str) -> TokenStream {
+    quote!(::core::compile_error!(#message);)
+}
+
+/// A stub of the items the macro would have generated, emitted beside a `compile_error!` so
+/// that uses of the type do not add a cascade of "not found" errors.
+pub fn stub(type_name: &str, visibility: &TokenStream) -> TokenStream {
+    let Some(ty) = syn_free_ident(type_name) else {
+        return TokenStream::new();
+    };
+    let input_ty = format_ident!("{}Input", ty);
+    let output_ty = format_ident!("{}Output", ty);
+    quote! {
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+        #visibility struct #ty;
+        #[derive(Debug, Clone, Copy, PartialEq, Default)]
+        #visibility struct #input_ty;
+        #[derive(Debug, Clone, Copy, PartialEq, Default)]
+        #visibility struct #output_ty;
+        impl #ty {
+            /// Stub: the rule file did not compile.
+            pub fn eval(_: &#input_ty) -> #output_ty {
+                ::core::unreachable!()
+            }
+        }
+    }
+}
+
+/// Whether the generator handles this defuzzifier on piecewise-linear terms.
+pub(crate) fn exact_defuzzifier(d: Defuzzifier) -> bool {
+    matches!(
+        d,
+        Defuzzifier::Centroid
+            | Defuzzifier::Bisector
+            | Defuzzifier::MeanOfMaximum
+            | Defuzzifier::SmallestOfMaximum
+            | Defuzzifier::LargestOfMaximum
+    )
+}
