@@ -6,12 +6,32 @@ use quote::{format_ident, quote};
 use super::{CodegenError, Float};
 use crate::ir::{Aggregation, Controller, Expr, Hedge, Output, SNorm, Shape, TNorm};
 
-/// Accumulates `let` statements with fresh names.
+/// Values per scratch array: small enough for LLVM to keep every slot in a register.
+const SLOTS_PER_ARRAY: usize = 256;
+
+/// A computed value: one slot of the scratch arrays.
+///
+/// Values live in arrays rather than in `let` bindings because rustc recurses once per nested
+/// `let` scope, and a large controller has thousands of values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) struct Slot(usize);
+
+impl quote::ToTokens for Slot {
+    fn to_tokens(&self, tokens: &mut TokenStream) {
+        let array = format_ident!("s{}", self.0 / SLOTS_PER_ARRAY);
+        let index = self.0 % SLOTS_PER_ARRAY;
+        tokens.extend(quote!(#array[#index]));
+    }
+}
+
+/// Accumulates assignments to fresh slots.
 pub(super) struct Emitter {
     float: Float,
     next: usize,
     /// The statements of `eval_traced`, in order.
     pub statements: Vec<TokenStream>,
+    /// `let` statements of the inputs' NaN flags, to come before the statements.
+    pub flags: Vec<TokenStream>,
     needs_sqrt: bool,
 }
 
@@ -29,6 +49,7 @@ impl Emitter {
             float,
             next: 0,
             statements: Vec::new(),
+            flags: Vec::new(),
             needs_sqrt: false,
         }
     }
@@ -57,13 +78,24 @@ impl Emitter {
         quote!(#literal)
     }
 
-    /// Binds `value` to a fresh name and returns the name.
-    pub fn bind(&mut self, value: TokenStream) -> Ident {
-        let name = format_ident!("v{}", self.next);
+    /// Stores `value` in a fresh slot and returns the slot.
+    pub fn bind(&mut self, value: TokenStream) -> Slot {
+        let slot = Slot(self.next);
         self.next += 1;
+        self.statements.push(quote!(#slot = #value;));
+        slot
+    }
+
+    /// The declarations of the scratch arrays, to come before the statements.
+    pub fn declarations(&self) -> TokenStream {
         let ty = self.float_type();
-        self.statements.push(quote!(let #name: #ty = #value;));
-        name
+        let zero = self.lit(0.0);
+        let arrays = (0..self.next.div_ceil(SLOTS_PER_ARRAY)).map(|a| {
+            let name = format_ident!("s{}", a);
+            let len = SLOTS_PER_ARRAY.min(self.next - a * SLOTS_PER_ARRAY);
+            quote!(let mut #name: [#ty; #len] = [#zero; #len];)
+        });
+        quote!(#(#arrays)*)
     }
 
     /// `sqrt(x)` for `x >= 0` without `std`.
@@ -102,13 +134,14 @@ impl Emitter {
     pub fn body(&mut self, c: &Controller, fields: &[Ident]) -> Result<Body, CodegenError> {
         let zero = self.lit(0.0);
         // Inputs: NaN flag, clamped value, memberships (0 for NaN).
-        let mut memberships: Vec<Vec<Ident>> = Vec::new();
-        let mut linear_inputs: Vec<Ident> = Vec::new();
-        for (v, field) in c.inputs.iter().zip(fields) {
+        let mut memberships: Vec<Vec<Slot>> = Vec::new();
+        let mut linear_inputs: Vec<Slot> = Vec::new();
+        for (index, (v, field)) in c.inputs.iter().zip(fields).enumerate() {
             let (lo, hi) = (self.lit(v.range.lo), self.lit(v.range.hi));
             let raw = self.bind(quote!(input.#field));
-            let ok = format_ident!("{}_ok", raw);
-            self.statements.push(quote!(let #ok: bool = #raw == #raw;));
+            let ok = format_ident!("ok{}", index);
+            self.flags
+                .push(quote!(let #ok: bool = input.#field == input.#field;));
             // `max` maps NaN to `lo`; the flag masks it.
             let x = self.bind(quote!(#raw.max(#lo).min(#hi)));
             linear_inputs.push(self.bind(quote!(if #ok { #x } else { #zero })));
@@ -152,7 +185,7 @@ impl Emitter {
         })
     }
 
-    fn expr(&mut self, e: &Expr, m: &[Vec<Ident>], and: TNorm, or: SNorm) -> TokenStream {
+    fn expr(&mut self, e: &Expr, m: &[Vec<Slot>], and: TNorm, or: SNorm) -> TokenStream {
         match e {
             Expr::Is {
                 input,
@@ -194,7 +227,7 @@ impl Emitter {
         }
     }
 
-    fn hedge(&mut self, h: Hedge, m: &Ident) -> TokenStream {
+    fn hedge(&mut self, h: Hedge, m: &Slot) -> TokenStream {
         let (one, two, half) = (self.lit(1.0), self.lit(2.0), self.lit(0.5));
         match h {
             Hedge::Not => quote!(#one - #m),
@@ -209,7 +242,7 @@ impl Emitter {
         }
     }
 
-    pub fn tnorm(&mut self, t: TNorm, a: &Ident, b: &Ident) -> TokenStream {
+    pub fn tnorm(&mut self, t: TNorm, a: &Slot, b: &Slot) -> TokenStream {
         let (zero, one, two) = (self.lit(0.0), self.lit(1.0), self.lit(2.0));
         match t {
             TNorm::Min => quote!(#a.min(#b)),
@@ -229,7 +262,7 @@ impl Emitter {
         }
     }
 
-    pub fn snorm(&mut self, s: SNorm, a: &Ident, b: &Ident) -> TokenStream {
+    pub fn snorm(&mut self, s: SNorm, a: &Slot, b: &Slot) -> TokenStream {
         let (zero, one, two) = (self.lit(0.0), self.lit(1.0), self.lit(2.0));
         match s {
             SNorm::Max => quote!(#a.max(#b)),
@@ -265,10 +298,10 @@ impl Emitter {
     fn sugeno(
         &mut self,
         o: &Output,
-        conclusions: &[(usize, Ident)],
+        conclusions: &[(usize, Slot)],
         agg: Aggregation,
-        inputs: &[Ident],
-    ) -> Ident {
+        inputs: &[Slot],
+    ) -> Slot {
         let zero = self.lit(0.0);
         let mut weight_sum = self.bind(quote!(#zero));
         let mut weighted = self.bind(quote!(#zero));

@@ -1,9 +1,9 @@
 //! Exact, branch-free defuzzification of piecewise-linear Mamdani outputs.
 
-use proc_macro2::{Ident, TokenStream};
+use proc_macro2::TokenStream;
 use quote::quote;
 
-use super::emit::Emitter;
+use super::emit::{Emitter, Slot};
 use super::CodegenError;
 use crate::ir::{Aggregation, Controller, Defuzzifier, Implication, Output, Shape};
 
@@ -17,10 +17,10 @@ struct Line {
 
 /// A piece of the aggregated set between two points, with its values there.
 struct Piece {
-    u: Ident,
-    v: Ident,
-    mu_u: Ident,
-    mu_v: Ident,
+    u: Slot,
+    v: Slot,
+    mu_u: Slot,
+    mu_v: Slot,
 }
 
 /// The value of this output, bound to a name in the emitter's statements.
@@ -28,8 +28,8 @@ pub(super) fn generate(
     e: &mut Emitter,
     c: &Controller,
     o: &Output,
-    conclusions: &[(usize, Ident)],
-) -> Result<Ident, CodegenError> {
+    conclusions: &[(usize, Slot)],
+) -> Result<Slot, CodegenError> {
     let unsupported = |what: &str| CodegenError::Unsupported {
         controller: c.name.clone(),
         output: o.variable.name.clone(),
@@ -68,7 +68,7 @@ pub(super) fn generate(
     // With max aggregation, conclusions naming one term combine into one degree first:
     // max_r min(d_r, m) = min(max_r d_r, m), and likewise for the product.
     let zero = e.lit(0.0);
-    let merged: Vec<(usize, Ident)> = if ops.aggregation == Aggregation::Max {
+    let merged: Vec<(usize, Slot)> = if ops.aggregation == Aggregation::Max {
         used.iter()
             .map(|t| {
                 let mut d = e.bind(quote!(#zero));
@@ -117,7 +117,7 @@ pub(super) fn generate(
         let mut points = vec![p_id];
         points.extend(sorted);
         points.push(q_id);
-        let values: Vec<Ident> = points
+        let values: Vec<Slot> = points
             .iter()
             .map(|x| {
                 let value = aggregated_at(
@@ -142,8 +142,10 @@ pub(super) fn generate(
                 let cross = e.bind(
                     quote!((#u + (#one - #mu_u) * (#v - #u) / (#mu_v - #mu_u)).max(#u).min(#v)),
                 );
-                let at_cross =
-                    e.bind(quote!((#mu_u + (#mu_v - #mu_u) * (#cross - #u) / (#v - #u)).min(#one)));
+                // A zero-width piece would give 0/0, which `min` would turn into 1.
+                let fraction =
+                    e.bind(quote!(if #v > #u { (#cross - #u) / (#v - #u) } else { #zero }));
+                let at_cross = e.bind(quote!((#mu_u + (#mu_v - #mu_u) * #fraction).min(#one)));
                 let bu = e.bind(quote!(#mu_u.min(#one)));
                 let bv = e.bind(quote!(#mu_v.min(#one)));
                 pieces.push(Piece {
@@ -245,12 +247,12 @@ fn line(shape: &Shape, term: usize, p: f64, q: f64) -> Line {
 fn candidates(
     e: &mut Emitter,
     lines: &[Line],
-    degrees: &[(usize, Ident)],
+    degrees: &[(usize, Slot)],
     implication: Implication,
     aggregation: Aggregation,
     p: f64,
     q: f64,
-) -> Vec<Ident> {
+) -> Vec<Slot> {
     let (p_l, q_l) = (e.lit(p), e.lit(q));
     let mut out = Vec::new();
     match implication {
@@ -304,7 +306,7 @@ fn candidates(
 }
 
 /// Orders values with compare-exchange steps of `min` / `max` (a bubble network).
-fn sorting_network(e: &mut Emitter, mut values: Vec<Ident>) -> Vec<Ident> {
+fn sorting_network(e: &mut Emitter, mut values: Vec<Slot>) -> Vec<Slot> {
     let n = values.len();
     for pass in 0..n {
         for j in 0..n.saturating_sub(1 + pass) {
@@ -321,12 +323,12 @@ fn sorting_network(e: &mut Emitter, mut values: Vec<Ident>) -> Vec<Ident> {
 fn aggregated_at(
     e: &mut Emitter,
     lines: &[Line],
-    degrees: &[(usize, Ident)],
+    degrees: &[(usize, Slot)],
     implication: Implication,
     aggregation: Aggregation,
     p: f64,
     q: f64,
-    x: &Ident,
+    x: &Slot,
 ) -> TokenStream {
     let p_l = e.lit(p);
     let mut terms = Vec::new();
@@ -360,7 +362,7 @@ fn bisector(
 ) -> TokenStream {
     let (zero, half, two) = (e.lit(0.0), e.lit(0.5), e.lit(2.0));
     let shrink = e.lit(1.0 - 1e-12);
-    let areas: Vec<(Ident, Ident, Ident)> = pieces
+    let areas: Vec<(Slot, Slot, Slot)> = pieces
         .iter()
         .map(|Piece { u, v, mu_u, mu_v }| {
             let w = e.bind(quote!(#v - #u));
@@ -376,7 +378,7 @@ fn bisector(
     }
     let target = e.bind(quote!(#total * #half * #shrink));
     // s with c0 s + c1 s^2 / 2 = t, without cancellation; 0 when the piece has no value.
-    let solve = |e: &mut Emitter, c0: &Ident, c1: &Ident, t: &Ident, w: &Ident| {
+    let solve = |e: &mut Emitter, c0: &Slot, c1: &Slot, t: &Slot, w: &Slot| {
         let root = e.sqrt(quote!((#c0 * #c0 + #two * #c1 * #t).max(#zero)));
         let den = e.bind(quote!(#c0 + #root));
         let s = e.bind(quote!(#two * #t / #den));
@@ -409,7 +411,7 @@ fn bisector(
 fn maxima(e: &mut Emitter, pieces: &[Piece], d: Defuzzifier, default: &TokenStream) -> TokenStream {
     let ty = e.float_type();
     let zero = e.lit(0.0);
-    let mut points: Vec<(Ident, Ident)> = Vec::new();
+    let mut points: Vec<(Slot, Slot)> = Vec::new();
     for piece in pieces {
         points.push((piece.u.clone(), piece.mu_u.clone()));
         points.push((piece.v.clone(), piece.mu_v.clone()));

@@ -122,6 +122,8 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
     let results = &body.outputs;
     let strengths = &body.strengths;
     let statements = &e.statements;
+    let declarations = e.declarations();
+    let flags = &e.flags;
     let helpers = e.helpers();
 
     let n_rules = controller.rules.len();
@@ -210,11 +212,28 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
             #[inline]
             #[allow(clippy::all, unused_variables, unused_mut, non_snake_case)]
             pub fn eval_traced(input: &#input_ty) -> (#output_ty, [#float; #n_rules]) {
+                #declarations
+                #( #flags )*
                 #( #statements )*
                 (#output_ty { #( #output_fields: #results, )* }, [#(#strengths),*])
             }
 
             #helpers
+        }
+
+        impl ::core::convert::From<[#float; #n_inputs]> for #input_ty {
+            /// Inputs in declaration order.
+            fn from(values: [#float; #n_inputs]) -> Self {
+                let [#(#input_fields),*] = values;
+                #input_ty { #(#input_fields),* }
+            }
+        }
+
+        impl ::core::convert::From<#output_ty> for [#float; #n_outputs] {
+            /// Outputs in declaration order.
+            fn from(output: #output_ty) -> Self {
+                [#(output.#output_fields),*]
+            }
         }
 
         #dependency
