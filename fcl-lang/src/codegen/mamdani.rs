@@ -107,7 +107,7 @@ pub(super) fn generate(
             pieces.push(Piece {
                 u: p_id,
                 v: q_id,
-                mu_u: z.clone(),
+                mu_u: z,
                 mu_v: z,
             });
             continue;
@@ -134,8 +134,8 @@ pub(super) fn generate(
             })
             .collect();
         for i in 0..points.len() - 1 {
-            let (u, v) = (points[i].clone(), points[i + 1].clone());
-            let (mu_u, mu_v) = (values[i].clone(), values[i + 1].clone());
+            let (u, v) = (points[i], points[i + 1]);
+            let (mu_u, mu_v) = (values[i], values[i + 1]);
             if ops.aggregation == Aggregation::BoundedSum {
                 // The unbounded sum is linear on [u, v]; split where it crosses 1.
                 let one = e.lit(1.0);
@@ -149,10 +149,10 @@ pub(super) fn generate(
                 let bu = e.bind(quote!(#mu_u.min(#one)));
                 let bv = e.bind(quote!(#mu_v.min(#one)));
                 pieces.push(Piece {
-                    u: u.clone(),
-                    v: cross.clone(),
+                    u,
+                    v: cross,
                     mu_u: bu,
-                    mu_v: at_cross.clone(),
+                    mu_v: at_cross,
                 });
                 pieces.push(Piece {
                     u: cross,
@@ -310,7 +310,7 @@ fn sorting_network(e: &mut Emitter, mut values: Vec<Slot>) -> Vec<Slot> {
     let n = values.len();
     for pass in 0..n {
         for j in 0..n.saturating_sub(1 + pass) {
-            let (a, b) = (values[j].clone(), values[j + 1].clone());
+            let (a, b) = (values[j], values[j + 1]);
             values[j] = e.bind(quote!(#a.min(#b)));
             values[j + 1] = e.bind(quote!(#a.max(#b)));
         }
@@ -413,8 +413,8 @@ fn maxima(e: &mut Emitter, pieces: &[Piece], d: Defuzzifier, default: &TokenStre
     let zero = e.lit(0.0);
     let mut points: Vec<(Slot, Slot)> = Vec::new();
     for piece in pieces {
-        points.push((piece.u.clone(), piece.mu_u.clone()));
-        points.push((piece.v.clone(), piece.mu_v.clone()));
+        points.push((piece.u, piece.mu_u));
+        points.push((piece.v, piece.mu_v));
     }
     let mut height = e.bind(quote!(#zero));
     for (_, m) in &points {
