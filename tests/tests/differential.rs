@@ -99,7 +99,7 @@ fn compare(
         let got = generated(&x);
         for ((o, g), w) in c.outputs.iter().zip(&got).zip(&want) {
             let relative = (g - w).abs() / o.variable.range.width();
-            if !(relative <= tolerance) {
+            if relative.is_nan() || relative > tolerance {
                 failures.push(format!(
                     "{}.{} at {x:?}: generated {g}, engine {w}",
                     c.name, o.variable.name
