@@ -19,7 +19,7 @@ pub(super) struct Slot(usize);
 impl quote::ToTokens for Slot {
     fn to_tokens(&self, tokens: &mut TokenStream) {
         let array = format_ident!("s{}", self.0 / SLOTS_PER_ARRAY);
-        let index = self.0 % SLOTS_PER_ARRAY;
+        let index = Literal::usize_unsuffixed(self.0 % SLOTS_PER_ARRAY);
         tokens.extend(quote!(#array[#index]));
     }
 }
@@ -92,7 +92,8 @@ impl Emitter {
         let zero = self.lit(0.0);
         let arrays = (0..self.next.div_ceil(SLOTS_PER_ARRAY)).map(|a| {
             let name = format_ident!("s{}", a);
-            let len = SLOTS_PER_ARRAY.min(self.next - a * SLOTS_PER_ARRAY);
+            let len =
+                Literal::usize_unsuffixed(SLOTS_PER_ARRAY.min(self.next - a * SLOTS_PER_ARRAY));
             quote!(let mut #name: [#ty; #len] = [#zero; #len];)
         });
         quote!(#(#arrays)*)

@@ -126,9 +126,10 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
     let flags = &e.flags;
     let helpers = e.helpers();
 
-    let n_rules = controller.rules.len();
-    let n_inputs = controller.inputs.len();
-    let n_outputs = controller.outputs.len();
+    let count = proc_macro2::Literal::usize_unsuffixed;
+    let n_rules = count(controller.rules.len());
+    let n_inputs = count(controller.inputs.len());
+    let n_outputs = count(controller.outputs.len());
     let input_names = controller.inputs.iter().map(|v| v.name.as_str());
     let output_names = controller.outputs.iter().map(|o| o.variable.name.as_str());
     let input_ranges = controller.inputs.iter().map(|v| {

@@ -1,0 +1,30 @@
+//! Piecewise-linear controllers compiled with `fuzzy_controller!` in a `#![no_std]` crate.
+//!
+//! This crate only has to build: a generated item that named anything outside `core` (an
+//! allocation, `f64::exp`, `f64::sqrt`) would fail to compile here. `somewhat` and `bisector`
+//! use the generator's own square root for that reason.
+#![no_std]
+
+use fuzzy_macros::fuzzy_controller;
+
+fuzzy_controller!(pub Pd = "../../rules/pd.fz");
+fuzzy_controller!(pub Pd32 = "../../rules/pd.fz", f32);
+fuzzy_controller!(pub Hedged = "../fz/coverage.fz" :: ops_min);
+fuzzy_controller!(pub Defuzzifiers = "../fz/coverage.fz" :: defuzz_min_max, f32);
+
+/// One evaluation of each controller, so that every generated function is type-checked in use.
+pub fn evaluate_all(x: f32) -> f32 {
+    let pd = Pd::eval(&PdInput {
+        error: f64::from(x),
+        rate: 0.0,
+    })
+    .command as f32;
+    let pd32 = Pd32::eval(&Pd32Input { error: x, rate: -x }).command;
+    let hedged = Hedged::eval(&HedgedInput {
+        a: f64::from(x),
+        b: 5.0,
+    })
+    .y as f32;
+    let d = Defuzzifiers::eval(&DefuzzifiersInput { x, z: 0.0 });
+    pd + pd32 + hedged + d.centroid + d.bisector + d.mom
+}
