@@ -122,18 +122,17 @@ impl Emitter {
             #[inline(always)]
             fn __sqrt(x: #ty) -> #ty {
                 let positive = x > 0.0;
-                let x = if positive { x } else { 1.0 };
+                let x = select(positive, x, 1.0);
                 let y = #ty::from_bits(#magic - (x.to_bits() >> 1) as #bits);
                 #(#newton)*
                 let r = x * y;
                 let r = r + 0.5 * y * (x - r * r);
-                if positive { r } else { 0.0 }
+                select(positive, r, 0.0)
             }
         }
     }
 
     pub fn body(&mut self, c: &Controller, fields: &[Ident]) -> Result<Body, CodegenError> {
-        let zero = self.lit(0.0);
         // Inputs: NaN flag, clamped value, memberships (0 for NaN).
         let mut memberships: Vec<Vec<Slot>> = Vec::new();
         let mut linear_inputs: Vec<Slot> = Vec::new();
@@ -141,15 +140,19 @@ impl Emitter {
             let (lo, hi) = (self.lit(v.range.lo), self.lit(v.range.hi));
             let raw = self.bind(quote!(input.#field));
             let ok = format_ident!("ok{}", index);
+            // 1 for a number, 0 for NaN. Memberships are multiplied by it (they are finite, as
+            // the clamped value is) because LLVM turns a select shared by many values into a
+            // branch.
+            let ty = self.float_type();
             self.flags
-                .push(quote!(let #ok: bool = input.#field == input.#field;));
+                .push(quote!(let #ok: #ty = (input.#field == input.#field) as u8 as #ty;));
             // `max` maps NaN to `lo`; the flag masks it.
-            let x = self.bind(quote!(#raw.max(#lo).min(#hi)));
-            linear_inputs.push(self.bind(quote!(if #ok { #x } else { #zero })));
+            let x = self.bind(quote!(#raw.at_least(#lo).at_most(#hi)));
+            linear_inputs.push(self.bind(quote!(#x * #ok)));
             let mut terms = Vec::new();
             for t in &v.terms {
                 let m = membership(self, &t.shape, &quote!(#x));
-                terms.push(self.bind(quote!(if #ok { #m } else { #zero })));
+                terms.push(self.bind(quote!((#m) * #ok)));
             }
             memberships.push(terms);
         }
@@ -238,7 +241,7 @@ impl Emitter {
                 let low = self.bind(quote!(#two * #m * #m));
                 let r = self.bind(quote!(#one - #m));
                 let high = self.bind(quote!(#one - #two * #r * #r));
-                quote!(if #m <= #half { #low } else { #high })
+                quote!(select(#m <= #half, #low, #high))
             }
         }
     }
@@ -246,19 +249,21 @@ impl Emitter {
     pub fn tnorm(&mut self, t: TNorm, a: &Slot, b: &Slot) -> TokenStream {
         let (zero, one, two) = (self.lit(0.0), self.lit(1.0), self.lit(2.0));
         match t {
-            TNorm::Min => quote!(#a.min(#b)),
+            TNorm::Min => quote!(#a.at_most(#b)),
             TNorm::Prod => quote!(#a * #b),
-            TNorm::Lukasiewicz => quote!((#a + #b - #one).max(#zero)),
-            TNorm::Drastic => quote!(if #b == #one { #a } else if #a == #one { #b } else { #zero }),
+            TNorm::Lukasiewicz => quote!((#a + #b - #one).at_least(#zero)),
+            TNorm::Drastic => {
+                quote!(select(#b == #one, #a, select(#a == #one, #b, #zero)))
+            }
             TNorm::Einstein => quote!(#a * #b / (#two - (#a + #b - #a * #b))),
             TNorm::Hamacher => {
                 let den = self.bind(quote!(#a + #b - #a * #b));
                 let q = self.bind(quote!(#a * #b / #den));
-                quote!(if #den == #zero { #zero } else { #q })
+                quote!(select(#den == #zero, #zero, #q))
             }
             TNorm::Nilpotent => {
-                let m = self.bind(quote!(#a.min(#b)));
-                quote!(if #a + #b > #one { #m } else { #zero })
+                let m = self.bind(quote!(#a.at_most(#b)));
+                quote!(select(#a + #b > #one, #m, #zero))
             }
         }
     }
@@ -266,21 +271,21 @@ impl Emitter {
     pub fn snorm(&mut self, s: SNorm, a: &Slot, b: &Slot) -> TokenStream {
         let (zero, one, two) = (self.lit(0.0), self.lit(1.0), self.lit(2.0));
         match s {
-            SNorm::Max => quote!(#a.max(#b)),
+            SNorm::Max => quote!(#a.at_least(#b)),
             SNorm::ProbSum => quote!(#a + #b - #a * #b),
-            SNorm::BoundedSum => quote!((#a + #b).min(#one)),
+            SNorm::BoundedSum => quote!((#a + #b).at_most(#one)),
             SNorm::DrasticSum => {
-                quote!(if #b == #zero { #a } else if #a == #zero { #b } else { #one })
+                quote!(select(#b == #zero, #a, select(#a == #zero, #b, #one)))
             }
             SNorm::EinsteinSum => quote!((#a + #b) / (#one + #a * #b)),
             SNorm::HamacherSum => {
                 let den = self.bind(quote!(#one - #a * #b));
                 let q = self.bind(quote!((#a + #b - #two * #a * #b) / #den));
-                quote!(if #den == #zero { #one } else { #q })
+                quote!(select(#den == #zero, #one, #q))
             }
             SNorm::NilpotentMax => {
-                let m = self.bind(quote!(#a.max(#b)));
-                quote!(if #a + #b < #one { #m } else { #one })
+                let m = self.bind(quote!(#a.at_least(#b)));
+                quote!(select(#a + #b < #one, #m, #one))
             }
         }
     }
@@ -289,10 +294,10 @@ impl Emitter {
     pub fn aggregate(&self, agg: Aggregation, a: &TokenStream, b: &TokenStream) -> TokenStream {
         let one = self.lit(1.0);
         match agg {
-            Aggregation::Max => quote!((#a).max(#b)),
+            Aggregation::Max => quote!((#a).at_least(#b)),
             Aggregation::Sum => quote!(#a + #b),
             Aggregation::ProbSum => quote!(#a + #b - (#a) * (#b)),
-            Aggregation::BoundedSum => quote!((#a + #b).min(#one)),
+            Aggregation::BoundedSum => quote!((#a + #b).at_most(#one)),
         }
     }
 
@@ -345,7 +350,7 @@ impl Emitter {
             _ => quote!(#weighted / #weight_sum),
         };
         let result = self.bind(result);
-        self.bind(quote!(if #weight_sum > #zero { #result.max(#lo).min(#hi) } else { #default }))
+        self.bind(quote!(select(#weight_sum > #zero, #result.at_least(#lo).at_most(#hi), #default)))
     }
 }
 
@@ -355,7 +360,7 @@ pub(super) fn membership(e: &mut Emitter, shape: &Shape, x: &TokenStream) -> Tok
     let (zero, one, half, two) = (l(0.0), l(1.0), l(0.5), l(2.0));
     let step_up = |a: f64, e: &Emitter| {
         let a_l = e.lit(a);
-        quote!(if #x >= #a_l { #one } else { #zero })
+        quote!(select(#x >= #a_l, #one, #zero))
     };
     let rising = |a: f64, b: f64, e: &Emitter| {
         if a == b {
@@ -368,7 +373,7 @@ pub(super) fn membership(e: &mut Emitter, shape: &Shape, x: &TokenStream) -> Tok
     let falling = |c: f64, d: f64, e: &Emitter| {
         if c == d {
             let d = e.lit(d);
-            quote!(if #x <= #d { #one } else { #zero })
+            quote!(select(#x <= #d, #one, #zero))
         } else {
             let (d_l, dc) = (e.lit(d), e.lit(d - c));
             quote!((#d_l - #x) / #dc)
@@ -377,19 +382,19 @@ pub(super) fn membership(e: &mut Emitter, shape: &Shape, x: &TokenStream) -> Tok
     match *shape {
         Shape::Triangle { a, b, c } => {
             let (r, f) = (rising(a, b, e), falling(b, c, e));
-            quote!((#r).min(#f).max(#zero))
+            quote!((#r).at_most(#f).at_least(#zero))
         }
         Shape::Trapezoid { a, b, c, d } => {
             let (r, f) = (rising(a, b, e), falling(c, d, e));
-            quote!((#r).min(#f).min(#one).max(#zero))
+            quote!((#r).at_most(#f).at_most(#one).at_least(#zero))
         }
         Shape::Rectangle { start, end } => {
             let (s, t) = (l(start), l(end));
-            quote!(if #x >= #s && #x <= #t { #one } else { #zero })
+            quote!(select(#x >= #s, select(#x <= #t, #one, #zero), #zero))
         }
         Shape::Ramp { start, end } => {
             let (s, w) = (l(start), l(end - start));
-            quote!(((#x - #s) / #w).max(#zero).min(#one))
+            quote!(((#x - #s) / #w).at_least(#zero).at_most(#one))
         }
         Shape::Points(ref p) => {
             // y0 + sum of each segment's rise times the clamped fraction of it covered.
@@ -401,7 +406,7 @@ pub(super) fn membership(e: &mut Emitter, shape: &Shape, x: &TokenStream) -> Tok
                     continue;
                 }
                 let (x0, dx, dy) = (l(x0), l(x1 - x0), l(y1 - y0));
-                acc = quote!(#acc + #dy * ((#x - #x0) / #dx).max(#zero).min(#one));
+                acc = quote!(#acc + #dy * ((#x - #x0) / #dx).at_least(#zero).at_most(#one));
             }
             acc
         }
@@ -419,8 +424,8 @@ pub(super) fn membership(e: &mut Emitter, shape: &Shape, x: &TokenStream) -> Tok
             quote!({
                 let z1 = (#x - #m1) / #s1;
                 let z2 = (#x - #m2) / #s2;
-                let left = if #x < #m1 { (-#half * z1 * z1).exp() } else { #one };
-                let right = if #x > #m2 { (-#half * z2 * z2).exp() } else { #one };
+                let left = select(#x < #m1, (-#half * z1 * z1).exp(), #one);
+                let right = select(#x > #m2, (-#half * z2 * z2).exp(), #one);
                 left * right
             })
         }
@@ -459,11 +464,11 @@ pub(super) fn membership(e: &mut Emitter, shape: &Shape, x: &TokenStream) -> Tok
         Shape::Pi { a, b, c, d } => {
             let (rise, fall) = (s_curve(e, x, a, b), s_curve(e, x, c, d));
             let c = l(c);
-            quote!(if #x <= #c { #rise } else { #one - (#fall) })
+            quote!(select(#x <= #c, #rise, #one - (#fall)))
         }
         Shape::Singleton { x: at } => {
             let at = l(at);
-            quote!(if #x == #at { #one } else { #zero })
+            quote!(select(#x == #at, #one, #zero))
         }
         Shape::Constant { .. } | Shape::Linear { .. } => {
             let _ = two;
@@ -488,6 +493,6 @@ fn s_curve(e: &Emitter, x: &TokenStream, start: f64, end: f64) -> TokenStream {
     quote!({
         let t1 = (#x - #a) / #w;
         let t2 = (#x - #b) / #w;
-        if #x <= #a { #zero } else if #x >= #b { #one } else if #x <= #m { #two * t1 * t1 } else { #one - #two * t2 * t2 }
+        select(#x <= #a, #zero, select(#x >= #b, #one, select(#x <= #m, #two * t1 * t1, #one - #two * t2 * t2)))
     })
 }

@@ -73,7 +73,7 @@ pub(super) fn generate(
             .map(|t| {
                 let mut d = e.bind(quote!(#zero));
                 for (_, degree) in conclusions.iter().filter(|(ti, _)| ti == t) {
-                    d = e.bind(quote!(#d.max(#degree)));
+                    d = e.bind(quote!(#d.at_least(#degree)));
                 }
                 (*t, d)
             })
@@ -140,14 +140,13 @@ pub(super) fn generate(
                 // The unbounded sum is linear on [u, v]; split where it crosses 1.
                 let one = e.lit(1.0);
                 let cross = e.bind(
-                    quote!((#u + (#one - #mu_u) * (#v - #u) / (#mu_v - #mu_u)).max(#u).min(#v)),
+                    quote!((#u + (#one - #mu_u) * (#v - #u) / (#mu_v - #mu_u)).at_least(#u).at_most(#v)),
                 );
                 // A zero-width piece would give 0/0, which `min` would turn into 1.
-                let fraction =
-                    e.bind(quote!(if #v > #u { (#cross - #u) / (#v - #u) } else { #zero }));
-                let at_cross = e.bind(quote!((#mu_u + (#mu_v - #mu_u) * #fraction).min(#one)));
-                let bu = e.bind(quote!(#mu_u.min(#one)));
-                let bv = e.bind(quote!(#mu_v.min(#one)));
+                let fraction = e.bind(quote!(select(#v > #u, (#cross - #u) / (#v - #u), #zero)));
+                let at_cross = e.bind(quote!((#mu_u + (#mu_v - #mu_u) * #fraction).at_most(#one)));
+                let bu = e.bind(quote!(#mu_u.at_most(#one)));
+                let bv = e.bind(quote!(#mu_v.at_most(#one)));
                 pieces.push(Piece {
                     u,
                     v: cross,
@@ -181,13 +180,13 @@ pub(super) fn generate(
                 ));
             }
             let centroid = e.bind(quote!(#lo + #moment / #area));
-            quote!(if #area > #zero { #centroid } else { #default })
+            quote!(select(#area > #zero, #centroid, #default))
         }
         Defuzzifier::Bisector => bisector(e, &pieces, &lo_v, &hi_v, &default),
         _ => maxima(e, &pieces, o.defuzzifier, &default),
     };
     let value = e.bind(value);
-    Ok(e.bind(quote!(#value.max(#lo_v).min(#hi_v))))
+    Ok(e.bind(quote!(#value.at_least(#lo_v).at_most(#hi_v))))
 }
 
 /// Cut points known at compile time: the range's ends, the used terms' vertices inside it and,
@@ -266,7 +265,9 @@ fn candidates(
                         || *t == l.term
                 });
                 for (_, d) in levels {
-                    out.push(e.bind(quote!((#p_l + (#d - #at_p) * #per_unit).max(#p_l).min(#q_l))));
+                    out.push(e.bind(
+                        quote!((#p_l + (#d - #at_p) * #per_unit).at_least(#p_l).at_most(#q_l)),
+                    ));
                 }
             }
         }
@@ -295,7 +296,7 @@ fn candidates(
                     );
                     // d_a (ap + ak t) = d_b (bp + bk t), t = x - p; 0/0 clamps to p.
                     out.push(e.bind(quote!(
-                        (#p_l + (#db * #bp - #da * #ap) / (#da * #ak - #db * #bk)).max(#p_l).min(#q_l)
+                        (#p_l + (#db * #bp - #da * #ap) / (#da * #ak - #db * #bk)).at_least(#p_l).at_most(#q_l)
                     )));
                 }
             }
@@ -311,8 +312,8 @@ fn sorting_network(e: &mut Emitter, mut values: Vec<Slot>) -> Vec<Slot> {
     for pass in 0..n {
         for j in 0..n.saturating_sub(1 + pass) {
             let (a, b) = (values[j], values[j + 1]);
-            values[j] = e.bind(quote!(#a.min(#b)));
-            values[j + 1] = e.bind(quote!(#a.max(#b)));
+            values[j] = e.bind(quote!(#a.at_most(#b)));
+            values[j + 1] = e.bind(quote!(#a.at_least(#b)));
         }
     }
     values
@@ -339,7 +340,7 @@ fn aggregated_at(
         let (at_p, slope) = (e.lit(l.at_p), e.lit((l.at_q - l.at_p) / (q - p)));
         let m = quote!((#at_p + #slope * (#x - #p_l)));
         terms.push(match implication {
-            Implication::Min => quote!(#d.min(#m)),
+            Implication::Min => quote!(#d.at_most(#m)),
             Implication::Prod => quote!(#d * #m),
         });
     }
@@ -347,7 +348,7 @@ fn aggregated_at(
     terms
         .into_iter()
         .fold(quote!(#zero), |acc, t| match aggregation {
-            Aggregation::Max => quote!((#acc).max(#t)),
+            Aggregation::Max => quote!((#acc).at_least(#t)),
             _ => quote!(#acc + #t),
         })
 }
@@ -368,7 +369,7 @@ fn bisector(
             let w = e.bind(quote!(#v - #u));
             let area = e.bind(quote!(#w * (#mu_u + #mu_v) * #half));
             // The slope; a zero-width piece has none.
-            let slope = e.bind(quote!(if #w > #zero { (#mu_v - #mu_u) / #w } else { #zero }));
+            let slope = e.bind(quote!(select(#w > #zero, (#mu_v - #mu_u) / #w, #zero)));
             (w, area, slope)
         })
         .collect();
@@ -379,32 +380,32 @@ fn bisector(
     let target = e.bind(quote!(#total * #half * #shrink));
     // s with c0 s + c1 s^2 / 2 = t, without cancellation; 0 when the piece has no value.
     let solve = |e: &mut Emitter, c0: &Slot, c1: &Slot, t: &Slot, w: &Slot| {
-        let root = e.sqrt(quote!((#c0 * #c0 + #two * #c1 * #t).max(#zero)));
+        let root = e.sqrt(quote!((#c0 * #c0 + #two * #c1 * #t).at_least(#zero)));
         let den = e.bind(quote!(#c0 + #root));
         let s = e.bind(quote!(#two * #t / #den));
-        e.bind(quote!(if #den > #zero { #s.max(#zero).min(#w) } else { #zero }))
+        e.bind(quote!(select(#den > #zero, #s.at_least(#zero).at_most(#w), #zero)))
     };
     let mut from_left = e.bind(quote!(#lo));
     let mut cumulative = e.bind(quote!(#zero));
     for (piece, (w, a, slope)) in pieces.iter().zip(&areas) {
         let left = e.bind(quote!(#target - #cumulative));
-        let t = e.bind(quote!(#left.max(#zero)));
+        let t = e.bind(quote!(#left.at_least(#zero)));
         let s = solve(e, &piece.mu_u, slope, &t, w);
-        from_left = e.bind(quote!(#from_left + if #left >= #a { #w } else { #s }));
+        from_left = e.bind(quote!(#from_left + select(#left >= #a, #w, #s)));
         cumulative = e.bind(quote!(#cumulative + #a));
     }
     let mut from_right = e.bind(quote!(#hi));
     cumulative = e.bind(quote!(#zero));
     for (piece, (w, a, slope)) in pieces.iter().zip(&areas).rev() {
         let left = e.bind(quote!(#target - #cumulative));
-        let t = e.bind(quote!((#a - #left).max(#zero)));
+        let t = e.bind(quote!((#a - #left).at_least(#zero)));
         let s = solve(e, &piece.mu_u, slope, &t, w);
-        let partial = e.bind(quote!(if #left <= #zero { #zero } else { #w - #s }));
-        from_right = e.bind(quote!(#from_right - if #left >= #a { #w } else { #partial }));
+        let partial = e.bind(quote!(select(#left <= #zero, #zero, #w - #s)));
+        from_right = e.bind(quote!(#from_right - select(#left >= #a, #w, #partial)));
         cumulative = e.bind(quote!(#cumulative + #a));
     }
     let middle = e.bind(quote!((#from_left + #from_right) * #half));
-    quote!(if #total > #zero { #middle } else { #default })
+    quote!(select(#total > #zero, #middle, #default))
 }
 
 /// Smallest, largest or mean of the points where the set is within 4 ulps of its height.
@@ -418,16 +419,16 @@ fn maxima(e: &mut Emitter, pieces: &[Piece], d: Defuzzifier, default: &TokenStre
     }
     let mut height = e.bind(quote!(#zero));
     for (_, m) in &points {
-        height = e.bind(quote!(#height.max(#m)));
+        height = e.bind(quote!(#height.at_least(#m)));
     }
     let four = e.lit(4.0);
     let threshold = e.bind(quote!(#height * (1.0 - #four * #ty::EPSILON)));
     let mut smallest = e.bind(quote!(#ty::INFINITY));
     let mut largest = e.bind(quote!(#ty::NEG_INFINITY));
     for (x, m) in &points {
-        smallest = e.bind(quote!(#smallest.min(if #m >= #threshold { #x } else { #ty::INFINITY })));
+        smallest = e.bind(quote!(#smallest.at_most(select(#m >= #threshold, #x, #ty::INFINITY))));
         largest =
-            e.bind(quote!(#largest.max(if #m >= #threshold { #x } else { #ty::NEG_INFINITY })));
+            e.bind(quote!(#largest.at_least(select(#m >= #threshold, #x, #ty::NEG_INFINITY))));
     }
     let half = e.lit(0.5);
     let value = match d {
@@ -436,5 +437,5 @@ fn maxima(e: &mut Emitter, pieces: &[Piece], d: Defuzzifier, default: &TokenStre
         _ => quote!((#smallest + #largest) * #half),
     };
     let value = e.bind(value);
-    quote!(if #height > #zero { #value } else { #default })
+    quote!(select(#height > #zero, #value, #default))
 }

@@ -121,6 +121,10 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
     let body = e.body(controller, &input_fields)?;
     let results = &body.outputs;
     let strengths = &body.strengths;
+    let bits = match options.float {
+        Float::F64 => quote!(u64),
+        Float::F32 => quote!(u32),
+    };
     let statements = &e.statements;
     let declarations = e.declarations();
     let flags = &e.flags;
@@ -170,6 +174,16 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
         .rules
         .iter()
         .map(|r| crate::display::rule_text(controller, r));
+    let piecewise_linear = controller
+        .inputs
+        .iter()
+        .chain(controller.outputs.iter().map(|o| &o.variable))
+        .flat_map(|v| &v.terms)
+        .all(|t| {
+            t.shape.is_piecewise_linear()
+                || t.shape.is_sugeno()
+                || matches!(t.shape, crate::ir::Shape::Singleton { .. })
+        });
 
     Ok(quote! {
         #type_doc
@@ -188,6 +202,39 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
             #( #output_docs pub #output_fields: #float, )*
         }
 
+        // A scope for the helper trait, so that several controllers can share a module.
+        const _: () = {
+        /// `if condition { a } else { b }` as a masked merge of the bits. On x86 the mask passes
+        /// through an empty `asm!` so that LLVM cannot turn the merge back into a select of
+        /// floats, which it may lower to a branch; elsewhere (`fcsel` on Arm) a select is fine.
+        #[inline(always)]
+        fn select(condition: bool, a: #float, b: #float) -> #float {
+            #[allow(unused_mut)]
+            let mut mask = (condition as #bits).wrapping_neg();
+            #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+            // SAFETY: an empty instruction sequence that only claims to read and write `mask`.
+            unsafe {
+                ::core::arch::asm!("/* {0} */", inout(reg) mask, options(pure, nomem, nostack, preserves_flags));
+            }
+            #float::from_bits((a.to_bits() & mask) | (b.to_bits() & !mask))
+        }
+        /// `min` / `max` through [`select`]: they compile to `minsd` / `maxsd`, without the NaN
+        /// branch of `f64::min`; a NaN receiver yields the bound.
+        trait BranchFree {
+            fn at_most(self, bound: Self) -> Self;
+            fn at_least(self, bound: Self) -> Self;
+        }
+        impl BranchFree for #float {
+            #[inline(always)]
+            fn at_most(self, bound: Self) -> Self {
+                select(self < bound, self, bound)
+            }
+            #[inline(always)]
+            fn at_least(self, bound: Self) -> Self {
+                select(self > bound, self, bound)
+            }
+        }
+
         impl #ty {
             /// The inputs' names, in declaration order.
             pub const INPUTS: [&'static str; #n_inputs] = [#(#input_names),*];
@@ -199,6 +246,9 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
             pub const OUTPUT_RANGES: [(#float, #float); #n_outputs] = [#(#output_ranges),*];
             /// The number of rules (table cells count one each).
             pub const RULE_COUNT: usize = #n_rules;
+            /// Whether every term is piecewise linear (or a Sugeno value): then `eval` compiles
+            /// to code without a conditional jump and needs `core` alone.
+            pub const PIECEWISE_LINEAR: bool = #piecewise_linear;
             /// The rules as text, in the order of `eval_traced`'s strengths.
             pub const RULES: [&'static str; #n_rules] = [#(#rule_texts),*];
 
@@ -221,6 +271,7 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
 
             #helpers
         }
+        };
 
         impl ::core::convert::From<[#float; #n_inputs]> for #input_ty {
             /// Inputs in declaration order.
