@@ -218,8 +218,8 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
             }
             #float::from_bits((a.to_bits() & mask) | (b.to_bits() & !mask))
         }
-        /// `min` / `max` through [`select`]: they compile to `minsd` / `maxsd`, without the NaN
-        /// branch of `f64::min`; a NaN receiver yields the bound.
+        /// `min` / `max` through [`select`]: they compile to `minsd` / `maxsd` without the
+        /// NaN branch of the standard `min`; a NaN receiver yields the bound.
         trait BranchFree {
             fn at_most(self, bound: Self) -> Self;
             fn at_least(self, bound: Self) -> Self;
