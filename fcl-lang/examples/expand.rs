@@ -11,7 +11,10 @@ fn main() {
     let text = std::fs::read_to_string(path).expect("readable file");
     let file = fcl_lang::SourceFile::new(path, text);
     let controllers = fcl_lang::compile(&file).expect("a valid rule file");
-    let c = controllers.iter().find(|c| &c.name == name).expect("a controller of that name");
+    let c = controllers
+        .iter()
+        .find(|c| &c.name == name)
+        .expect("a controller of that name");
     let float = if rest.first().is_some_and(|f| f == "f32") {
         fcl_lang::codegen::Float::F32
     } else {
@@ -23,5 +26,8 @@ fn main() {
         float,
         source_path: None,
     };
-    print!("{}", fcl_lang::codegen::generate(c, &options).expect("a supported controller"));
+    print!(
+        "{}",
+        fcl_lang::codegen::generate(c, &options).expect("a supported controller")
+    );
 }
