@@ -57,6 +57,8 @@ pub enum Code {
     SugenoTermOnInput,
     /// E0211: a non-finite number.
     NonFinite,
+    /// E0212: a `resolution` that is not a whole number from 2 to 100000.
+    BadResolution,
     /// E0301: a table row whose cell count differs from the header's.
     TableShape,
     /// E0302: a table naming the same row or column term twice.
@@ -69,7 +71,7 @@ pub enum Code {
 
 impl Code {
     /// Every code, in order.
-    pub const ALL: [Code; 28] = [
+    pub const ALL: [Code; 29] = [
         Code::Syntax,
         Code::DuplicateController,
         Code::DuplicateVariable,
@@ -94,6 +96,7 @@ impl Code {
         Code::DefaultOutOfRange,
         Code::SugenoTermOnInput,
         Code::NonFinite,
+        Code::BadResolution,
         Code::TableShape,
         Code::TableDuplicate,
         Code::TableSameInput,
@@ -127,6 +130,7 @@ impl Code {
             Code::DefaultOutOfRange => "E0209",
             Code::SugenoTermOnInput => "E0210",
             Code::NonFinite => "E0211",
+            Code::BadResolution => "E0212",
             Code::TableShape => "E0301",
             Code::TableDuplicate => "E0302",
             Code::TableSameInput => "E0303",

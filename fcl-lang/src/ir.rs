@@ -141,6 +141,9 @@ pub struct Output {
     pub defuzzifier_span: Option<Span>,
     /// Where `default = ...` was written, if it was.
     pub default_span: Option<Span>,
+    /// `resolution = N`: the aggregated set is sampled at N cell midpoints instead of being
+    /// integrated exactly (area and maximum defuzzifiers; no effect on weighted ones).
+    pub resolution: Option<u32>,
 }
 
 /// A named membership function.

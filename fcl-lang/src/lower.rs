@@ -245,6 +245,7 @@ impl Lowerer<'_> {
                     out.operators.aggregation = self.named(s, AGGREGATIONS).unwrap_or_default()
                 }
                 "defuzzify" => out.defuzzifier = self.named(s, DEFUZZIFIERS).map(|d| (d, s.span)),
+                "resolution" => out.resolution = self.resolution(s),
                 _ => out.default = self.number(s).map(|v| (v, s.span)),
             }
         }
@@ -310,6 +311,24 @@ impl Lowerer<'_> {
                 .with_help(format!("`{}` takes one of {allowed}", s.key.text)),
             ),
         }
+        None
+    }
+
+    /// The value of `resolution = N`, a whole number of samples from 2 to 100000.
+    fn resolution(&mut self, s: &ast::Setting) -> Option<u32> {
+        let value = self.number(s)?;
+        if value.fract() == 0.0 && (2.0..=100_000.0).contains(&value) {
+            return Some(value as u32);
+        }
+        self.error(
+            Diagnostic::new(
+                Code::BadResolution,
+                format!("resolution {value} is not a whole number from 2 to 100000"),
+                s.span,
+            )
+            .with_primary("bad resolution")
+            .with_help("`resolution = N` samples the output at N cell midpoints; 1000 is fuzzylite's default"),
+        );
         None
     }
 
@@ -398,6 +417,7 @@ impl Lowerer<'_> {
         let variable = self.variable(v, scope);
         let mut defuzzifier = settings.defuzzifier;
         let mut default = settings.default;
+        let mut resolution = settings.resolution;
         let mut seen = BTreeMap::new();
         for s in &v.settings {
             if !self.first_setting(&mut seen, s) {
@@ -411,6 +431,7 @@ impl Lowerer<'_> {
                         .or(defuzzifier)
                 }
                 "default" => default = self.number(s).map(|d| (d, s.span)).or(default),
+                "resolution" => resolution = self.resolution(s).or(resolution),
                 key => self.error(
                     Diagnostic::new(
                         Code::MisplacedSetting,
@@ -433,6 +454,7 @@ impl Lowerer<'_> {
             defuzzifier_span: defuzzifier.map(|d| d.1),
             default: default.map_or(implicit_default, |d| d.0),
             default_span: default.map(|d| d.1),
+            resolution,
             variable,
         }
     }
@@ -1045,6 +1067,7 @@ struct ControllerSettings {
     operators: Operators,
     defuzzifier: Option<(Defuzzifier, Span)>,
     default: Option<(f64, Span)>,
+    resolution: Option<u32>,
 }
 
 fn plural(n: usize) -> &'static str {

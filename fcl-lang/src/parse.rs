@@ -490,7 +490,7 @@ fn describe(rule: Rule) -> &'static str {
 }
 
 /// The words of the language, which cannot be names.
-const KEYWORDS: [&str; 20] = [
+const KEYWORDS: [&str; 21] = [
     "controller",
     "input",
     "output",
@@ -511,6 +511,7 @@ const KEYWORDS: [&str; 20] = [
     "aggregation",
     "defuzzify",
     "default",
+    "resolution",
 ];
 
 /// Whether a rule pest reports starts an item of a `{ ... }` block, so that `}` is also valid there.
@@ -635,7 +636,7 @@ fn help_for(positives: &[Rule], found: &str, after: &str) -> Option<String> {
             "a term is written `name = shape(parameters)`, for example `cold = triangle(0, 10, 20)`"
         } else {
             "a term is written `name = shape(parameters)`, for example `cold = triangle(0, 10, 20)`; \
-             the settings are `and`, `or`, `implication`, `aggregation`, `defuzzify` and `default`"
+             the settings are `and`, `or`, `implication`, `aggregation`, `defuzzify`, `default` and `resolution`"
         }
     } else if positives.contains(&Rule::add_op) {
         "shape parameters are numbers separated by commas, as in `triangle(0, 5, 10)`"

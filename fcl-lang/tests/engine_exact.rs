@@ -449,3 +449,51 @@ fn operators_and_hedges_give_textbook_strengths() {
         }
     }
 }
+
+#[test]
+fn resolution_samples_at_cell_midpoints() {
+    let exact_text =
+        std::fs::read_to_string(format!("{}/../rules/tipper.fz", env!("CARGO_MANIFEST_DIR")))
+            .unwrap();
+    let sampled_text =
+        exact_text.replace("default = 15", "default = 15\n        resolution = 1000");
+    assert_ne!(exact_text, sampled_text);
+    let exact = &controllers("tipper.fz", &exact_text)[0];
+    let sampled = &controllers("tipper.fz", &sampled_text)[0];
+    assert_eq!(sampled.outputs[0].resolution, Some(1000));
+    for (s, f) in [(3.0, 8.0), (1.0, 1.0), (7.0, 5.0)] {
+        let e = Engine::new(exact).eval(&[s, f]).unwrap()[0];
+        let m = Engine::new(sampled).eval(&[s, f]).unwrap()[0];
+        // The midpoint rule at h = 0.03 is close to, but not the same as, the exact centroid.
+        assert!(
+            e != m && (e - m).abs() < 1e-3 * 30.0,
+            "exact {e}, sampled {m}"
+        );
+        // And it is exactly the midpoint sum, computed here independently.
+        let h = 30.0 / 1000.0;
+        let reference = Reference::parse;
+        let terms = [
+            reference("triangle(0, 5, 10)"),
+            reference("triangle(10, 15, 20)"),
+            reference("triangle(20, 25, 30)"),
+        ];
+        let trace = Engine::new(sampled).eval_traced(&[s, f]).unwrap();
+        let d = &trace.term_activations[0];
+        let (mut area, mut moment) = (0.0, 0.0);
+        for i in 0..1000 {
+            let x = (i as f64 + 0.5) * h;
+            let mu = terms
+                .iter()
+                .zip(d)
+                .map(|(t, d)| d.min(t.membership(x)))
+                .fold(0.0, f64::max);
+            area += mu;
+            moment += x * mu;
+        }
+        assert!(
+            (m - moment / area).abs() < 1e-12 * 30.0,
+            "sampled {m}, midpoint sum {}",
+            moment / area
+        );
+    }
+}

@@ -2,7 +2,9 @@
 //! range end, term vertex, out-of-range value, NaN and infinity (and their combinations).
 //!
 //! Tolerance: |generated - engine| <= 1e-12 x output range in f64, 1e-5 x range in f32 (the
-//! engine then evaluates the f32 input, widened).
+//! engine then evaluates the f32 input, widened). Sampled outputs are not compared in f32: on a
+//! smooth flat top (a bell) f32 puts more samples within 4 ulps of the height than f64 does, so
+//! `som`/`lom` move by a few cells.
 
 use fcl_lang::{compile, Controller, Engine, SourceFile};
 use fuzzy_macros::fuzzy_controller;
@@ -188,3 +190,6 @@ differential!(defuzz_prod_sum: "fz/coverage.fz" :: defuzz_prod_sum);
 differential!(defuzz_prod_bounded_sum: "fz/coverage.fz" :: defuzz_prod_bounded_sum);
 differential!(curved_sugeno: "fz/coverage.fz" :: curved_sugeno);
 differential!(curved_sugeno_f32: "fz/coverage.fz" :: curved_sugeno, f32);
+differential!(sampled_min_probsum: "fz/coverage.fz" :: sampled_min_probsum);
+differential!(sampled_prod_max: "fz/coverage.fz" :: sampled_prod_max);
+differential!(sampled_min_sum: "fz/coverage.fz" :: sampled_min_sum);

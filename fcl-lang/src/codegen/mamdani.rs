@@ -35,6 +35,22 @@ pub(super) fn generate(
         output: o.variable.name.clone(),
         what: what.to_string(),
     };
+    if !super::exact_defuzzifier(o.defuzzifier) {
+        return Err(unsupported(
+            "this defuzzifier is not supported by the code generator",
+        ));
+    }
+    let ops = c.operators;
+    if let Some(n) = o.resolution {
+        return Ok(sampled(
+            e,
+            o,
+            conclusions,
+            ops.implication,
+            ops.aggregation,
+            n,
+        ));
+    }
     if let Some(t) = o
         .variable
         .terms
@@ -42,19 +58,15 @@ pub(super) fn generate(
         .find(|t| !t.shape.is_piecewise_linear())
     {
         return Err(unsupported(&format!(
-            "the curved term `{}` ({})",
+            "the curved term `{}` ({}) has no closed-form integral; add `resolution = N` to the output to compile it sampled at N midpoints (the engine then samples it the same way)",
             t.name,
             t.shape.keyword()
         )));
     }
-    let ops = c.operators;
     if ops.aggregation == Aggregation::ProbSum {
         return Err(unsupported(
-            "`aggregation = probsum` (its pieces are not linear)",
+            "`aggregation = probsum` makes the set's pieces nonlinear; add `resolution = N` to the output to compile it sampled at N midpoints (the engine then samples it the same way)",
         ));
-    }
-    if !super::exact_defuzzifier(o.defuzzifier) {
-        return Err(unsupported("this defuzzifier"));
     }
     let range = o.variable.range;
     let default = e.lit(o.default);
@@ -438,4 +450,105 @@ fn maxima(e: &mut Emitter, pieces: &[Piece], d: Defuzzifier, default: &TokenStre
     };
     let value = e.bind(value);
     quote!(select(#height > #zero, #value, #default))
+}
+
+/// An output with `resolution = N`: the aggregated set at N cell midpoints, as
+/// `crate::engine::sampled` defines it, with loops of fixed trip count.
+fn sampled(
+    e: &mut Emitter,
+    o: &Output,
+    conclusions: &[(usize, Slot)],
+    implication: Implication,
+    aggregation: Aggregation,
+    n: u32,
+) -> Slot {
+    let range = o.variable.range;
+    let ty = e.float_type();
+    let (lo, hi, default, zero, half) = (
+        e.lit(range.lo),
+        e.lit(range.hi),
+        e.lit(o.default),
+        e.lit(0.0),
+        e.lit(0.5),
+    );
+    let n_lit = proc_macro2::Literal::u32_unsuffixed(n);
+    let h = e.lit((range.hi - range.lo) / f64::from(n));
+    // The aggregated membership at `x`, folded in rule order as the engine does.
+    let mut value = quote!(#zero);
+    for (t, d) in conclusions {
+        let m = super::emit::membership(e, &o.variable.terms[*t].shape, &quote!(x));
+        let implied = match implication {
+            Implication::Min => quote!(#d.at_most(#m)),
+            Implication::Prod => quote!(#d * (#m)),
+        };
+        value = e.aggregate(aggregation, &value, &implied);
+    }
+    let at = quote!({ let x: #ty = #lo + (i as #ty + #half) * #h; #value });
+    let result = match o.defuzzifier {
+        Defuzzifier::Centroid => {
+            let (area, moment) = (e.bind(quote!(#zero)), e.bind(quote!(#zero)));
+            e.statements.push(quote!(
+                for i in 0..#n_lit {
+                    let x: #ty = #lo + (i as #ty + #half) * #h;
+                    let m: #ty = #at;
+                    #area = #area + m;
+                    #moment = #moment + (x - #lo) * m;
+                }
+            ));
+            let centroid = e.bind(quote!(#lo + #moment / #area));
+            quote!(select(#area > #zero, #centroid, #default))
+        }
+        Defuzzifier::Bisector => {
+            let total = e.bind(quote!(#zero));
+            e.statements
+                .push(quote!(for i in 0..#n_lit { #total = #total + #at * #h; }));
+            let shrink = e.lit(1.0 - 1e-12);
+            let target = e.bind(quote!(#total * #half * #shrink));
+            let (from_left, from_right) = (e.bind(quote!(#zero)), e.bind(quote!(#zero)));
+            for (order, out) in [
+                (quote!(0..#n_lit), from_left),
+                (quote!((0..#n_lit).rev()), from_right),
+            ] {
+                e.statements.push(quote!({
+                    let mut cumulative: #ty = #zero;
+                    for i in #order {
+                        let m: #ty = #at;
+                        let area = m * #h;
+                        let left = #target - cumulative;
+                        let partial = select(m > #zero, left.at_least(#zero) / m, #zero);
+                        #out = #out + select(left >= area, #h, partial);
+                        cumulative = cumulative + area;
+                    }
+                }));
+            }
+            let middle = e.bind(quote!(((#lo + #from_left) + (#hi - #from_right)) * #half));
+            quote!(select(#total > #zero, #middle, #default))
+        }
+        _ => {
+            let height = e.bind(quote!(#zero));
+            e.statements
+                .push(quote!(for i in 0..#n_lit { #height = #height.at_least(#at); }));
+            let four = e.lit(4.0);
+            let threshold = e.bind(quote!(#height * (1.0 - #four * #ty::EPSILON)));
+            let smallest = e.bind(quote!(#ty::INFINITY));
+            let largest = e.bind(quote!(#ty::NEG_INFINITY));
+            e.statements.push(quote!(
+                for i in 0..#n_lit {
+                    let x: #ty = #lo + (i as #ty + #half) * #h;
+                    let m: #ty = #at;
+                    #smallest = #smallest.at_most(select(m >= #threshold, x, #ty::INFINITY));
+                    #largest = #largest.at_least(select(m >= #threshold, x, #ty::NEG_INFINITY));
+                }
+            ));
+            let value = match o.defuzzifier {
+                Defuzzifier::SmallestOfMaximum => quote!(#smallest),
+                Defuzzifier::LargestOfMaximum => quote!(#largest),
+                _ => quote!((#smallest + #largest) * #half),
+            };
+            let value = e.bind(value);
+            quote!(select(#height > #zero, #value, #default))
+        }
+    };
+    let value = e.bind(result);
+    e.bind(quote!(#value.at_least(#lo).at_most(#hi)))
 }

@@ -45,7 +45,7 @@ pub struct Options {
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum CodegenError {
     /// A construct the generator does not handle yet.
-    #[error("output `{output}` of controller `{controller}`: {what} is not supported by the code generator yet; evaluate it with fcl_lang::Engine")]
+    #[error("output `{output}` of controller `{controller}`: {what}")]
     Unsupported {
         /// The controller.
         controller: String,
@@ -174,7 +174,8 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
         .rules
         .iter()
         .map(|r| crate::display::rule_text(controller, r));
-    let piecewise_linear = controller
+    // Curved terms call `exp`/`powf`; sampled outputs loop: everything else is straight-line.
+    let straight_line = controller
         .inputs
         .iter()
         .chain(controller.outputs.iter().map(|o| &o.variable))
@@ -183,7 +184,11 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
             t.shape.is_piecewise_linear()
                 || t.shape.is_sugeno()
                 || matches!(t.shape, crate::ir::Shape::Singleton { .. })
-        });
+        })
+        && controller
+            .outputs
+            .iter()
+            .all(|o| o.resolution.is_none() || o.defuzzifier.is_weighted());
 
     Ok(quote! {
         #type_doc
@@ -246,9 +251,9 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
             pub const OUTPUT_RANGES: [(#float, #float); #n_outputs] = [#(#output_ranges),*];
             /// The number of rules (table cells count one each).
             pub const RULE_COUNT: usize = #n_rules;
-            /// Whether every term is piecewise linear (or a Sugeno value): then `eval` compiles
-            /// to code without a conditional jump and needs `core` alone.
-            pub const PIECEWISE_LINEAR: bool = #piecewise_linear;
+            /// Whether every term is piecewise linear (or a Sugeno value) and no output is
+            /// sampled: then `eval` is straight-line code without a conditional jump.
+            pub const STRAIGHT_LINE: bool = #straight_line;
             /// The rules as text, in the order of `eval_traced`'s strengths.
             pub const RULES: [&'static str; #n_rules] = [#(#rule_texts),*];
 

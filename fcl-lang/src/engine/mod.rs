@@ -6,8 +6,9 @@
 //!   contributes 0 to `linear` terms;
 //! - a rule's activation for one conclusion is its firing strength times the conclusion's weight;
 //! - Mamdani outputs aggregate each conclusion's implied set over the output range and defuzzify
-//!   it: exactly (closed form) when every term of the output is piecewise linear, by adaptive
-//!   Gauss-Kronrod quadrature otherwise (see [`numeric`]);
+//!   it: at N midpoints when the output states `resolution = N` (see [`sampled`]), else exactly
+//!   (closed form) when every term of the output is piecewise linear, by adaptive Gauss-Kronrod
+//!   quadrature otherwise (see [`numeric`]);
 //! - Sugeno outputs use each term's activation (its conclusions' activations combined with the
 //!   controller's aggregation) as the weight of the term's value; the result is clamped to the
 //!   output range;
@@ -16,6 +17,7 @@
 
 pub mod exact;
 pub mod numeric;
+pub mod sampled;
 
 use crate::ir::*;
 
@@ -218,7 +220,16 @@ impl<'c> Engine<'c> {
                 .terms
                 .iter()
                 .all(|t| t.shape.is_piecewise_linear());
-            if piecewise_linear {
+            if let Some(n) = o.resolution {
+                sampled::defuzzify(
+                    range,
+                    activations,
+                    ops.implication,
+                    ops.aggregation,
+                    o.defuzzifier,
+                    n,
+                )
+            } else if piecewise_linear {
                 exact::defuzzify(
                     range,
                     activations,

@@ -1,0 +1,129 @@
+//! Defuzzification of an output that states `resolution = N`: the aggregated set at N midpoints.
+//!
+//! The set is read at `x_i = lo + (i + 1/2) h`, `h = (hi - lo) / N`, and each cell is taken as
+//! constant: the centroid is `lo + sum((x_i - lo) m_i) / sum(m_i)`, the bisector the midpoint of
+//! two sweeps over the cells (as in [`super::exact::bisector`]), and the maxima are the smallest
+//! and largest midpoints within 4 ulps of the largest sample. This is what fuzzylite computes at
+//! the same resolution, and what the code generator emits for outputs it cannot integrate
+//! exactly; its error against the exact value is of order `h` for the maxima and `h^2` times the
+//! set's curvature for the centroid.
+
+use super::numeric::aggregated;
+use super::Activation;
+use crate::ir::{Aggregation, Defuzzifier, Implication, Range};
+
+/// The defuzzified value, or `None` when every sample is 0.
+pub fn defuzzify(
+    range: Range,
+    activations: &[Activation<'_>],
+    implication: Implication,
+    aggregation: Aggregation,
+    defuzzifier: Defuzzifier,
+    resolution: u32,
+) -> Option<f64> {
+    let n = resolution as usize;
+    let h = (range.hi - range.lo) / resolution as f64;
+    let x = |i: usize| range.lo + (i as f64 + 0.5) * h;
+    let samples: Vec<f64> = (0..n)
+        .map(|i| aggregated(x(i), activations, implication, aggregation))
+        .collect();
+    match defuzzifier {
+        Defuzzifier::Centroid => {
+            let (mut area, mut moment) = (0.0, 0.0);
+            for (i, m) in samples.iter().enumerate() {
+                area += m;
+                moment += (x(i) - range.lo) * m;
+            }
+            (area > 0.0).then(|| range.lo + moment / area)
+        }
+        Defuzzifier::Bisector => {
+            let total: f64 = samples.iter().map(|m| m * h).sum();
+            if total <= 0.0 {
+                return None;
+            }
+            let target = 0.5 * total * (1.0 - 1e-12);
+            let sweep = |order: &mut dyn Iterator<Item = &f64>| {
+                let (mut passed, mut cumulative) = (0.0, 0.0);
+                for m in order {
+                    let area = m * h;
+                    let left = target - cumulative;
+                    passed += if left >= area {
+                        h
+                    } else if *m > 0.0 {
+                        left.max(0.0) / m
+                    } else {
+                        0.0
+                    };
+                    cumulative += area;
+                }
+                passed
+            };
+            let from_left = range.lo + sweep(&mut samples.iter());
+            let from_right = range.hi - sweep(&mut samples.iter().rev());
+            Some(0.5 * (from_left + from_right))
+        }
+        Defuzzifier::SmallestOfMaximum
+        | Defuzzifier::LargestOfMaximum
+        | Defuzzifier::MeanOfMaximum => {
+            let height = samples.iter().copied().fold(0.0, f64::max);
+            if height <= 0.0 {
+                return None;
+            }
+            let threshold = height * (1.0 - 4.0 * f64::EPSILON);
+            let first = x(samples.iter().position(|m| *m >= threshold)?);
+            let last = x(samples.iter().rposition(|m| *m >= threshold)?);
+            Some(match defuzzifier {
+                Defuzzifier::SmallestOfMaximum => first,
+                Defuzzifier::LargestOfMaximum => last,
+                _ => 0.5 * (first + last),
+            })
+        }
+        Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ir::Shape;
+
+    #[test]
+    fn a_full_triangle_sampled_has_its_centroid_and_peak() {
+        let shape = Shape::Triangle {
+            a: 0.0,
+            b: 1.0,
+            c: 4.0,
+        };
+        let acts = [Activation {
+            shape: &shape,
+            degree: 1.0,
+        }];
+        let range = Range {
+            lo: 0.0,
+            hi: 4.0,
+            span: Default::default(),
+        };
+        let centroid = defuzzify(
+            range,
+            &acts,
+            Implication::Min,
+            Aggregation::Max,
+            Defuzzifier::Centroid,
+            4000,
+        )
+        .unwrap();
+        // Exact 5/3; the midpoint rule errs by O(h^2) only at the kink.
+        assert!((centroid - 5.0 / 3.0).abs() < 1e-6, "{centroid}");
+        let som = defuzzify(
+            range,
+            &acts,
+            Implication::Min,
+            Aggregation::Max,
+            Defuzzifier::SmallestOfMaximum,
+            4,
+        )
+        .unwrap();
+        // Midpoints 0.5, 1.5, 2.5, 3.5 have memberships 0.5, 5/6, 1/2, 1/6: the peak cell is 1.5.
+        assert_eq!(som, 1.5);
+    }
+}
