@@ -490,7 +490,7 @@ fn describe(rule: Rule) -> &'static str {
 }
 
 /// The words of the language, which cannot be names.
-const KEYWORDS: [&str; 21] = [
+pub const KEYWORDS: [&str; 21] = [
     "controller",
     "input",
     "output",

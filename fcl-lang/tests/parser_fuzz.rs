@@ -9,32 +9,21 @@ use fcl_lang::{compile, SourceFile, Span};
 use proptest::prelude::*;
 use proptest::sample::select;
 
+/// The keywords (from the parser itself) and the other tokens.
+fn tokens() -> Vec<&'static str> {
+    fcl_lang::parse::KEYWORDS
+        .iter()
+        .chain(TOKENS)
+        .copied()
+        .collect()
+}
+
 const TIPPER: &str = include_str!("../../rules/tipper.fz");
 const PD: &str = include_str!("../../rules/pd.fz");
 
-/// Tokens of the language and near misses, with blanks, comment openers and non-ASCII text.
+/// Tokens of the language besides its keywords, near misses, blanks, comment openers and
+/// non-ASCII text.
 const TOKENS: &[&str] = &[
-    // keywords
-    "controller",
-    "input",
-    "output",
-    "in",
-    "rules",
-    "table",
-    "if",
-    "then",
-    "is",
-    "and",
-    "or",
-    "not",
-    "very",
-    "somewhat",
-    "extremely",
-    "with",
-    "implication",
-    "aggregation",
-    "defuzzify",
-    "default",
     // names: variables, terms, shapes, operator and defuzzifier names
     "x",
     "y",
@@ -132,7 +121,7 @@ const PREFIXES: &[&str] = &[
 fn token_soup() -> impl Strategy<Value = String> {
     (
         select(PREFIXES),
-        prop::collection::vec((select(TOKENS), any::<bool>()), 0..48),
+        prop::collection::vec((select(tokens()), any::<bool>()), 0..48),
         prop::option::of(select(&["}", "} }", "}\n}\n", ")", "*/"][..])),
     )
         .prop_map(|(prefix, tokens, suffix)| {
@@ -167,7 +156,7 @@ fn mutation() -> impl Strategy<Value = Mutation> {
     prop_oneof![
         (any::<usize>(), len.clone()).prop_map(|(at, len)| Mutation::Delete { at, len }),
         (any::<usize>(), len.clone()).prop_map(|(at, len)| Mutation::Duplicate { at, len }),
-        (any::<usize>(), select(TOKENS)).prop_map(|(at, token)| Mutation::Insert { at, token }),
+        (any::<usize>(), select(tokens())).prop_map(|(at, token)| Mutation::Insert { at, token }),
         (any::<usize>(), any::<usize>(), len).prop_map(|(a, b, len)| Mutation::Swap { a, b, len }),
     ]
 }

@@ -6,7 +6,7 @@
 //! activation, the crossings of neighbouring implied sets (`max`) and the points where the sum
 //! reaches 1 (`bounded_sum`). Each piece is then integrated exactly.
 
-use super::Activation;
+use super::{cuts, Activation};
 use crate::ir::{Aggregation, Defuzzifier, Implication, Range};
 
 /// A piece `[a, b]` of the aggregated set: `sum(poly[k] * (x - a)^k)`.
@@ -83,18 +83,7 @@ pub fn aggregate(
     implication: Implication,
     aggregation: Aggregation,
 ) -> Vec<Piece> {
-    let mut cuts = vec![range.lo, range.hi];
-    for act in activations {
-        cuts.extend(
-            act.shape
-                .breakpoints()
-                .into_iter()
-                .filter(|x| *x > range.lo && *x < range.hi),
-        );
-    }
-    cuts.sort_by(f64::total_cmp);
-    cuts.dedup();
-
+    let cuts = cuts(range, activations);
     let mut pieces = Vec::new();
     for w in cuts.windows(2) {
         let (p, q) = (w[0], w[1]);

@@ -254,6 +254,23 @@ impl<'c> Engine<'c> {
     }
 }
 
+/// The range's ends and every active term's breakpoints inside it, sorted and distinct: the
+/// cuts that both the exact and the numerical defuzzifiers start from.
+fn cuts(range: Range, activations: &[Activation<'_>]) -> Vec<f64> {
+    let mut cuts = vec![range.lo, range.hi];
+    for act in activations {
+        let inside = act
+            .shape
+            .breakpoints()
+            .into_iter()
+            .filter(|x| *x > range.lo && *x < range.hi);
+        cuts.extend(inside);
+    }
+    cuts.sort_by(f64::total_cmp);
+    cuts.dedup();
+    cuts
+}
+
 /// The value of a Sugeno term for the given (clamped) inputs; NaN inputs contribute 0.
 pub fn sugeno_value(shape: &Shape, inputs: &[f64]) -> f64 {
     match shape {

@@ -15,7 +15,7 @@
 //! the set is within 4 ulps of its height over a width of about 3e-8 of the peak's scale, is
 //! found to that width.
 
-use super::Activation;
+use super::{cuts, Activation};
 use crate::ir::{Aggregation, Defuzzifier, Implication, Range};
 
 /// Kronrod abscissae on [-1, 1] (non-negative half, largest first), from QUADPACK's qk15.
@@ -127,21 +127,6 @@ fn integrate(
             stack.push((a, mid, depth + 1));
         }
     }
-}
-
-fn cuts(range: Range, activations: &[Activation<'_>]) -> Vec<f64> {
-    let mut cuts = vec![range.lo, range.hi];
-    for act in activations {
-        cuts.extend(
-            act.shape
-                .breakpoints()
-                .into_iter()
-                .filter(|x| *x > range.lo && *x < range.hi),
-        );
-    }
-    cuts.sort_by(f64::total_cmp);
-    cuts.dedup();
-    cuts
 }
 
 /// The defuzzified value, or `None` when the aggregated set has no area (or no height).
