@@ -125,6 +125,28 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
         Float::F64 => quote!(u64),
         Float::F32 => quote!(u32),
     };
+    let (x86_min, x86_max) = match options.float {
+        Float::F64 => (
+            quote!(_mm_cvtsd_f64(_mm_min_sd(
+                _mm_set_sd(self),
+                _mm_set_sd(bound)
+            ))),
+            quote!(_mm_cvtsd_f64(_mm_max_sd(
+                _mm_set_sd(self),
+                _mm_set_sd(bound)
+            ))),
+        ),
+        Float::F32 => (
+            quote!(_mm_cvtss_f32(_mm_min_ss(
+                _mm_set_ss(self),
+                _mm_set_ss(bound)
+            ))),
+            quote!(_mm_cvtss_f32(_mm_max_ss(
+                _mm_set_ss(self),
+                _mm_set_ss(bound)
+            ))),
+        ),
+    };
     let statements = &e.statements;
     let declarations = e.declarations();
     let flags = &e.flags;
@@ -223,8 +245,8 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
             }
             #float::from_bits((a.to_bits() & mask) | (b.to_bits() & !mask))
         }
-        /// `min` / `max` through [`select`]: they compile to `minsd` / `maxsd` without the
-        /// NaN branch of the standard `min`; a NaN receiver yields the bound.
+        /// `min` / `max` that compile to one `minsd` / `maxsd` and no branch (the standard
+        /// `min` adds a NaN check that LLVM may turn into one); a NaN receiver yields the bound.
         trait BranchFree {
             fn at_most(self, bound: Self) -> Self;
             fn at_least(self, bound: Self) -> Self;
@@ -232,11 +254,29 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
         impl BranchFree for #float {
             #[inline(always)]
             fn at_most(self, bound: Self) -> Self {
-                select(self < bound, self, bound)
+                #[cfg(target_arch = "x86_64")]
+                {
+                    use ::core::arch::x86_64::*;
+                    // SAFETY: SSE2 is part of every x86_64 target.
+                    unsafe { #x86_min }
+                }
+                #[cfg(not(target_arch = "x86_64"))]
+                {
+                    select(self < bound, self, bound)
+                }
             }
             #[inline(always)]
             fn at_least(self, bound: Self) -> Self {
-                select(self > bound, self, bound)
+                #[cfg(target_arch = "x86_64")]
+                {
+                    use ::core::arch::x86_64::*;
+                    // SAFETY: SSE2 is part of every x86_64 target.
+                    unsafe { #x86_max }
+                }
+                #[cfg(not(target_arch = "x86_64"))]
+                {
+                    select(self > bound, self, bound)
+                }
             }
         }
 
