@@ -95,13 +95,9 @@ pub(super) fn generate(
     };
 
     let shapes: Vec<&Shape> = o.variable.terms.iter().map(|t| &t.shape).collect();
-    let cuts = static_cuts(
-        range.lo,
-        range.hi,
-        &used,
-        &shapes,
-        ops.aggregation == Aggregation::Max,
-    );
+    // Crossings of the terms' lines are candidates inside the cuts, not cuts of their own:
+    // half as many cuts to integrate for a partition of triangles.
+    let cuts = static_cuts(range.lo, range.hi, &used, &shapes);
     let lo = e.lit(range.lo);
     let mut pieces: Vec<Piece> = Vec::new();
     for w in cuts.windows(2) {
@@ -180,19 +176,20 @@ pub(super) fn generate(
     let (lo_v, hi_v) = (lo.clone(), e.lit(range.hi));
     let value = match o.defuzzifier {
         Defuzzifier::Centroid => {
-            let (half, sixth) = (e.lit(0.5), e.lit(1.0 / 6.0));
-            let two = e.lit(2.0);
-            let mut area = e.bind(quote!(#zero));
-            let mut moment = e.bind(quote!(#zero));
+            // Twice the area and six times the moment about `lo`: the constant factors of the
+            // trapezoid formulas are applied once, at the end.
+            let (two, three) = (e.lit(2.0), e.lit(3.0));
+            let mut area2 = e.bind(quote!(#zero));
+            let mut moment6 = e.bind(quote!(#zero));
             for Piece { u, v, mu_u, mu_v } in &pieces {
                 let h = e.bind(quote!(#v - #u));
-                area = e.bind(quote!(#area + #h * (#mu_u + #mu_v) * #half));
-                moment = e.bind(quote!(
-                    #moment + #h * #sixth * ((#u - #lo) * (#two * #mu_u + #mu_v) + (#v - #lo) * (#mu_u + #two * #mu_v))
+                area2 = e.bind(quote!(#area2 + #h * (#mu_u + #mu_v)));
+                moment6 = e.bind(quote!(
+                    #moment6 + #h * ((#u - #lo) * (#two * #mu_u + #mu_v) + (#v - #lo) * (#mu_u + #two * #mu_v))
                 ));
             }
-            let centroid = e.bind(quote!(#lo + #moment / #area));
-            quote!(select(#area > #zero, #centroid, #default))
+            let centroid = e.bind(quote!(#lo + #moment6 / (#three * #area2)));
+            quote!(select(#area2 > #zero, #centroid, #default))
         }
         Defuzzifier::Bisector => bisector(e, &pieces, &lo_v, &hi_v, &default),
         _ => maxima(e, &pieces, o.defuzzifier, &default),
@@ -201,9 +198,8 @@ pub(super) fn generate(
     Ok(e.bind(quote!(#value.at_least(#lo_v).at_most(#hi_v))))
 }
 
-/// Cut points known at compile time: the range's ends, the used terms' vertices inside it and,
-/// for max aggregation, the crossings of the terms' lines (where the upper envelope may switch).
-fn static_cuts(lo: f64, hi: f64, used: &[usize], shapes: &[&Shape], crossings: bool) -> Vec<f64> {
+/// Cut points known at compile time: the range's ends and the used terms' vertices inside it.
+fn static_cuts(lo: f64, hi: f64, used: &[usize], shapes: &[&Shape]) -> Vec<f64> {
     let mut cuts = vec![lo, hi];
     for t in used {
         cuts.extend(
@@ -214,23 +210,6 @@ fn static_cuts(lo: f64, hi: f64, used: &[usize], shapes: &[&Shape], crossings: b
         );
     }
     sort_unique(&mut cuts);
-    if crossings {
-        let mut extra = Vec::new();
-        for w in cuts.windows(2) {
-            let (p, q) = (w[0], w[1]);
-            let lines: Vec<Line> = used.iter().map(|t| line(shapes[*t], *t, p, q)).collect();
-            for (i, a) in lines.iter().enumerate() {
-                for b in &lines[i + 1..] {
-                    let (d0, d1) = (a.at_p - b.at_p, a.at_q - b.at_q);
-                    if d0 * d1 < 0.0 {
-                        extra.push(p + (q - p) * d0 / (d0 - d1));
-                    }
-                }
-            }
-        }
-        cuts.extend(extra.into_iter().filter(|x| *x > lo && *x < hi));
-        sort_unique(&mut cuts);
-    }
     cuts
 }
 
@@ -280,6 +259,18 @@ fn candidates(
                     out.push(e.bind(
                         quote!((#p_l + (#d - #at_p) * #per_unit).at_least(#p_l).at_most(#q_l)),
                     ));
+                }
+            }
+            if aggregation == Aggregation::Max {
+                // Where two unclipped lines cross, the upper envelope switches: a fixed point.
+                for (i, a) in lines.iter().enumerate() {
+                    for b in &lines[i + 1..] {
+                        let (d0, d1) = (a.at_p - b.at_p, a.at_q - b.at_q);
+                        if d0 * d1 < 0.0 {
+                            let x = e.lit(p + (q - p) * d0 / (d0 - d1));
+                            out.push(e.bind(x));
+                        }
+                    }
                 }
             }
         }
