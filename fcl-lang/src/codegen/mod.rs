@@ -2,10 +2,11 @@
 //!
 //! The generated `eval` is straight-line code: arithmetic, `min`/`max` and selects between
 //! values already computed. Piecewise-linear Mamdani outputs are defuzzified exactly: the range
-//! is cut at compile time at the terms' vertices and the crossings of their lines; inside each
-//! cut, the points that depend on the activations (clip points, crossings of scaled sets) are
-//! clamped into the cut and ordered by a sorting network of `min`/`max`; between consecutive
-//! points the aggregated set is linear, so each piece's area and moment are exact trapezoids.
+//! is cut at compile time at the terms' vertices; inside each cut, the crossings of the terms'
+//! lines (fixed) and the points that depend on the activations (clip points, crossings of scaled
+//! sets, clamped into the cut) are ordered by a sorting network of `min`/`max`; between
+//! consecutive points the aggregated set is linear, so each piece's area and moment are exact
+//! trapezoids. Outputs with `resolution = N` are sampled at N midpoints in fixed-count loops.
 //! The generated code names only `core` items; curved membership functions call `exp`/`powf`
 //! and so need `std`.
 
