@@ -357,7 +357,7 @@ impl Emitter {
 /// The membership of the (clamped, non-NaN) value `x` in `shape`, as an expression.
 pub(super) fn membership(e: &mut Emitter, shape: &Shape, x: &TokenStream) -> TokenStream {
     let l = |v: f64| e.lit(v);
-    let (zero, one, half, two) = (l(0.0), l(1.0), l(0.5), l(2.0));
+    let (zero, one, half) = (l(0.0), l(1.0), l(0.5));
     let step_up = |a: f64, e: &Emitter| {
         let a_l = e.lit(a);
         quote!(select(#x >= #a_l, #one, #zero))
@@ -470,10 +470,7 @@ pub(super) fn membership(e: &mut Emitter, shape: &Shape, x: &TokenStream) -> Tok
             let at = l(at);
             quote!(select(#x == #at, #one, #zero))
         }
-        Shape::Constant { .. } | Shape::Linear { .. } => {
-            let _ = two;
-            quote!(#zero)
-        }
+        Shape::Constant { .. } | Shape::Linear { .. } => quote!(#zero),
     }
 }
 

@@ -23,7 +23,7 @@ struct Piece {
     mu_v: Slot,
 }
 
-/// The value of this output, bound to a name in the emitter's statements.
+/// The value of this Mamdani output (area or maximum defuzzifier), bound to a slot.
 pub(super) fn generate(
     e: &mut Emitter,
     c: &Controller,
@@ -35,11 +35,6 @@ pub(super) fn generate(
         output: o.variable.name.clone(),
         what: what.to_string(),
     };
-    if !super::exact_defuzzifier(o.defuzzifier) {
-        return Err(unsupported(
-            "this defuzzifier is not supported by the code generator",
-        ));
-    }
     let ops = c.operators;
     if let Some(n) = o.resolution {
         return Ok(sampled(

@@ -16,7 +16,7 @@ mod mamdani;
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::{format_ident, quote};
 
-use crate::ir::{Controller, Defuzzifier};
+use crate::ir::Controller;
 use emit::Emitter;
 
 /// The float type of the generated code.
@@ -372,16 +372,4 @@ pub fn stub(type_name: &str, visibility: &TokenStream) -> TokenStream {
             }
         }
     }
-}
-
-/// Whether the generator handles this defuzzifier on piecewise-linear terms.
-pub(crate) fn exact_defuzzifier(d: Defuzzifier) -> bool {
-    matches!(
-        d,
-        Defuzzifier::Centroid
-            | Defuzzifier::Bisector
-            | Defuzzifier::MeanOfMaximum
-            | Defuzzifier::SmallestOfMaximum
-            | Defuzzifier::LargestOfMaximum
-    )
 }
