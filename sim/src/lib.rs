@@ -13,6 +13,7 @@ pub mod environment;
 pub mod error;
 pub mod experiment;
 pub mod integrate;
+pub mod lanes;
 pub mod mission;
 pub mod path;
 pub mod plot;

@@ -1,8 +1,9 @@
 //! What the air and the outside world do to the vehicle: wind and external force, sampled once
 //! per physics step by a [`Disturbance`].
 
-use nalgebra::Vector3;
+use nalgebra::{Scalar, Vector3};
 
+use crate::lanes::{Gather, Lanes, LANE_COUNT};
 use crate::state::State;
 
 mod dryden;
@@ -12,12 +13,31 @@ pub use dryden::{Dryden, DrydenScales};
 pub use paper_force::{PaperForce, PaperForceProfile};
 
 /// The environment during one physics step (held constant over the step).
+/// `T` is `f64` for one flight or [`Lanes`] for a batch.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Environment {
+pub struct Environment<T: Scalar = f64> {
     /// Wind velocity in the world frame, m/s; acts through the vehicle's drag model.
-    pub wind: Vector3<f64>,
+    pub wind: Vector3<T>,
     /// External force on the centre of mass in the world frame, N (the paper's wind force).
-    pub external_force: Vector3<f64>,
+    pub external_force: Vector3<T>,
+}
+
+impl Gather for Environment<Lanes> {
+    type Single = Environment;
+    #[inline]
+    fn gather(items: &[Environment; LANE_COUNT]) -> Self {
+        Environment {
+            wind: Vector3::gather(&std::array::from_fn(|i| items[i].wind)),
+            external_force: Vector3::gather(&std::array::from_fn(|i| items[i].external_force)),
+        }
+    }
+    #[inline]
+    fn lane(&self, i: usize) -> Environment {
+        Environment {
+            wind: self.wind.lane(i),
+            external_force: self.external_force.lane(i),
+        }
+    }
 }
 
 impl Environment {
@@ -33,11 +53,21 @@ impl Environment {
 pub trait Disturbance {
     /// The environment for the step starting at `t`.
     fn environment(&mut self, t: f64, state: &State) -> Environment;
+
+    /// [`Disturbance::environment`], calling `state` only if the disturbance reads the state:
+    /// a batch of flights keeps its states in lanes, and taking one out costs. Disturbances that
+    /// ignore the state override this to skip the call.
+    fn environment_lazy(&mut self, t: f64, state: &dyn Fn() -> State) -> Environment {
+        self.environment(t, &state())
+    }
 }
 
 impl<D: Disturbance + ?Sized> Disturbance for Box<D> {
     fn environment(&mut self, t: f64, state: &State) -> Environment {
         (**self).environment(t, state)
+    }
+    fn environment_lazy(&mut self, t: f64, state: &dyn Fn() -> State) -> Environment {
+        (**self).environment_lazy(t, state)
     }
 }
 
@@ -47,6 +77,9 @@ pub struct NoWind;
 
 impl Disturbance for NoWind {
     fn environment(&mut self, _t: f64, _state: &State) -> Environment {
+        Environment::calm()
+    }
+    fn environment_lazy(&mut self, _t: f64, _state: &dyn Fn() -> State) -> Environment {
         Environment::calm()
     }
 }
@@ -64,6 +97,11 @@ impl Disturbance for ConstantWind {
             wind: self.wind,
             external_force: Vector3::zeros(),
         }
+    }    fn environment_lazy(&mut self, _t: f64, _state: &dyn Fn() -> State) -> Environment {
+        Environment {
+            wind: self.wind,
+            external_force: Vector3::zeros(),
+        }
     }
 }
 
@@ -76,6 +114,11 @@ pub struct ConstantForce {
 
 impl Disturbance for ConstantForce {
     fn environment(&mut self, _t: f64, _state: &State) -> Environment {
+        Environment {
+            wind: Vector3::zeros(),
+            external_force: self.force,
+        }
+    }    fn environment_lazy(&mut self, _t: f64, _state: &dyn Fn() -> State) -> Environment {
         Environment {
             wind: Vector3::zeros(),
             external_force: self.force,

@@ -166,6 +166,16 @@ fn normal(rng: &mut ChaCha8Rng) -> f64 {
 
 impl Disturbance for PaperForce {
     fn environment(&mut self, t: f64, _state: &State) -> Environment {
+        self.at(t)
+    }
+    fn environment_lazy(&mut self, t: f64, _state: &dyn Fn() -> State) -> Environment {
+        self.at(t)
+    }
+}
+
+impl PaperForce {
+    /// The force for the step starting at `t` (it does not depend on the state).
+    fn at(&mut self, t: f64) -> Environment {
         match self.last_time {
             Some(last) if t > last => {
                 self.advance(t - last);

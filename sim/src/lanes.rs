@@ -1,0 +1,113 @@
+//! Several flights stepped at once: the SIMD lane type and moving values in and out of it.
+//!
+//! The physics, the cascade and the mission loop are generic over their scalar, `f64` for one
+//! flight or [`Lanes`] for [`LANE_COUNT`] flights side by side. A lane holds one flight; every
+//! operation acts lane by lane with the same IEEE operations as the scalar code, so lane `i` of
+//! a batch is bit-identical to flying flight `i` alone. Branches that differ between flights
+//! become per-lane selects; branches on shared data (the vehicle, the step, the settings) stay
+//! branches. The lanes are plain arrays ([`simba::simd::AutoSimd`]), which LLVM vectorises for
+//! whatever the calling function is compiled for (AVX-512 or AVX2 chosen at run time).
+
+use nalgebra::{Quaternion, Scalar, UnitQuaternion, Vector3, Vector4};
+use simba::simd::{SimdRealField, SimdValue};
+
+/// Eight `f64` lanes: one AVX-512 register, two AVX2 registers.
+pub type Lanes = simba::simd::AutoF64x8;
+
+/// Flights per batch.
+pub const LANE_COUNT: usize = 8;
+
+/// A real scalar the simulator can run on: `f64` or [`Lanes`].
+pub trait Real: SimdRealField<Element = f64> + Copy {
+    /// The same value in every lane.
+    fn all(value: f64) -> Self {
+        Self::splat(value)
+    }
+}
+
+impl Real for f64 {}
+impl Real for Lanes {}
+
+/// Moves per-flight values into lanes and back: `gather` lane `i` from `items[i]`, `lane(i)`
+/// takes it out again.
+pub trait Gather: Sized {
+    /// The per-flight (scalar) form.
+    type Single: Copy;
+    /// Lane `i` holds `items[i]`.
+    fn gather(items: &[Self::Single; LANE_COUNT]) -> Self;
+    /// The value in lane `i`.
+    fn lane(&self, i: usize) -> Self::Single;
+    /// Every lane holds `item`.
+    fn splat_all(item: &Self::Single) -> Self {
+        Self::gather(&[*item; LANE_COUNT])
+    }
+}
+
+impl Gather for Lanes {
+    type Single = f64;
+    #[inline]
+    fn gather(items: &[f64; LANE_COUNT]) -> Self {
+        simba::simd::AutoSimd(*items)
+    }
+    #[inline]
+    fn lane(&self, i: usize) -> f64 {
+        self.extract(i)
+    }
+}
+
+impl Gather for Vector3<Lanes> {
+    type Single = Vector3<f64>;
+    #[inline]
+    fn gather(items: &[Vector3<f64>; LANE_COUNT]) -> Self {
+        Vector3::from_fn(|r, _| Lanes::gather(&std::array::from_fn(|i| items[i][r])))
+    }
+    #[inline]
+    fn lane(&self, i: usize) -> Vector3<f64> {
+        self.map(|x| x.extract(i))
+    }
+}
+
+impl Gather for Vector4<Lanes> {
+    type Single = Vector4<f64>;
+    #[inline]
+    fn gather(items: &[Vector4<f64>; LANE_COUNT]) -> Self {
+        Vector4::from_fn(|r, _| Lanes::gather(&std::array::from_fn(|i| items[i][r])))
+    }
+    #[inline]
+    fn lane(&self, i: usize) -> Vector4<f64> {
+        self.map(|x| x.extract(i))
+    }
+}
+
+impl Gather for Quaternion<Lanes> {
+    type Single = Quaternion<f64>;
+    #[inline]
+    fn gather(items: &[Quaternion<f64>; LANE_COUNT]) -> Self {
+        Quaternion::from(Vector4::gather(&std::array::from_fn(|i| items[i].coords)))
+    }
+    #[inline]
+    fn lane(&self, i: usize) -> Quaternion<f64> {
+        Quaternion::from(self.coords.lane(i))
+    }
+}
+
+impl Gather for UnitQuaternion<Lanes> {
+    type Single = UnitQuaternion<f64>;
+    #[inline]
+    fn gather(items: &[UnitQuaternion<f64>; LANE_COUNT]) -> Self {
+        UnitQuaternion::new_unchecked(Quaternion::gather(&std::array::from_fn(|i| {
+            *items[i].quaternion()
+        })))
+    }
+    #[inline]
+    fn lane(&self, i: usize) -> UnitQuaternion<f64> {
+        UnitQuaternion::new_unchecked(self.quaternion().lane(i))
+    }
+}
+
+/// `Scalar` is what nalgebra asks of a matrix entry; both [`Real`] types are.
+const _: fn() = || {
+    fn is_scalar<T: Scalar>() {}
+    is_scalar::<f64>();
+    is_scalar::<Lanes>();
+};
