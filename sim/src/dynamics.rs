@@ -11,7 +11,7 @@ use crate::vehicle::{DragModel, Vehicle};
 /// Commanded rotor speeds, rad/s, in the vehicle's rotor order. The dynamics clamp them to
 /// `[rotor_speed_min, rotor_speed_max]`; the motors then follow with a first-order lag.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RotorCommand(pub Vector4<f64>);
+pub struct RotorCommand<T: nalgebra::Scalar = f64>(pub Vector4<T>);
 
 impl RotorCommand {
     /// The same speed on all four rotors.

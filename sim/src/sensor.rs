@@ -16,27 +16,63 @@
 //!
 //! All noise is seeded (ChaCha8), so a flight is reproducible bit for bit.
 
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{Scalar, UnitQuaternion, Vector3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use crate::error::SimError;
+use crate::lanes::{Gather, Lanes, LANE_COUNT};
 use crate::state::State;
 
-/// A measurement of the state at time `t`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Measurement {
+/// A measurement of the state at time `t`. `T` is `f64` for one flight or [`Lanes`] for a
+/// batch (all lanes are measured at the same time).
+#[derive(Clone, Copy, Debug)]
+pub struct Measurement<T: Scalar = f64> {
     /// Time of the measurement, s.
     pub t: f64,
     /// Measured position, world frame, m.
-    pub position: Vector3<f64>,
+    pub position: Vector3<T>,
     /// Measured velocity, world frame, m/s.
-    pub velocity: Vector3<f64>,
+    pub velocity: Vector3<T>,
     /// Measured attitude, body -> world.
-    pub attitude: UnitQuaternion<f64>,
+    pub attitude: UnitQuaternion<T>,
     /// Measured body rates, body frame, rad/s.
-    pub body_rates: Vector3<f64>,
+    pub body_rates: Vector3<T>,
+}
+
+impl PartialEq for Measurement {
+    fn eq(&self, other: &Measurement) -> bool {
+        self.t == other.t
+            && self.position == other.position
+            && self.velocity == other.velocity
+            && self.attitude == other.attitude
+            && self.body_rates == other.body_rates
+    }
+}
+
+impl Gather for Measurement<Lanes> {
+    type Single = Measurement;
+    #[inline]
+    fn gather(items: &[Measurement; LANE_COUNT]) -> Self {
+        Measurement {
+            t: items[0].t,
+            position: Vector3::gather(&std::array::from_fn(|i| items[i].position)),
+            velocity: Vector3::gather(&std::array::from_fn(|i| items[i].velocity)),
+            attitude: UnitQuaternion::gather(&std::array::from_fn(|i| items[i].attitude)),
+            body_rates: Vector3::gather(&std::array::from_fn(|i| items[i].body_rates)),
+        }
+    }
+    #[inline]
+    fn lane(&self, i: usize) -> Measurement {
+        Measurement {
+            t: self.t,
+            position: self.position.lane(i),
+            velocity: self.velocity.lane(i),
+            attitude: self.attitude.lane(i),
+            body_rates: self.body_rates.lane(i),
+        }
+    }
 }
 
 impl Measurement {

@@ -16,27 +16,28 @@
 //!    motors are slower than `motor_tau`, commands the speed that makes the modelled rotor reach
 //!    the mixer's speed with time constant `motor_tau` instead (clamped to the limits).
 
-use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
-
-use nalgebra::Vector4;
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3, Vector4};
+use simba::simd::SimdBool;
 
 use super::estimator::{Estimate, Estimator, EstimatorSettings};
 use super::{Controller, Mixer, Reference};
+use crate::lanes::Real;
 use crate::{Measurement, RotorCommand, Vehicle};
 
 /// Standard gravity used by the controllers, m/s^2 (rotorpy's value).
 pub const GRAVITY: f64 = 9.81;
 
-/// The four control surfaces of the cascade, each a function of an error and its rate.
-pub trait CascadeLaws {
+/// The four control surfaces of the cascade, each a function of an error and its rate, for
+/// one flight (`T = f64`) or a batch in lanes (`T = Lanes`, lane by lane).
+pub trait CascadeLaws<T = f64> {
     /// Feedback acceleration (m/s^2) along x or y from position (m) and velocity (m/s) errors.
-    fn lateral(&self, position_error: f64, velocity_error: f64) -> f64;
+    fn lateral(&self, position_error: T, velocity_error: T) -> T;
     /// Feedback acceleration (m/s^2) along z from height (m) and climb-rate (m/s) errors.
-    fn vertical(&self, position_error: f64, velocity_error: f64) -> f64;
+    fn vertical(&self, position_error: T, velocity_error: T) -> T;
     /// Angular acceleration (rad/s^2) about body x or y from attitude (rad) and rate errors.
-    fn tilt(&self, angle_error: f64, rate_error: f64) -> f64;
+    fn tilt(&self, angle_error: T, rate_error: T) -> T;
     /// Angular acceleration (rad/s^2) about body z from heading (rad) and yaw-rate errors.
-    fn yaw(&self, angle_error: f64, rate_error: f64) -> f64;
+    fn yaw(&self, angle_error: T, rate_error: T) -> T;
 }
 
 /// Tuning of the parts of the cascade outside the control surfaces.
@@ -77,30 +78,31 @@ impl Default for CascadeSettings {
     }
 }
 
-/// A cascaded position/attitude controller built from four [`CascadeLaws`].
+/// A cascaded position/attitude controller built from four [`CascadeLaws`], flying one flight
+/// (`T = f64`) or a batch in lanes (`T = Lanes`).
 #[derive(Debug, Clone)]
-pub struct Cascade<L> {
+pub struct Cascade<L, T: Real = f64> {
     laws: L,
     settings: CascadeSettings,
     mixer: Mixer,
     mass: f64,
-    inertia: Matrix3<f64>,
+    inertia: Matrix3<T>,
     max_thrust: f64,
     k_eta: f64,
     motor_time_constant: f64,
     speed_limits: (f64, f64),
     hover_speed: f64,
-    estimator: Estimator,
-    integral: Vector3<f64>,
-    rotor_model: Vector4<f64>,
-    commanded_accel: Vector3<f64>,
+    estimator: Estimator<T>,
+    integral: Vector3<T>,
+    rotor_model: Vector4<T>,
+    commanded_accel: Vector3<T>,
     /// tan(settings.max_tilt), computed once.
     tan_max_tilt: f64,
     /// (control period, motor decay, target decay) over that period, cached.
     decays: (f64, f64, f64),
 }
 
-impl<L: CascadeLaws> Cascade<L> {
+impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
     /// A cascade for `vehicle`; `None` if the vehicle's rotor layout cannot be mixed.
     pub fn new(vehicle: &Vehicle, laws: L, settings: CascadeSettings) -> Option<Self> {
         Some(Cascade {
@@ -108,7 +110,7 @@ impl<L: CascadeLaws> Cascade<L> {
             settings,
             mixer: Mixer::new(vehicle)?,
             mass: vehicle.mass,
-            inertia: vehicle.inertia,
+            inertia: vehicle.inertia.map(T::all),
             max_thrust: vehicle.max_thrust(),
             k_eta: vehicle.k_eta,
             motor_time_constant: vehicle.motor_time_constant,
@@ -116,7 +118,7 @@ impl<L: CascadeLaws> Cascade<L> {
             hover_speed: vehicle.hover_rotor_speed(),
             estimator: Estimator::new(settings.estimator),
             integral: Vector3::zeros(),
-            rotor_model: Vector4::repeat(vehicle.hover_rotor_speed()),
+            rotor_model: Vector4::repeat(T::all(vehicle.hover_rotor_speed())),
             commanded_accel: Vector3::zeros(),
             decays: (0.0, 1.0, 1.0),
             tan_max_tilt: settings.max_tilt.tan(),
@@ -129,39 +131,39 @@ impl<L: CascadeLaws> Cascade<L> {
     }
 
     /// The desired acceleration (gravity included) after the limits, and updates the integral.
-    fn desired_acceleration(&mut self, m: &Estimate, r: &Reference, dt: f64) -> Vector3<f64> {
+    fn desired_acceleration(&mut self, m: &Estimate<T>, r: &Reference<T>, dt: f64) -> Vector3<T> {
         let ep = r.position - m.position;
         let ev = r.velocity - m.velocity;
         let s = &self.settings;
         let limit = s.integral_limit / s.integral_gain.max(f64::MIN_POSITIVE);
-        self.integral = (self.integral + ep * dt).map(|i| i.clamp(-limit, limit));
+        self.integral = (self.integral + ep * T::all(dt))
+            .map(|i| i.simd_max(T::all(-limit)).simd_min(T::all(limit)));
         let feedback = Vector3::new(
             self.laws.lateral(ep.x, ev.x),
             self.laws.lateral(ep.y, ev.y),
             self.laws.vertical(ep.z, ev.z),
         );
-        let mut a = r.acceleration + feedback + self.integral * s.integral_gain;
+        let mut a = r.acceleration + feedback + self.integral * T::all(s.integral_gain);
         if s.disturbance_feedforward {
             a -= m.disturbance;
         }
-        a.z += GRAVITY;
+        a.z += T::all(GRAVITY);
         let a_max = s.thrust_margin * self.max_thrust / self.mass;
-        a.z = a.z.clamp(s.min_vertical, a_max);
-        let horizontal = (a.x * a.x + a.y * a.y).sqrt();
-        let room = (a_max * a_max - a.z * a.z).max(0.0).sqrt();
-        let allowed = (a.z * self.tan_max_tilt).min(room);
-        if horizontal > allowed {
-            let scale = allowed / horizontal;
-            a.x *= scale;
-            a.y *= scale;
-        }
+        a.z = a.z.simd_max(T::all(s.min_vertical)).simd_min(T::all(a_max));
+        let horizontal = (a.x * a.x + a.y * a.y).simd_sqrt();
+        let room = (T::all(a_max * a_max) - a.z * a.z).simd_max(T::zero()).simd_sqrt();
+        let allowed = (a.z * T::all(self.tan_max_tilt)).simd_min(room);
+        // Where the tilt limit binds, shrink the horizontal part (elsewhere the scale is 1).
+        let scale = (allowed / horizontal).select(horizontal.simd_gt(allowed), T::one());
+        a.x *= scale;
+        a.y *= scale;
         a
     }
 
     /// The rotor command that makes the modelled motors follow `wanted` with the settings'
     /// time constant, and advances the motor model over the control period `h`.
-    fn motor_lead(&mut self, wanted: Vector4<f64>, h: f64) -> Vector4<f64> {
-        let (lo, hi) = self.speed_limits;
+    fn motor_lead(&mut self, wanted: Vector4<T>, h: f64) -> Vector4<T> {
+        let (lo, hi) = (T::all(self.speed_limits.0), T::all(self.speed_limits.1));
         if self.decays.0 != h {
             self.decays = (
                 h,
@@ -170,9 +172,11 @@ impl<L: CascadeLaws> Cascade<L> {
             );
         }
         let (_, decay, target_decay) = self.decays;
+        let (decay, target_decay) = (T::all(decay), T::all(target_decay));
         let command = if self.motor_time_constant > self.settings.motor_tau {
             let target = wanted + (self.rotor_model - wanted) * target_decay;
-            ((target - self.rotor_model * decay) / (1.0 - decay)).map(|w| w.clamp(lo, hi))
+            ((target - self.rotor_model * decay) / (T::one() - decay))
+                .map(|w| w.simd_max(lo).simd_min(hi))
         } else {
             wanted
         };
@@ -183,38 +187,53 @@ impl<L: CascadeLaws> Cascade<L> {
 
 /// The attitude with body z along `b3` (unit, upward: the cascade keeps `b3.z > 0`) and
 /// heading `yaw`: the yaw rotation, then the shortest tilt from vertical to `b3` in the yawed
-/// frame. Trigonometry-free apart from the heading.
-fn attitude_from_thrust(b3: &Vector3<f64>, yaw: f64) -> UnitQuaternion<f64> {
-    let heading = if yaw == 0.0 {
-        UnitQuaternion::identity()
+/// frame. Trigonometry-free when every lane's heading is zero (then the heading rotation is
+/// exactly the identity, and lanes stay bit-identical to single flights).
+fn attitude_from_thrust<T: Real>(b3: &Vector3<T>, yaw: T) -> UnitQuaternion<T> {
+    let (s, c) = if yaw.simd_eq(T::zero()).all() {
+        (T::zero(), T::one())
     } else {
-        let (s, c) = (0.5 * yaw).sin_cos();
-        UnitQuaternion::new_unchecked(Quaternion::new(c, 0.0, 0.0, s))
+        (yaw * T::all(0.5)).simd_sin_cos()
     };
+    let heading = UnitQuaternion::new_unchecked(Quaternion::new(c, T::zero(), T::zero(), s));
     let local = heading.inverse_transform_vector(b3);
     // Shortest arc from z to `local`: axis z x local = (-local.y, local.x, 0).
-    let tilt = Quaternion::new(1.0 + local.z, -local.y, local.x, 0.0);
+    let tilt = Quaternion::new(T::one() + local.z, -local.y, local.x, T::zero());
     heading * UnitQuaternion::new_normalize(tilt)
 }
 
-impl<L: CascadeLaws> Controller for Cascade<L> {
+/// The rotation vector (axis times angle, rad) of `q`, taking the shorter way round.
+fn rotation_vector<T: Real>(q: &UnitQuaternion<T>) -> Vector3<T> {
+    let flip = q.w.simd_lt(T::zero());
+    let sign = (-T::one()).select(flip, T::one());
+    let v = q.imag() * sign;
+    let w = q.w * sign;
+    let n = v.norm();
+    // angle / sin(angle / 2), with its limit 2 / w at n = 0.
+    let scale = (T::all(2.0) * n.simd_atan2(w) / n).select(n.simd_gt(T::zero()), T::all(2.0) / w);
+    v * scale
+}
+
+impl<L: CascadeLaws<T>, T: Real> Controller<T> for Cascade<L, T> {
     fn reset(&mut self) {
         self.integral = Vector3::zeros();
         self.estimator.reset();
-        self.rotor_model = Vector4::repeat(self.hover_speed);
+        self.rotor_model = Vector4::repeat(T::all(self.hover_speed));
         self.commanded_accel = Vector3::zeros();
     }
 
-    fn command(&mut self, measurement: &Measurement, r: &Reference, dt: f64) -> RotorCommand {
+    fn command(&mut self, measurement: &Measurement<T>, r: &Reference<T>, dt: f64) -> RotorCommand<T> {
         let m = self
             .estimator
             .update(measurement, &self.commanded_accel, dt);
         let m = &m;
         let a = self.desired_acceleration(m, r, dt);
         let b3 = m.attitude * Vector3::z();
-        let thrust = (self.mass * a.dot(&b3)).clamp(0.0, self.max_thrust);
+        let thrust = (T::all(self.mass) * a.dot(&b3))
+            .simd_max(T::zero())
+            .simd_min(T::all(self.max_thrust));
         let desired = attitude_from_thrust(&a.normalize(), r.yaw);
-        let error = (m.attitude.inverse() * desired).scaled_axis();
+        let error = rotation_vector(&(m.attitude.inverse() * desired));
         let rate_error = -m.body_rates;
         let alpha = Vector3::new(
             self.laws.tilt(error.x, rate_error.x),
@@ -225,8 +244,9 @@ impl<L: CascadeLaws> Controller for Cascade<L> {
         let torque = self.inertia * alpha + w.cross(&(self.inertia * w));
         let wanted = self.mixer.mix(thrust, &torque).0;
         let command = self.motor_lead(wanted, dt);
-        let modelled_thrust = self.k_eta * self.rotor_model.norm_squared();
-        self.commanded_accel = b3 * (modelled_thrust / self.mass) - Vector3::z() * GRAVITY;
+        let modelled_thrust = T::all(self.k_eta) * self.rotor_model.norm_squared();
+        self.commanded_accel =
+            b3 * (modelled_thrust * T::all(1.0 / self.mass)) - Vector3::z() * T::all(GRAVITY);
         RotorCommand(command)
     }
 }

@@ -19,8 +19,9 @@
 //! All blends use `1 - exp(-h / tau)` for a step `h`, so a constant `tau = 0` passes the
 //! measurement straight through.
 
-use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{Quaternion, Scalar, UnitQuaternion, Vector3};
 
+use crate::lanes::Real;
 use crate::Measurement;
 
 /// Gains of the estimator.
@@ -58,19 +59,19 @@ impl Default for EstimatorSettings {
     }
 }
 
-/// The estimate the control laws use.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Estimate {
+/// The estimate the control laws use (`T` is `f64`, or `Lanes` for a batch of flights).
+#[derive(Debug, Clone, Copy)]
+pub struct Estimate<T: Scalar = f64> {
     /// Position, m.
-    pub position: Vector3<f64>,
+    pub position: Vector3<T>,
     /// Velocity, m/s.
-    pub velocity: Vector3<f64>,
+    pub velocity: Vector3<T>,
     /// Acceleration not explained by the thrust command and gravity, m/s^2.
-    pub disturbance: Vector3<f64>,
+    pub disturbance: Vector3<T>,
     /// Attitude, body to world.
-    pub attitude: UnitQuaternion<f64>,
+    pub attitude: UnitQuaternion<T>,
     /// Body rates, rad/s (the measurement: gyros are the least noisy sensor).
-    pub body_rates: Vector3<f64>,
+    pub body_rates: Vector3<T>,
 }
 
 /// Blend factors for one step length, cached because the control period rarely changes.
@@ -93,26 +94,26 @@ impl Blends {
     }
 }
 
-/// The estimator's state.
+/// The estimator's memory between updates. All lanes of a batch start together, so "first
+/// update" and "history known" are the same for every lane and stay plain branches.
 #[derive(Debug, Clone)]
-pub struct Estimator {
+pub struct Estimator<T: Scalar = f64> {
     settings: EstimatorSettings,
     blends: Blends,
-    state: Option<Estimate>,
-    /// The last two velocity measurements, newest first.
-    history: [Option<Vector3<f64>>; 2],
-    /// Running mean of the squared second difference per axis, (m/s)^2.
-    second_difference: f64,
+    state: Option<Estimate<T>>,
+    history: [Option<Vector3<T>>; 2],
+    second_difference: T,
 }
 
-/// Normalised linear interpolation from `a` towards `b` by `t` along the shorter arc: the
-/// same as slerp to first order in the angle between them, without trigonometry.
-fn nlerp(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>, t: f64) -> UnitQuaternion<f64> {
+/// Normalised linear interpolation from `a` to `b` by `t`, along the shorter way.
+fn nlerp<T: Real>(a: &UnitQuaternion<T>, b: &UnitQuaternion<T>, t: f64) -> UnitQuaternion<T> {
     let (qa, qb) = (a.quaternion(), b.quaternion());
-    let qb = if qa.dot(qb) < 0.0 { -qb } else { *qb };
-    UnitQuaternion::new_normalize(qa * (1.0 - t) + qb * t)
+    let opposite = qa.coords.dot(&qb.coords).simd_lt(T::zero());
+    let qb = Quaternion::from(qb.coords.map(|c| (-c).select(opposite, c)));
+    UnitQuaternion::new_normalize(qa * T::all(1.0 - t) + qb * T::all(t))
 }
 
+/// `1 - exp(-h / tau)`, or 1 for `tau <= 0`.
 fn blend(h: f64, tau: f64) -> f64 {
     if tau <= 0.0 {
         1.0
@@ -121,41 +122,41 @@ fn blend(h: f64, tau: f64) -> f64 {
     }
 }
 
-impl Estimator {
-    /// A fresh estimator; the first measurement initialises it.
+impl<T: Real> Estimator<T> {
+    /// An estimator that has seen nothing yet.
     pub fn new(settings: EstimatorSettings) -> Self {
         Estimator {
             blends: Blends::new(0.0, &settings),
             settings,
             state: None,
             history: [None, None],
-            second_difference: 0.0,
+            second_difference: T::zero(),
         }
     }
 
-    /// Forgets everything.
+    /// Forgets everything (a new flight).
     pub fn reset(&mut self) {
         self.state = None;
         self.history = [None, None];
-        self.second_difference = 0.0;
+        self.second_difference = T::zero();
     }
 
-    /// The current estimate of the velocity measurement's noise (standard deviation), m/s.
-    pub fn velocity_noise(&self) -> f64 {
-        (self.second_difference / 6.0).sqrt()
+    /// The current estimate of the velocity measurement noise (standard deviation), m/s.
+    pub fn velocity_noise(&self) -> T {
+        (self.second_difference * T::all(1.0 / 6.0)).simd_sqrt()
     }
 
-    fn track_noise(&mut self, velocity: &Vector3<f64>) {
+    fn track_noise(&mut self, velocity: &Vector3<T>) {
         if let [Some(v1), Some(v2)] = self.history {
-            let d2 = (velocity - 2.0 * v1 + v2).norm_squared() / 3.0;
-            self.second_difference += (d2 - self.second_difference) * self.blends.noise;
+            let d2 = (velocity - v1 * T::all(2.0) + v2).norm_squared() * T::all(1.0 / 3.0);
+            self.second_difference += (d2 - self.second_difference) * T::all(self.blends.noise);
         }
         self.history = [Some(*velocity), self.history[0]];
     }
 
-    /// Updates with a measurement taken `h` seconds after the previous one, during which the
-    /// commanded acceleration (thrust and gravity, world frame) was `commanded`.
-    pub fn update(&mut self, m: &Measurement, commanded: &Vector3<f64>, h: f64) -> Estimate {
+    /// Folds in the measurement `m`, taken `h` seconds after the previous one, with
+    /// `commanded` the acceleration (gravity included) the last command asked for.
+    pub fn update(&mut self, m: &Measurement<T>, commanded: &Vector3<T>, h: f64) -> Estimate<T> {
         let s = self.settings;
         if self.blends.h != h {
             self.blends = Blends::new(h, &s);
@@ -174,26 +175,28 @@ impl Estimator {
         };
         // Predict over the last period, then correct.
         let accel = commanded + e.disturbance;
-        e.position += e.velocity * h + accel * (0.5 * h * h);
-        e.velocity += accel * h;
+        e.position += e.velocity * T::all(h) + accel * T::all(0.5 * h * h);
+        e.velocity += accel * T::all(h);
         // First-order quaternion integration of the rates (exact to O((w h)^3) after
         // normalising; w h is below 0.02 rad at 500 Hz in any sane flight).
-        let half = e.body_rates * (0.5 * h);
-        e.attitude *= UnitQuaternion::new_normalize(Quaternion::new(1.0, half.x, half.y, half.z));
-        let sigma = self.velocity_noise().max(1e-12);
-        let ratio = s.noise_reference / sigma;
+        let half = e.body_rates * T::all(0.5 * h);
+        e.attitude *=
+            UnitQuaternion::new_normalize(Quaternion::new(T::one(), half.x, half.y, half.z));
+        let sigma = self.velocity_noise().simd_max(T::all(1e-12));
+        let ratio = T::all(s.noise_reference) / sigma;
         // powf is a measurable share of a flight; the default exponent needs none.
         let scale = if s.noise_exponent == 1.0 {
             ratio
         } else {
-            ratio.powf(s.noise_exponent)
+            ratio.simd_powf(T::all(s.noise_exponent))
         };
-        let w =
-            (s.observer_bandwidth * scale).clamp(s.min_observer_bandwidth, s.observer_bandwidth);
+        let w = (T::all(s.observer_bandwidth) * scale)
+            .simd_max(T::all(s.min_observer_bandwidth))
+            .simd_min(T::all(s.observer_bandwidth));
         let innovation = m.velocity - e.velocity;
-        e.velocity += innovation * (2.0 * w * h).min(1.0);
-        e.disturbance += innovation * (w * w * h);
-        e.position += (m.position - e.position) * self.blends.position;
+        e.velocity += innovation * (T::all(2.0 * h) * w).simd_min(T::one());
+        e.disturbance += innovation * (w * w * T::all(h));
+        e.position += (m.position - e.position) * T::all(self.blends.position);
         e.attitude = nlerp(&e.attitude, &m.attitude, self.blends.attitude);
         e.body_rates = m.body_rates;
         self.state = Some(e);

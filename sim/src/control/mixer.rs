@@ -1,7 +1,9 @@
 //! Motor mixer: collective thrust and body torques to rotor speeds.
 
 use nalgebra::{Matrix4, Vector3, Vector4};
+use simba::simd::SimdBool;
 
+use crate::lanes::Real;
 use crate::{RotorCommand, Vehicle};
 
 /// Inverts the rotor allocation `[T, tau_x, tau_y, tau_z] = A f` (rotor thrusts `f = k_eta w^2`)
@@ -9,8 +11,8 @@ use crate::{RotorCommand, Vehicle};
 /// `r x (0, 0, f)` = `(r_y f, -r_x f, 0)`, and its drag torque about z is `direction k_m/k_eta f`.
 #[derive(Debug, Clone)]
 pub struct Mixer {
-    inverse: Matrix4<f64>,
-    k_eta: f64,
+    /// The inverse allocation divided by `k_eta`: thrust and torques to squared rotor speeds.
+    to_squares: Matrix4<f64>,
     speed_min_sq: f64,
     speed_max_sq: f64,
 }
@@ -34,36 +36,45 @@ impl Mixer {
         }
         let inverse = allocation.try_inverse()?;
         Some(Mixer {
-            inverse,
-            k_eta: vehicle.k_eta,
+            to_squares: inverse / vehicle.k_eta,
             speed_min_sq: vehicle.rotor_speed_min.powi(2),
             speed_max_sq: vehicle.rotor_speed_max.powi(2),
         })
+    }
+
+    /// Column `j` of the allocation inverse times `x`, added to `sum` (rows = rotors).
+    #[inline(always)]
+    fn add_column<T: Real>(&self, sum: Vector4<T>, j: usize, x: T) -> Vector4<T> {
+        Vector4::from_fn(|i, _| sum[i] + T::all(self.to_squares[(i, j)]) * x)
     }
 
     /// Rotor speeds (rad/s) for a collective thrust (N) and body torques (N m). When a rotor
     /// would leave its speed range, authority is given up in order of importance: first the
     /// yaw torque, then the roll/pitch torque is scaled down (same direction) until every rotor
     /// fits, and only then are rotors clamped (which gives up thrust). A quadrotor's yaw
-    /// authority is small, and keeping the torque's direction keeps it upright.
-    pub fn mix(&self, thrust: f64, torque: &Vector3<f64>) -> RotorCommand {
-        let fits = |s: &f64| *s >= self.speed_min_sq && *s <= self.speed_max_sq;
-        let wanted = Vector4::new(thrust, torque.x, torque.y, torque.z);
-        let mut squares = self.inverse * wanted / self.k_eta;
-        if !squares.iter().all(fits) {
+    /// authority is small, and keeping the torque's direction keeps it upright. For a batch,
+    /// each lane takes its own way through these steps.
+    pub fn mix<T: Real>(&self, thrust: T, torque: &Vector3<T>) -> RotorCommand<T> {
+        let (lo, hi) = (T::all(self.speed_min_sq), T::all(self.speed_max_sq));
+        // squared speeds = base + tilt + yaw, column by column of the inverse allocation.
+        let base = self.add_column(Vector4::zeros(), 0, thrust);
+        let tilt = self.add_column(self.add_column(Vector4::zeros(), 1, torque.x), 2, torque.y);
+        let wanted = self.add_column(base + tilt, 3, torque.z);
+        let in_range = |i: usize| wanted[i].simd_ge(lo) & wanted[i].simd_le(hi);
+        let fits = in_range(0) & in_range(1) & in_range(2) & in_range(3);
+        let squares = if fits.all() {
+            wanted
+        } else {
             // squares(k) = base + k * tilt for the roll/pitch scale k in [0, 1].
-            let base = self.inverse * Vector4::new(thrust, 0.0, 0.0, 0.0) / self.k_eta;
-            let tilt = self.inverse * Vector4::new(0.0, torque.x, torque.y, 0.0) / self.k_eta;
-            let mut k = 1.0_f64;
+            let mut k = T::one();
             for (b, d) in base.iter().zip(tilt.iter()) {
-                if *d > 0.0 {
-                    k = k.min((self.speed_max_sq - b) / d);
-                } else if *d < 0.0 {
-                    k = k.min((self.speed_min_sq - b) / d);
-                }
+                let up = k.simd_min((hi - *b) / *d);
+                let down = k.simd_min((lo - *b) / *d);
+                k = up.select(d.simd_gt(T::zero()), down.select(d.simd_lt(T::zero()), k));
             }
-            squares = base + tilt * k.clamp(0.0, 1.0);
-        }
-        RotorCommand(squares.map(|s| s.clamp(self.speed_min_sq, self.speed_max_sq).sqrt()))
+            let scaled = base + tilt * k.simd_max(T::zero()).simd_min(T::one());
+            Vector4::from_fn(|i, _| wanted[i].select(fits, scaled[i]))
+        };
+        RotorCommand(squares.map(|s| s.simd_max(lo).simd_min(hi).simd_sqrt()))
     }
 }

@@ -15,8 +15,9 @@ pub mod fuzzy;
 pub mod mixer;
 pub mod pid;
 
-use nalgebra::Vector3;
+use nalgebra::{Scalar, Vector3};
 
+use crate::lanes::{Gather, Lanes, Real, LANE_COUNT};
 use crate::{Measurement, RotorCommand};
 
 pub use cascade::{Cascade, CascadeLaws, CascadeSettings};
@@ -26,16 +27,39 @@ pub use mixer::Mixer;
 pub use pid::{PidCascade, PidLaws};
 
 /// Where the vehicle should be at one instant: the planner's output, in the world frame.
+/// `T` is `f64` for one flight or [`Lanes`] for a batch.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Reference {
+pub struct Reference<T: Scalar = f64> {
     /// Desired position, m.
-    pub position: Vector3<f64>,
+    pub position: Vector3<T>,
     /// Desired velocity, m/s.
-    pub velocity: Vector3<f64>,
+    pub velocity: Vector3<T>,
     /// Desired acceleration (feed-forward), m/s^2.
-    pub acceleration: Vector3<f64>,
+    pub acceleration: Vector3<T>,
     /// Desired heading about world z, rad.
-    pub yaw: f64,
+    pub yaw: T,
+}
+
+impl Gather for Reference<Lanes> {
+    type Single = Reference;
+    #[inline]
+    fn gather(items: &[Reference; LANE_COUNT]) -> Self {
+        Reference {
+            position: Vector3::gather(&std::array::from_fn(|i| items[i].position)),
+            velocity: Vector3::gather(&std::array::from_fn(|i| items[i].velocity)),
+            acceleration: Vector3::gather(&std::array::from_fn(|i| items[i].acceleration)),
+            yaw: Lanes::gather(&std::array::from_fn(|i| items[i].yaw)),
+        }
+    }
+    #[inline]
+    fn lane(&self, i: usize) -> Reference {
+        Reference {
+            position: self.position.lane(i),
+            velocity: self.velocity.lane(i),
+            acceleration: self.acceleration.lane(i),
+            yaw: self.yaw.lane(i),
+        }
+    }
 }
 
 impl Reference {
@@ -50,18 +74,20 @@ impl Reference {
     }
 }
 
-/// A flight controller. Implement it to fly your own in `sim::mission::fly`.
-pub trait Controller {
+/// A flight controller. Implement it (for `T = f64`) to fly your own in `sim::mission::fly`;
+/// a controller for `T = Lanes` flies [`LANE_COUNT`] flights at once in `sim::mission::fly_batch`,
+/// lane `i` being flight `i`.
+pub trait Controller<T: Real = f64> {
     /// Forgets all internal state (integrators, filters) before a new flight.
     fn reset(&mut self);
     /// The rotor-speed command for the next control period of `dt` seconds, from the latest
     /// measurement and the reference at the same time. The mission holds it until the next call.
     fn command(
         &mut self,
-        measurement: &Measurement,
-        reference: &Reference,
+        measurement: &Measurement<T>,
+        reference: &Reference<T>,
         dt: f64,
-    ) -> RotorCommand;
+    ) -> RotorCommand<T>;
 }
 
 /// Which of the shipped controllers to fly (for the command line and the experiments).

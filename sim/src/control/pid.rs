@@ -6,6 +6,7 @@
 //! output limits, so the comparison isolates the shape of the surfaces.
 
 use super::{Cascade, CascadeLaws, CascadeSettings};
+use crate::lanes::Real;
 use crate::Vehicle;
 
 /// A saturated PD law `clamp(kp e + kd e_rate, -limit, limit)`.
@@ -21,8 +22,10 @@ pub struct PdGains {
 
 impl PdGains {
     #[inline]
-    fn apply(&self, error: f64, rate: f64) -> f64 {
-        (self.kp * error + self.kd * rate).clamp(-self.limit, self.limit)
+    fn apply<T: Real>(&self, error: T, rate: T) -> T {
+        (T::all(self.kp) * error + T::all(self.kd) * rate)
+            .simd_max(T::all(-self.limit))
+            .simd_min(T::all(self.limit))
     }
 }
 
@@ -66,29 +69,29 @@ impl Default for PidLaws {
     }
 }
 
-impl CascadeLaws for PidLaws {
+impl<T: Real> CascadeLaws<T> for PidLaws {
     #[inline]
-    fn lateral(&self, position_error: f64, velocity_error: f64) -> f64 {
+    fn lateral(&self, position_error: T, velocity_error: T) -> T {
         self.lateral.apply(position_error, velocity_error)
     }
     #[inline]
-    fn vertical(&self, position_error: f64, velocity_error: f64) -> f64 {
+    fn vertical(&self, position_error: T, velocity_error: T) -> T {
         self.vertical.apply(position_error, velocity_error)
     }
     #[inline]
-    fn tilt(&self, angle_error: f64, rate_error: f64) -> f64 {
+    fn tilt(&self, angle_error: T, rate_error: T) -> T {
         self.tilt.apply(angle_error, rate_error)
     }
     #[inline]
-    fn yaw(&self, angle_error: f64, rate_error: f64) -> f64 {
+    fn yaw(&self, angle_error: T, rate_error: T) -> T {
         self.yaw.apply(angle_error, rate_error)
     }
 }
 
 /// The cascaded PID baseline.
-pub type PidCascade = Cascade<PidLaws>;
+pub type PidCascade<T = f64> = Cascade<PidLaws, T>;
 
-impl PidCascade {
+impl<T: Real> PidCascade<T> {
     /// The PID cascade for `vehicle` with default gains and settings; `None` if it cannot be
     /// mixed.
     pub fn pid(vehicle: &Vehicle) -> Option<Self> {
