@@ -111,3 +111,33 @@ const _: fn() = || {
     is_scalar::<f64>();
     is_scalar::<Lanes>();
 };
+
+/// A value with lane `i` set to `f(i)`, for `f64` (one lane) and [`Lanes`] alike.
+#[inline]
+pub fn from_lanes<T: Real>(f: impl Fn(usize) -> f64) -> T {
+    let mut x = T::splat(f(0));
+    for i in 1..T::LANES {
+        x.replace(i, f(i));
+    }
+    x
+}
+
+/// A vector with lane `i` set to `f(i)`.
+#[inline]
+pub fn vector_from_lanes<T: Real>(f: impl Fn(usize) -> Vector3<f64>) -> Vector3<T> {
+    Vector3::from_fn(|r, _| from_lanes(|i| f(i)[r]))
+}
+
+/// Lane `i` of a state, for `f64` (lane 0 only) and [`Lanes`] alike.
+#[inline]
+pub fn state_lane<T: Real>(s: &crate::State<T>, i: usize) -> crate::State {
+    crate::State {
+        position: s.position.map(|x| x.extract(i)),
+        velocity: s.velocity.map(|x| x.extract(i)),
+        attitude: UnitQuaternion::new_unchecked(Quaternion::from(
+            s.attitude.coords.map(|x| x.extract(i)),
+        )),
+        body_rates: s.body_rates.map(|x| x.extract(i)),
+        rotor_speeds: s.rotor_speeds.map(|x| x.extract(i)),
+    }
+}

@@ -92,9 +92,18 @@ impl Measurement {
 pub trait Sensor {
     /// Measures `truth` at time `t`.
     fn measure(&mut self, t: f64, truth: &State) -> Measurement;
+
+    /// True if every measurement is exactly the true state (a batch then skips taking the
+    /// states out of their lanes). Default false.
+    fn exact(&self) -> bool {
+        false
+    }
 }
 
 impl<S: Sensor + ?Sized> Sensor for Box<S> {
+    fn exact(&self) -> bool {
+        (**self).exact()
+    }
     fn measure(&mut self, t: f64, truth: &State) -> Measurement {
         (**self).measure(t, truth)
     }
@@ -107,6 +116,9 @@ pub struct Perfect;
 impl Sensor for Perfect {
     fn measure(&mut self, t: f64, truth: &State) -> Measurement {
         Measurement::exact(t, truth)
+    }
+    fn exact(&self) -> bool {
+        true
     }
 }
 

@@ -151,7 +151,9 @@ impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
         let a_max = s.thrust_margin * self.max_thrust / self.mass;
         a.z = a.z.simd_max(T::all(s.min_vertical)).simd_min(T::all(a_max));
         let horizontal = (a.x * a.x + a.y * a.y).simd_sqrt();
-        let room = (T::all(a_max * a_max) - a.z * a.z).simd_max(T::zero()).simd_sqrt();
+        let room = (T::all(a_max * a_max) - a.z * a.z)
+            .simd_max(T::zero())
+            .simd_sqrt();
         let allowed = (a.z * T::all(self.tan_max_tilt)).simd_min(room);
         // Where the tilt limit binds, shrink the horizontal part (elsewhere the scale is 1).
         let scale = (allowed / horizontal).select(horizontal.simd_gt(allowed), T::one());
@@ -222,7 +224,12 @@ impl<L: CascadeLaws<T>, T: Real> Controller<T> for Cascade<L, T> {
         self.commanded_accel = Vector3::zeros();
     }
 
-    fn command(&mut self, measurement: &Measurement<T>, r: &Reference<T>, dt: f64) -> RotorCommand<T> {
+    fn command(
+        &mut self,
+        measurement: &Measurement<T>,
+        r: &Reference<T>,
+        dt: f64,
+    ) -> RotorCommand<T> {
         let m = self
             .estimator
             .update(measurement, &self.commanded_accel, dt);

@@ -21,11 +21,7 @@ pub struct FuzzyLaws;
 /// Evaluates a two-input, one-output rule base on each lane.
 // TODO(lanes): replace with the macro's eval_lanes once it lands.
 #[inline(always)]
-fn per_lane<const N: usize>(
-    eval: impl Fn(f64, f64) -> f64,
-    a: [f64; N],
-    b: [f64; N],
-) -> [f64; N] {
+fn per_lane<const N: usize>(eval: impl Fn(f64, f64) -> f64, a: [f64; N], b: [f64; N]) -> [f64; N] {
     std::array::from_fn(|l| eval(a[l], b[l]))
 }
 

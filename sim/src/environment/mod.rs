@@ -97,7 +97,8 @@ impl Disturbance for ConstantWind {
             wind: self.wind,
             external_force: Vector3::zeros(),
         }
-    }    fn environment_lazy(&mut self, _t: f64, _state: &dyn Fn() -> State) -> Environment {
+    }
+    fn environment_lazy(&mut self, _t: f64, _state: &dyn Fn() -> State) -> Environment {
         Environment {
             wind: self.wind,
             external_force: Vector3::zeros(),
@@ -118,7 +119,8 @@ impl Disturbance for ConstantForce {
             wind: Vector3::zeros(),
             external_force: self.force,
         }
-    }    fn environment_lazy(&mut self, _t: f64, _state: &dyn Fn() -> State) -> Environment {
+    }
+    fn environment_lazy(&mut self, _t: f64, _state: &dyn Fn() -> State) -> Environment {
         Environment {
             wind: Vector3::zeros(),
             external_force: self.force,

@@ -16,11 +16,14 @@
 //! - failures end the flight early: a non-finite state, the centre of mass below the ground
 //!   (z < 0), or body z pointing below the horizon (tilt beyond 90 degrees).
 
+mod run;
+
 use nalgebra::Vector4;
 
 use crate::control::{Controller, Reference};
+use crate::lanes::{Lanes, LANE_COUNT};
 use crate::path::StraightLine;
-use crate::{rk4_step, Disturbance, RotorCommand, Sensor, State, Vehicle};
+use crate::{Disturbance, Sensor, State, Vehicle};
 
 /// Timing and arrival settings of a flight.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -209,113 +212,36 @@ where
     D: Disturbance + ?Sized,
     S: Sensor + ?Sized,
 {
-    let per_control = config.validate()?;
-    let dt = config.dt;
-    let control_dt = per_control as f64 * dt;
-    let steps = ((plan.duration + config.hold_time) / dt).round() as usize;
-    let record_every = config
-        .record_every
-        .map(|r| ((r / dt).round() as usize).max(1));
-    let direction = plan.direction();
-
-    controller.reset();
-    let mut state = State::hover_at(vehicle, plan.start);
-    let mut command = RotorCommand(state.rotor_speeds);
-    let mut trajectory = Vec::new();
-    let mut path_length = 0.0;
-    let mut arrival_time = None;
-    let mut left_at_arrival = None;
-    let mut max_cross = 0.0_f64;
-    let mut sum_sq_cross = 0.0;
-    let mut overshoot = 0.0_f64;
-    let mut last_outside = Some(0.0);
-    let mut failure = None;
-    let mut t = 0.0;
-    let mut step = 0;
-
-    while step < steps {
-        if step % per_control == 0 {
-            let measurement = sensor.measure(t, &state);
-            command = controller.command(&measurement, &plan.reference(t), control_dt);
-        }
-        if let Some(every) = record_every {
-            if step % every == 0 {
-                trajectory.push(Sample {
-                    t,
-                    state,
-                    reference: plan.reference(t),
-                    command: command.0,
-                });
-            }
-        }
-        let env = disturbance.environment(t, &state);
-        let next = rk4_step(vehicle, &state, &command, &env, dt);
-        step += 1;
-        t = step as f64 * dt;
-        if !next.is_finite() {
-            failure = Some(Failure::NonFinite { t });
-            break;
-        }
-        if arrival_time.is_none() {
-            path_length += (next.position - state.position).norm();
-        }
-        state = next;
-        let p = state.position;
-        let cross = plan.cross_track(&p);
-        max_cross = max_cross.max(cross);
-        sum_sq_cross += cross * cross;
-        overshoot = overshoot.max((p - plan.goal).dot(&direction));
-        let to_goal = (p - plan.goal).norm();
-        if to_goal > config.settle_band {
-            last_outside = Some(t);
-        }
-        if arrival_time.is_none()
-            && to_goal <= config.arrival_radius
-            && state.velocity.norm() <= config.arrival_speed
-        {
-            arrival_time = Some(t);
-            left_at_arrival = Some(to_goal);
-        }
-        if p.z < 0.0 {
-            failure = Some(Failure::GroundStrike { t });
-            break;
-        }
-        let q = state.attitude.quaternion();
-        if 1.0 - 2.0 * (q.i * q.i + q.j * q.j) < 0.0 {
-            failure = Some(Failure::Flipped { t });
-            break;
-        }
-    }
-    if record_every.is_some() {
-        trajectory.push(Sample {
-            t,
-            state,
-            reference: plan.reference(t),
-            command: command.0,
-        });
-    }
-    let final_error = (state.position - plan.goal).norm();
-    let settling_time = if final_error > config.settle_band || failure.is_some() {
-        None
-    } else {
-        last_outside
+    let mut fleet = run::Single {
+        plan,
+        disturbance,
+        sensor,
     };
-    let distance = plan.length();
-    path_length += left_at_arrival.unwrap_or(final_error);
-    Ok(Flight {
-        metrics: Metrics {
-            path_length,
-            distance,
-            paper_error: path_length - distance,
-            arrival_time,
-            final_error,
-            max_cross_track: max_cross,
-            rms_cross_track: (sum_sq_cross / step.max(1) as f64).sqrt(),
-            overshoot,
-            settling_time,
-            flight_time: t,
-        },
-        failure,
-        trajectory,
-    })
+    let [flight] = run::fly_lanes::<f64, _, _, 1>(vehicle, &mut fleet, controller, config)?;
+    Ok(flight)
+}
+
+/// Flies [`LANE_COUNT`] missions at once, flight `i` with `plans[i]`, `disturbances[i]` and
+/// `sensors[i]`, stepped together in SIMD lanes by a batch controller (for example
+/// `FuzzyCascade::<Lanes>::fuzzy`). Each flight's result is bit-identical to flying it alone
+/// with [`fly`]; a flight that fails or ends early waits, frozen, for the others.
+pub fn fly_batch<C, D, S>(
+    vehicle: &Vehicle,
+    plans: &[StraightLine; LANE_COUNT],
+    controller: &mut C,
+    disturbances: &mut [D; LANE_COUNT],
+    sensors: &mut [S; LANE_COUNT],
+    config: &MissionConfig,
+) -> Result<[Flight; LANE_COUNT], MissionError>
+where
+    C: Controller<Lanes> + ?Sized,
+    D: Disturbance,
+    S: Sensor,
+{
+    let mut fleet = run::Batch {
+        plans,
+        disturbances,
+        sensors,
+    };
+    run::fly_lanes(vehicle, &mut fleet, controller, config)
 }

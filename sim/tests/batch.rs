@@ -1,0 +1,163 @@
+//! A batch of flights in SIMD lanes gives each flight bit for bit what flying it alone gives,
+//! whatever the other lanes do (other plans and durations, disturbances, sensors, failures).
+
+use nalgebra::Vector3;
+use sim::control::{Controller, FuzzyCascade, PidCascade};
+use sim::environment::{
+    ConstantForce, ConstantWind, Dryden, NoWind, PaperForce, PaperForceProfile,
+};
+use sim::lanes::{Lanes, LANE_COUNT};
+use sim::mission::{fly, fly_batch, Failure, Flight, MissionConfig};
+use sim::path::StraightLine;
+use sim::sensor::{MotionCapture, NoiseSigmas, PaperNoise, Perfect};
+use sim::{Disturbance, Sensor, Vehicle};
+
+fn plans() -> [StraightLine; LANE_COUNT] {
+    std::array::from_fn(|i| {
+        let k = i as f64;
+        let start = Vector3::new(0.3 * k, -0.2 * k, 5.0 + 0.1 * k);
+        // Lane 5 aims below the ground: a ground strike; lane 6 has no length at all.
+        let goal = match i {
+            5 => Vector3::new(1.0, 0.0, -3.0),
+            6 => start,
+            _ => start + Vector3::new(1.0 + 0.4 * k, 2.0 - 0.3 * k, 0.5 * (k - 3.0)),
+        };
+        StraightLine::minimum_jerk(start, goal, 1.5 + 0.1 * k, 2.0)
+    })
+}
+
+fn disturbances() -> [Box<dyn Disturbance>; LANE_COUNT] {
+    std::array::from_fn(|i| -> Box<dyn Disturbance> {
+        match i {
+            0 | 6 => Box::new(NoWind),
+            1 => Box::new(ConstantWind {
+                wind: Vector3::new(3.0, -1.0, 0.0),
+            }),
+            2 => Box::new(Dryden::new(Vector3::new(4.0, 0.0, 0.0), 5.0, 7).unwrap()),
+            3 => Box::new(PaperForce::new(2.0, PaperForceProfile::default(), 11).unwrap()),
+            // Far more force than the vehicle has: it is blown away.
+            4 => Box::new(ConstantForce {
+                force: Vector3::new(40.0, 0.0, -20.0),
+            }),
+            _ => {
+                Box::new(PaperForce::new(1.0, PaperForceProfile::default(), 3 + i as u64).unwrap())
+            }
+        }
+    })
+}
+
+fn sensors() -> [Box<dyn Sensor>; LANE_COUNT] {
+    std::array::from_fn(|i| -> Box<dyn Sensor> {
+        match i % 3 {
+            0 => Box::new(Perfect),
+            1 => Box::new(PaperNoise::new(2.0, 100 + i as u64).unwrap()),
+            _ => Box::new(
+                MotionCapture::new(
+                    NoiseSigmas {
+                        position: 0.001,
+                        velocity: 0.01,
+                        attitude: 0.002,
+                        body_rates: 0.01,
+                    },
+                    200 + i as u64,
+                )
+                .unwrap(),
+            ),
+        }
+    })
+}
+
+fn alone<C: Controller>(
+    vehicle: &Vehicle,
+    controller: &mut C,
+    config: &MissionConfig,
+) -> Vec<Flight> {
+    let (plans, mut ds, mut ss) = (plans(), disturbances(), sensors());
+    (0..LANE_COUNT)
+        .map(|i| {
+            fly(
+                vehicle, &plans[i], controller, &mut ds[i], &mut ss[i], config,
+            )
+            .unwrap()
+        })
+        .collect()
+}
+
+fn together<C: Controller<Lanes>>(
+    vehicle: &Vehicle,
+    controller: &mut C,
+    config: &MissionConfig,
+) -> [Flight; LANE_COUNT] {
+    let (plans, mut ds, mut ss) = (plans(), disturbances(), sensors());
+    fly_batch(vehicle, &plans, controller, &mut ds, &mut ss, config).unwrap()
+}
+
+/// Every field of every metric, compared by bits (NaN-safe, and -0 differs from 0).
+fn assert_same(single: &[Flight], batch: &[Flight]) {
+    for (i, (a, b)) in single.iter().zip(batch).enumerate() {
+        let bits = |f: &Flight| format!("{:?}", f).into_bytes();
+        assert_eq!(a.failure, b.failure, "lane {i}: failure");
+        assert_eq!(a.trajectory.len(), b.trajectory.len(), "lane {i}: samples");
+        for (k, (x, y)) in a.trajectory.iter().zip(&b.trajectory).enumerate() {
+            assert!(
+                format!("{x:?}") == format!("{y:?}"),
+                "lane {i} sample {k}:\nalone {x:?}\nbatch {y:?}"
+            );
+        }
+        assert!(
+            bits(a) == bits(b),
+            "lane {i} differs:\nalone {:?}\nbatch {:?}",
+            a.metrics,
+            b.metrics
+        );
+        assert_eq!(
+            a.metrics.paper_error.to_bits(),
+            b.metrics.paper_error.to_bits()
+        );
+    }
+}
+
+#[test]
+fn fuzzy_batch_equals_single_flights() {
+    let vehicle = Vehicle::hummingbird();
+    let config = MissionConfig {
+        record_every: Some(0.05),
+        ..MissionConfig::default()
+    };
+    let single = alone(
+        &vehicle,
+        &mut FuzzyCascade::fuzzy(&vehicle).unwrap(),
+        &config,
+    );
+    let batch = together(
+        &vehicle,
+        &mut FuzzyCascade::<Lanes>::fuzzy(&vehicle).unwrap(),
+        &config,
+    );
+    assert_same(&single, &batch);
+    // The scenario really exercises the lanes: a ground strike, a failure-free long flight.
+    assert!(matches!(
+        single[5].failure,
+        Some(Failure::GroundStrike { .. })
+    ));
+    assert!(single[0].failure.is_none() && single[0].metrics.arrival_time.is_some());
+    assert!(
+        single[4].metrics.final_error > 1.0,
+        "lane 4 is overpowered: {:?}",
+        single[4].metrics
+    );
+    assert_ne!(single[0].metrics.flight_time, single[7].metrics.flight_time);
+}
+
+#[test]
+fn pid_batch_equals_single_flights_on_the_paper_vehicle() {
+    let vehicle = Vehicle::paper();
+    let config = MissionConfig::default();
+    let single = alone(&vehicle, &mut PidCascade::pid(&vehicle).unwrap(), &config);
+    let batch = together(
+        &vehicle,
+        &mut PidCascade::<Lanes>::pid(&vehicle).unwrap(),
+        &config,
+    );
+    assert_same(&single, &batch);
+}
