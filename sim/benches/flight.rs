@@ -1,29 +1,36 @@
 //! Flight throughput: simulated seconds per wall second with a cascade and 1 kHz physics, one
-//! core. `cargo bench -p sim --bench flight -- --warm-up-time 1 --measurement-time 3`
+//! core, for one flight at a time and for a batch of 8 in SIMD lanes.
+//! `cargo bench -p sim --bench flight -- --warm-up-time 1 --measurement-time 3`
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use nalgebra::Vector3;
-use sim::control::ControllerKind;
+use sim::control::{ControllerKind, FuzzyCascade, PidCascade};
 use sim::environment::NoWind;
 use sim::experiment::AnyController;
-use sim::mission::{fly, MissionConfig};
+use sim::lanes::{Lanes, LANE_COUNT};
+use sim::mission::{fly, fly_batch, MissionConfig};
 use sim::path::StraightLine;
 use sim::sensor::Perfect;
 use sim::Vehicle;
 
-fn flights(c: &mut Criterion) {
-    let vehicle = Vehicle::paper();
-    let plan = StraightLine::minimum_jerk(
+fn plan() -> StraightLine {
+    StraightLine::minimum_jerk(
         Vector3::new(0.0, 0.0, 10.0),
         Vector3::new(6.0, -6.0, 13.0),
         2.0,
         2.0,
-    );
+    )
+}
+
+fn flights(c: &mut Criterion) {
+    let vehicle = Vehicle::paper();
+    let plan = plan();
     let config = MissionConfig::default();
-    let simulated = plan.duration + config.hold_time;
+    let simulated_ms = ((plan.duration + config.hold_time) * 1000.0).round() as u64;
     let mut group = c.benchmark_group("flight");
-    // One element = one simulated millisecond, so criterion's rate reads as kHz of sim time.
-    group.throughput(Throughput::Elements((simulated * 1000.0).round() as u64));
+    // One element = one simulated millisecond of one flight, so criterion's rate reads as kHz
+    // of simulated time: 20 Melem/s is 20,000x real time.
+    group.throughput(Throughput::Elements(simulated_ms));
     for kind in [ControllerKind::Fuzzy, ControllerKind::Pid] {
         let mut controller = AnyController::new(kind, &vehicle).expect("paper vehicle mixes");
         group.bench_function(kind.name(), |b| {
@@ -40,6 +47,36 @@ fn flights(c: &mut Criterion) {
             })
         });
     }
+    group.throughput(Throughput::Elements(simulated_ms * LANE_COUNT as u64));
+    let plans = [plan; LANE_COUNT];
+    let mut fuzzy = FuzzyCascade::<Lanes>::fuzzy(&vehicle).expect("paper vehicle mixes");
+    group.bench_function("fuzzy-batch8", |b| {
+        b.iter(|| {
+            fly_batch(
+                &vehicle,
+                &plans,
+                &mut fuzzy,
+                &mut [NoWind; LANE_COUNT],
+                &mut [Perfect; LANE_COUNT],
+                &config,
+            )
+            .expect("valid config")
+        })
+    });
+    let mut pid = PidCascade::<Lanes>::pid(&vehicle).expect("paper vehicle mixes");
+    group.bench_function("pid-batch8", |b| {
+        b.iter(|| {
+            fly_batch(
+                &vehicle,
+                &plans,
+                &mut pid,
+                &mut [NoWind; LANE_COUNT],
+                &mut [Perfect; LANE_COUNT],
+                &config,
+            )
+            .expect("valid config")
+        })
+    });
     group.finish();
 }
 

@@ -225,6 +225,10 @@ where
 /// `sensors[i]`, stepped together in SIMD lanes by a batch controller (for example
 /// `FuzzyCascade::<Lanes>::fuzzy`). Each flight's result is bit-identical to flying it alone
 /// with [`fly`]; a flight that fails or ends early waits, frozen, for the others.
+///
+/// The loop runs compiled for AVX-512 or AVX2 when the CPU has them (the lanes then fill one
+/// or two vector registers); Rust neither fuses nor reorders floating-point operations, so the
+/// results are the same bits on every path.
 pub fn fly_batch<C, D, S>(
     vehicle: &Vehicle,
     plans: &[StraightLine; LANE_COUNT],
@@ -243,5 +247,50 @@ where
         disturbances,
         sensors,
     };
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU supports AVX-512F, checked just above.
+            return unsafe { fly_batch_avx512(vehicle, &mut fleet, controller, config) };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe { fly_batch_avx2(vehicle, &mut fleet, controller, config) };
+        }
+    }
     run::fly_lanes(vehicle, &mut fleet, controller, config)
+}
+
+/// The batch loop compiled for AVX-512F.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn fly_batch_avx512<C, D, S>(
+    vehicle: &Vehicle,
+    fleet: &mut run::Batch<'_, D, S>,
+    controller: &mut C,
+    config: &MissionConfig,
+) -> Result<[Flight; LANE_COUNT], MissionError>
+where
+    C: Controller<Lanes> + ?Sized,
+    D: Disturbance,
+    S: Sensor,
+{
+    run::fly_lanes(vehicle, fleet, controller, config)
+}
+
+/// The batch loop compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn fly_batch_avx2<C, D, S>(
+    vehicle: &Vehicle,
+    fleet: &mut run::Batch<'_, D, S>,
+    controller: &mut C,
+    config: &MissionConfig,
+) -> Result<[Flight; LANE_COUNT], MissionError>
+where
+    C: Controller<Lanes> + ?Sized,
+    D: Disturbance,
+    S: Sensor,
+{
+    run::fly_lanes(vehicle, fleet, controller, config)
 }

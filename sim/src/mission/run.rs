@@ -190,7 +190,9 @@ fn lanes_of(mask: u64, lanes: usize) -> impl Iterator<Item = usize> {
     (0..lanes).filter(move |i| mask >> i & 1 == 1)
 }
 
-/// Flies every lane of `fleet` from a hover at its plan's start.
+/// Flies every lane of `fleet` from a hover at its plan's start. Always inlined, so that it is
+/// compiled for the target features of its caller.
+#[inline(always)]
 pub(super) fn fly_lanes<T, C, F, const N: usize>(
     vehicle: &Vehicle,
     fleet: &mut F,
