@@ -131,6 +131,7 @@ impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
     }
 
     /// The desired acceleration (gravity included) after the limits, and updates the integral.
+    #[inline(always)]
     fn desired_acceleration(&mut self, m: &Estimate<T>, r: &Reference<T>, dt: f64) -> Vector3<T> {
         let ep = r.position - m.position;
         let ev = r.velocity - m.velocity;
@@ -164,6 +165,7 @@ impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
 
     /// The rotor command that makes the modelled motors follow `wanted` with the settings'
     /// time constant, and advances the motor model over the control period `h`.
+    #[inline(always)]
     fn motor_lead(&mut self, wanted: Vector4<T>, h: f64) -> Vector4<T> {
         let (lo, hi) = (T::all(self.speed_limits.0), T::all(self.speed_limits.1));
         if self.decays.0 != h {
@@ -191,6 +193,7 @@ impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
 /// heading `yaw`: the yaw rotation, then the shortest tilt from vertical to `b3` in the yawed
 /// frame. Trigonometry-free when every lane's heading is zero (then the heading rotation is
 /// exactly the identity, and lanes stay bit-identical to single flights).
+#[inline(always)]
 fn attitude_from_thrust<T: Real>(b3: &Vector3<T>, yaw: T) -> UnitQuaternion<T> {
     let (s, c) = if yaw.simd_eq(T::zero()).all() {
         (T::zero(), T::one())
@@ -204,7 +207,15 @@ fn attitude_from_thrust<T: Real>(b3: &Vector3<T>, yaw: T) -> UnitQuaternion<T> {
     heading * UnitQuaternion::new_normalize(tilt)
 }
 
+/// `m v`, written out: nalgebra's general product is not inlined into the batch loop, and
+/// would then miss its vector instructions.
+#[inline(always)]
+fn times<T: Real>(m: &Matrix3<T>, v: &Vector3<T>) -> Vector3<T> {
+    Vector3::from_fn(|r, _| m[(r, 0)] * v.x + m[(r, 1)] * v.y + m[(r, 2)] * v.z)
+}
+
 /// The rotation vector (axis times angle, rad) of `q`, taking the shorter way round.
+#[inline(always)]
 fn rotation_vector<T: Real>(q: &UnitQuaternion<T>) -> Vector3<T> {
     let flip = q.w.simd_lt(T::zero());
     let sign = (-T::one()).select(flip, T::one());
@@ -224,6 +235,7 @@ impl<L: CascadeLaws<T>, T: Real> Controller<T> for Cascade<L, T> {
         self.commanded_accel = Vector3::zeros();
     }
 
+    #[inline(always)]
     fn command(
         &mut self,
         measurement: &Measurement<T>,
@@ -248,7 +260,7 @@ impl<L: CascadeLaws<T>, T: Real> Controller<T> for Cascade<L, T> {
             self.laws.yaw(error.z, rate_error.z),
         );
         let w = m.body_rates;
-        let torque = self.inertia * alpha + w.cross(&(self.inertia * w));
+        let torque = times(&self.inertia, &alpha) + w.cross(&times(&self.inertia, &w));
         let wanted = self.mixer.mix(thrust, &torque).0;
         let command = self.motor_lead(wanted, dt);
         let modelled_thrust = T::all(self.k_eta) * self.rotor_model.norm_squared();

@@ -106,6 +106,7 @@ pub struct Estimator<T: Scalar = f64> {
 }
 
 /// Normalised linear interpolation from `a` to `b` by `t`, along the shorter way.
+#[inline(always)]
 fn nlerp<T: Real>(a: &UnitQuaternion<T>, b: &UnitQuaternion<T>, t: f64) -> UnitQuaternion<T> {
     let (qa, qb) = (a.quaternion(), b.quaternion());
     let opposite = qa.coords.dot(&qb.coords).simd_lt(T::zero());
@@ -142,10 +143,12 @@ impl<T: Real> Estimator<T> {
     }
 
     /// The current estimate of the velocity measurement noise (standard deviation), m/s.
+    #[inline(always)]
     pub fn velocity_noise(&self) -> T {
         (self.second_difference * T::all(1.0 / 6.0)).simd_sqrt()
     }
 
+    #[inline(always)]
     fn track_noise(&mut self, velocity: &Vector3<T>) {
         if let [Some(v1), Some(v2)] = self.history {
             let d2 = (velocity - v1 * T::all(2.0) + v2).norm_squared() * T::all(1.0 / 3.0);
@@ -156,6 +159,7 @@ impl<T: Real> Estimator<T> {
 
     /// Folds in the measurement `m`, taken `h` seconds after the previous one, with
     /// `commanded` the acceleration (gravity included) the last command asked for.
+    #[inline(always)]
     pub fn update(&mut self, m: &Measurement<T>, commanded: &Vector3<T>, h: f64) -> Estimate<T> {
         let s = self.settings;
         if self.blends.h != h {

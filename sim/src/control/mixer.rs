@@ -54,6 +54,7 @@ impl Mixer {
     /// fits, and only then are rotors clamped (which gives up thrust). A quadrotor's yaw
     /// authority is small, and keeping the torque's direction keeps it upright. For a batch,
     /// each lane takes its own way through these steps.
+    #[inline(always)]
     pub fn mix<T: Real>(&self, thrust: T, torque: &Vector3<T>) -> RotorCommand<T> {
         let (lo, hi) = (T::all(self.speed_min_sq), T::all(self.speed_max_sq));
         // squared speeds = base + tilt + yaw, column by column of the inverse allocation.

@@ -21,7 +21,7 @@ pub struct PdGains {
 }
 
 impl PdGains {
-    #[inline]
+    #[inline(always)]
     fn apply<T: Real>(&self, error: T, rate: T) -> T {
         (T::all(self.kp) * error + T::all(self.kd) * rate)
             .simd_max(T::all(-self.limit))

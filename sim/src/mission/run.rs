@@ -60,14 +60,17 @@ impl<D: Disturbance, S: Sensor> Fleet<Lanes> for Batch<'_, D, S> {
     fn plan(&self, i: usize) -> &StraightLine {
         &self.plans[i]
     }
+    #[inline(always)]
     fn reference(&self, t: f64) -> Reference<Lanes> {
         Reference::gather(&std::array::from_fn(|i| self.plans[i].reference(t)))
     }
+    #[inline(always)]
     fn environment(&mut self, t: f64, state: &State<Lanes>) -> Environment<Lanes> {
         Environment::gather(&std::array::from_fn(|i| {
             self.disturbances[i].environment_lazy(t, &|| state.lane(i))
         }))
     }
+    #[inline(always)]
     fn measure(&mut self, t: f64, state: &State<Lanes>) -> Measurement<Lanes> {
         if self.sensors.iter().all(|s| s.exact()) {
             return Measurement {
@@ -150,6 +153,7 @@ impl<T: Real> Segment<T> {
     }
 
     /// Distance of `p` from the segment.
+    #[inline(always)]
     fn cross_track(&self, p: &Vector3<T>) -> T {
         let s = ((p - self.start).dot(&self.along) / self.length_squared)
             .simd_max(T::zero())
@@ -160,6 +164,7 @@ impl<T: Real> Segment<T> {
 }
 
 /// Lane by lane `if mask { a } else { b }` on whole states.
+#[inline(always)]
 fn select_state<T: Real>(mask: T::SimdBool, a: &State<T>, b: &State<T>) -> State<T> {
     let pick = |x: T, y: T| x.select(mask, y);
     State {
@@ -174,6 +179,7 @@ fn select_state<T: Real>(mask: T::SimdBool, a: &State<T>, b: &State<T>) -> State
 }
 
 /// Lanes whose state is finite in every component (`x - x` is 0 only for finite `x`).
+#[inline(always)]
 fn finite<T: Real>(s: &State<T>) -> T::SimdBool {
     let ok = |x: &T| (*x - *x).simd_eq(T::zero());
     let all = |it: &mut dyn Iterator<Item = &T>, acc: T::SimdBool| it.fold(acc, |a, x| a & ok(x));
