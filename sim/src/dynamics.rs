@@ -2,51 +2,69 @@
 //! state's time derivative, matching rotorpy 3.0.0's `Multirotor._s_dot_fn` and
 //! `compute_body_wrench` (`vehicles/multirotor.py`; see /work/notes/rotorpy-model.md).
 
-use nalgebra::{Matrix3, Quaternion, Vector3, Vector4};
+use nalgebra::{Matrix3, Quaternion, Scalar, Vector3, Vector4};
 
 use crate::environment::Environment;
+use crate::lanes::{Gather, Lanes, Real, LANE_COUNT};
 use crate::state::{State, StateDerivative};
 use crate::vehicle::{DragModel, Vehicle};
 
 /// Commanded rotor speeds, rad/s, in the vehicle's rotor order. The dynamics clamp them to
 /// `[rotor_speed_min, rotor_speed_max]`; the motors then follow with a first-order lag.
+/// `T` is `f64` for one flight or [`Lanes`] for a batch.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RotorCommand(pub Vector4<f64>);
+pub struct RotorCommand<T: Scalar = f64>(pub Vector4<T>);
 
 impl RotorCommand {
     /// The same speed on all four rotors.
     pub fn uniform(speed: f64) -> Self {
         RotorCommand(Vector4::repeat(speed))
     }
+}
 
+impl<T: Real> RotorCommand<T> {
     /// This command clamped to the vehicle's speed limits (NaN stays NaN, so divergence shows).
-    pub fn clamped(&self, vehicle: &Vehicle) -> Vector4<f64> {
-        let (min, max) = (vehicle.rotor_speed_min, vehicle.rotor_speed_max);
-        // Comparisons, not f64::max/min (which drop a NaN) or clamp (which panics on bad limits).
-        self.0.map(|w| {
-            if w < min {
-                min
-            } else if w > max {
-                max
-            } else {
-                w
-            }
-        })
+    #[inline(always)]
+    pub fn clamped(&self, vehicle: &Vehicle) -> Vector4<T> {
+        let (min, max) = (
+            T::all(vehicle.rotor_speed_min),
+            T::all(vehicle.rotor_speed_max),
+        );
+        // Comparisons and per-lane selects, not min/max (which drop a NaN) or clamp (which
+        // panics on bad limits): below min gives min, else above max gives max, else w.
+        self.0
+            .map(|w| min.select(w.simd_lt(min), max.select(w.simd_gt(max), w)))
     }
+}
+
+impl Gather for RotorCommand<Lanes> {
+    type Single = RotorCommand;
+    #[inline]
+    fn gather(items: &[RotorCommand; LANE_COUNT]) -> Self {
+        RotorCommand(Vector4::gather(&std::array::from_fn(|i| items[i].0)))
+    }
+    #[inline]
+    fn lane(&self, i: usize) -> RotorCommand {
+        RotorCommand(self.0.lane(i))
+    }
+}
+
+/// `v` in every lane.
+#[inline(always)]
+fn splat3<T: Real>(v: &Vector3<f64>) -> Vector3<T> {
+    Vector3::new(T::all(v.x), T::all(v.y), T::all(v.z))
 }
 
 /// Total force and moment on the body from rotors and air, both in the body frame
 /// (gravity and the external force excluded), for body rates `rates`, actual rotor speeds
 /// `rotors` and body-frame airspeed `airspeed` (= R^T (v - wind)).
 #[inline(always)]
-pub fn body_wrench(
+pub fn body_wrench<T: Real>(
     vehicle: &Vehicle,
-    rates: &Vector3<f64>,
-    rotors: &Vector4<f64>,
-    airspeed: &Vector3<f64>,
-) -> (Vector3<f64>, Vector3<f64>) {
-    let mut force = Vector3::zeros();
-    let mut moment = Vector3::zeros();
+    rates: &Vector3<T>,
+    rotors: &Vector4<T>,
+    airspeed: &Vector3<T>,
+) -> (Vector3<T>, Vector3<T>) {
     match vehicle.drag {
         DragModel::Rotorpy {
             parasitic,
@@ -57,67 +75,78 @@ pub fn body_wrench(
         } => {
             let planar = vehicle.rotor_positions.iter().all(|r| r.z == 0.0) && k_flap == 0.0;
             let coefficients = [k_d, k_z, k_h, k_flap];
-            (force, moment) = if planar {
+            let (mut force, moment) = if planar {
                 // Every preset: hubs in the body x-y plane and no flapping moment, so a third
                 // of the products are known zeros (same arithmetic otherwise).
-                rotor_forces::<false>(vehicle, rates, rotors, airspeed, coefficients)
+                rotor_forces::<T, false>(vehicle, rates, rotors, airspeed, coefficients)
             } else {
-                rotor_forces::<true>(vehicle, rates, rotors, airspeed, coefficients)
+                rotor_forces::<T, true>(vehicle, rates, rotors, airspeed, coefficients)
             };
-            force -= airspeed.norm() * parasitic.component_mul(airspeed);
+            force -= splat3::<T>(&parasitic).component_mul(airspeed) * airspeed.norm();
+            (force, moment)
         }
         DragModel::Linear {
             translational,
             rotational,
         } => {
-            thrust_only(vehicle, rotors, &mut force, &mut moment);
-            force -= translational.component_mul(airspeed);
-            moment -= rotational.component_mul(rates);
+            let (mut force, mut moment) = thrust_only(vehicle, rotors);
+            force -= splat3::<T>(&translational).component_mul(airspeed);
+            moment -= splat3::<T>(&rotational).component_mul(rates);
+            (force, moment)
         }
-        DragModel::None => thrust_only(vehicle, rotors, &mut force, &mut moment),
+        DragModel::None => thrust_only(vehicle, rotors),
     }
-    (force, moment)
 }
 
 /// rotorpy's per-rotor forces and moments (thrust with translational lift, rotor drag,
 /// flapping, reaction torque), summed. With `GENERAL = false` hub heights and k_flap are
 /// taken as zero, which the caller has checked.
 #[inline(always)]
-fn rotor_forces<const GENERAL: bool>(
+fn rotor_forces<T: Real, const GENERAL: bool>(
     vehicle: &Vehicle,
-    w: &Vector3<f64>,
-    rotors: &Vector4<f64>,
-    a: &Vector3<f64>,
+    w: &Vector3<T>,
+    rotors: &Vector4<T>,
+    a: &Vector3<T>,
     [k_d, k_z, k_h, k_flap]: [f64; 4],
-) -> (Vector3<f64>, Vector3<f64>) {
-    // Structure of arrays over the four rotors so the compiler can vectorise.
+) -> (Vector3<T>, Vector3<T>) {
     let p = &vehicle.rotor_positions;
-    let rx = [p[0].x, p[1].x, p[2].x, p[3].x];
-    let ry = [p[0].y, p[1].y, p[2].y, p[3].y];
-    let rz = [p[0].z, p[1].z, p[2].z, p[3].z];
-    let (mut f, mut m) = ([0.0; 3], [0.0; 3]);
+    let (k_eta, minus_k_d, k_z, k_h, k_flap) = (
+        T::all(vehicle.k_eta),
+        T::all(-k_d),
+        T::all(k_z),
+        T::all(k_h),
+        T::all(k_flap),
+    );
+    let zero = T::all(0.0);
+    let (mut f, mut m) = ([zero; 3], [zero; 3]);
     for i in 0..4 {
+        let (rx, ry, rz) = (T::all(p[i].x), T::all(p[i].y), T::all(p[i].z));
         // Airspeed at the hub, u = v_a + omega x r, which is what the rotor sees.
-        let (mut ux, mut uy) = (a.x - w.z * ry[i], a.y + w.z * rx[i]);
-        let uz = a.z + (w.x * ry[i] - w.y * rx[i]);
+        let (mut ux, mut uy) = (a.x - w.z * ry, a.y + w.z * rx);
+        let uz = a.z + (w.x * ry - w.y * rx);
         if GENERAL {
-            ux += w.y * rz[i];
-            uy -= w.x * rz[i];
+            ux += w.y * rz;
+            uy -= w.x * rz;
         }
         let s = rotors[i];
-        let thrust = vehicle.k_eta * s * s + k_h * (ux * ux + uy * uy);
-        let (fx, fy, fz) = (-k_d * s * ux, -k_d * s * uy, thrust - k_z * s * uz);
+        let thrust = k_eta * s * s + k_h * (ux * ux + uy * uy);
+        let (fx, fy, fz) = (
+            minus_k_d * s * ux,
+            minus_k_d * s * uy,
+            thrust - k_z * s * uz,
+        );
         f[0] += fx;
         f[1] += fy;
         f[2] += fz;
-        // r x f_hub and the reaction torque.
-        m[0] += ry[i] * fz;
-        m[1] -= rx[i] * fz;
-        m[2] += rx[i] * fy - ry[i] * fx + vehicle.rotor_directions[i] * vehicle.k_m * s * s;
+        // r x f_hub and the reaction torque (direction * k_m is one f64 product, as before).
+        let reaction = T::all(vehicle.rotor_directions[i] * vehicle.k_m);
+        m[0] += ry * fz;
+        m[1] -= rx * fz;
+        m[2] += rx * fy - ry * fx + reaction * s * s;
         if GENERAL {
             // The hub height's share of r x f, and the flapping moment -k_flap s (u x e_z).
-            m[0] -= rz[i] * fy + k_flap * s * uy;
-            m[1] += rz[i] * fx + k_flap * s * ux;
+            m[0] -= rz * fy + k_flap * s * uy;
+            m[1] += rz * fx + k_flap * s * ux;
         }
     }
     (
@@ -128,70 +157,75 @@ fn rotor_forces<const GENERAL: bool>(
 
 /// Thrust along body z and the moments of thrust and reaction torque, without air effects.
 #[inline(always)]
-fn thrust_only(
-    vehicle: &Vehicle,
-    rotors: &Vector4<f64>,
-    force: &mut Vector3<f64>,
-    moment: &mut Vector3<f64>,
-) {
+fn thrust_only<T: Real>(vehicle: &Vehicle, rotors: &Vector4<T>) -> (Vector3<T>, Vector3<T>) {
+    let zero = T::all(0.0);
+    let (mut force, mut moment) = (Vector3::repeat(zero), Vector3::repeat(zero));
+    let k_eta = T::all(vehicle.k_eta);
     for i in 0..4 {
         let r = &vehicle.rotor_positions[i];
         let w2 = rotors[i] * rotors[i];
-        let thrust = vehicle.k_eta * w2;
+        let thrust = k_eta * w2;
         force.z += thrust;
         // r x (0, 0, T) = (r_y T, -r_x T, 0)
-        moment.x += r.y * thrust;
-        moment.y -= r.x * thrust;
-        moment.z += vehicle.rotor_directions[i] * vehicle.k_m * w2;
+        moment.x += T::all(r.y) * thrust;
+        moment.y -= T::all(r.x) * thrust;
+        moment.z += T::all(vehicle.rotor_directions[i] * vehicle.k_m) * w2;
     }
+    (force, moment)
 }
 
 /// Rotation matrix of `q / |q|` without a square root: the homogeneous form divided by |q|^2.
 /// Inside an RK4 step the quaternion drifts slightly off unit length; like scipy's
 /// `Rotation.from_quat` (used by rotorpy) this always yields an orthonormal matrix.
 #[inline(always)]
-pub(crate) fn rotation_of(q: &Quaternion<f64>) -> Matrix3<f64> {
+pub(crate) fn rotation_of<T: Real>(q: &Quaternion<T>) -> Matrix3<T> {
     let (w, x, y, z) = (q.w, q.i, q.j, q.k);
-    let s = 1.0 / (w * w + x * x + y * y + z * z);
+    let (one, two) = (T::all(1.0), T::all(2.0));
+    let s = one / (w * w + x * x + y * y + z * z);
     let (xx, yy, zz) = (x * x, y * y, z * z);
     let (ww, xy, xz, yz) = (w * w, x * y, x * z, y * z);
     let (wx, wy, wz) = (w * x, w * y, w * z);
     Matrix3::new(
         (ww + xx - yy - zz) * s,
-        2.0 * (xy - wz) * s,
-        2.0 * (xz + wy) * s,
-        2.0 * (xy + wz) * s,
+        two * (xy - wz) * s,
+        two * (xz + wy) * s,
+        two * (xy + wz) * s,
         (ww - xx + yy - zz) * s,
-        2.0 * (yz - wx) * s,
-        2.0 * (xz - wy) * s,
-        2.0 * (yz + wx) * s,
+        two * (yz - wx) * s,
+        two * (xz - wy) * s,
+        two * (yz + wx) * s,
         (ww - xx - yy + zz) * s,
     )
 }
 
-/// Reciprocals of the vehicle's constants, computed once per step so the four derivative
-/// evaluations of RK4 multiply instead of divide.
+/// Reciprocals of the vehicle's constants (and the inertia), computed once per step in `f64`
+/// and splatted to every lane, so the four derivative evaluations of RK4 multiply instead of
+/// divide.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Reciprocals {
+pub(crate) struct Reciprocals<T: Scalar = f64> {
+    /// The inertia, splatted.
+    pub inertia: Matrix3<T>,
     /// Inverse inertia, or NaN everywhere if singular (an unvalidated vehicle then diverges
     /// visibly instead of panicking).
-    pub inverse_inertia: Matrix3<f64>,
+    pub inverse_inertia: Matrix3<T>,
     /// 1 / mass.
-    pub inverse_mass: f64,
+    pub inverse_mass: T,
     /// 1 / motor time constant.
-    pub inverse_time_constant: f64,
+    pub inverse_time_constant: T,
 }
 
-impl Reciprocals {
+impl<T: Real> Reciprocals<T> {
     #[inline]
     pub(crate) fn of(vehicle: &Vehicle) -> Self {
+        let inverse_inertia = vehicle
+            .inertia
+            .try_inverse()
+            .unwrap_or_else(|| Matrix3::from_element(f64::NAN));
         Reciprocals {
-            inverse_inertia: vehicle
-                .inertia
-                .try_inverse()
-                .unwrap_or_else(|| Matrix3::from_element(f64::NAN)),
-            inverse_mass: 1.0 / vehicle.mass,
-            inverse_time_constant: 1.0 / vehicle.motor_time_constant,
+            inertia: vehicle.inertia.map(T::all),
+            inverse_inertia: inverse_inertia.map(T::all),
+            inverse_mass: T::all(1.0 / vehicle.mass),
+            inverse_time_constant: T::all(1.0 / vehicle.motor_time_constant),
         }
     }
 }
@@ -200,23 +234,23 @@ impl Reciprocals {
 /// (possibly non-unit) quaternion, the reciprocals and the already clamped command.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-pub(crate) fn derivative_raw(
+pub(crate) fn derivative_raw<T: Real>(
     vehicle: &Vehicle,
-    reciprocals: &Reciprocals,
-    velocity: &Vector3<f64>,
-    attitude: &Quaternion<f64>,
-    rates: &Vector3<f64>,
-    rotors: &Vector4<f64>,
-    command: &Vector4<f64>,
-    env: &Environment,
-) -> StateDerivative {
+    reciprocals: &Reciprocals<T>,
+    velocity: &Vector3<T>,
+    attitude: &Quaternion<T>,
+    rates: &Vector3<T>,
+    rotors: &Vector4<T>,
+    command: &Vector4<T>,
+    env: &Environment<T>,
+) -> StateDerivative<T> {
     let rotation = rotation_of(attitude);
     let airspeed = rotation.tr_mul(&(velocity - env.wind));
     let (force, moment) = body_wrench(vehicle, rates, rotors, &airspeed);
     let mut acceleration = (rotation * force + env.external_force) * reciprocals.inverse_mass;
-    acceleration.z -= vehicle.gravity;
-    let gyroscopic = rates.cross(&(vehicle.inertia * rates));
-    let half_rates = Quaternion::from_imag(0.5 * rates);
+    acceleration.z -= T::all(vehicle.gravity);
+    let gyroscopic = rates.cross(&(reciprocals.inertia * rates));
+    let half_rates = Quaternion::from_imag(rates * T::all(0.5));
     StateDerivative {
         position: *velocity,
         velocity: acceleration,
@@ -227,13 +261,13 @@ pub(crate) fn derivative_raw(
 }
 
 /// Time derivative of `state` under rotor command `command` (clamped to the speed limits) in
-/// environment `env`. Pure: no allocation, no hidden state.
-pub fn derivative(
+/// environment `env`. Pure: no allocation, no hidden state. `T` is `f64` or [`Lanes`].
+pub fn derivative<T: Real>(
     vehicle: &Vehicle,
-    state: &State,
-    command: &RotorCommand,
-    env: &Environment,
-) -> StateDerivative {
+    state: &State<T>,
+    command: &RotorCommand<T>,
+    env: &Environment<T>,
+) -> StateDerivative<T> {
     derivative_raw(
         vehicle,
         &Reciprocals::of(vehicle),

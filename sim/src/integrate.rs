@@ -1,9 +1,10 @@
 //! Fixed-step classical Runge-Kutta 4 with the quaternion renormalised after each step.
 
-use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector4};
+use nalgebra::{Quaternion, Scalar, UnitQuaternion, Vector3, Vector4};
 
 use crate::dynamics::{derivative_raw, Reciprocals, RotorCommand};
 use crate::environment::Environment;
+use crate::lanes::{Lanes, Real};
 use crate::state::{State, StateDerivative};
 use crate::vehicle::Vehicle;
 
@@ -12,17 +13,17 @@ pub const DEFAULT_DT: f64 = 0.001;
 
 /// A state whose quaternion may be off unit length: the RK4 stages.
 #[derive(Clone, Copy)]
-struct Stage {
-    position: Vector3<f64>,
-    velocity: Vector3<f64>,
-    attitude: Quaternion<f64>,
-    rates: Vector3<f64>,
-    rotors: Vector4<f64>,
+struct Stage<T: Scalar> {
+    position: Vector3<T>,
+    velocity: Vector3<T>,
+    attitude: Quaternion<T>,
+    rates: Vector3<T>,
+    rotors: Vector4<T>,
 }
 
-impl Stage {
+impl<T: Real> Stage<T> {
     #[inline(always)]
-    fn advanced(&self, d: &StateDerivative, h: f64) -> Stage {
+    fn advanced(&self, d: &StateDerivative<T>, h: T) -> Stage<T> {
         Stage {
             position: self.position + d.position * h,
             velocity: self.velocity + d.velocity * h,
@@ -79,9 +80,22 @@ pub fn rk4_step_baseline(
     env: &Environment,
     dt: f64,
 ) -> State {
-    let reciprocals = Reciprocals::of(vehicle);
+    rk4_step_generic(vehicle, state, command, env, dt)
+}
+
+/// The RK4 step for one flight (`f64`) or a batch ([`Lanes`]); step constants are computed in
+/// `f64` and splatted, so every lane performs exactly the scalar step's operations.
+#[inline(always)]
+fn rk4_step_generic<T: Real>(
+    vehicle: &Vehicle,
+    state: &State<T>,
+    command: &RotorCommand<T>,
+    env: &Environment<T>,
+    dt: f64,
+) -> State<T> {
+    let reciprocals = Reciprocals::<T>::of(vehicle);
     let command = command.clamped(vehicle);
-    let f = |s: &Stage| {
+    let f = |s: &Stage<T>| {
         derivative_raw(
             vehicle,
             &reciprocals,
@@ -101,23 +115,24 @@ pub fn rk4_step_baseline(
         rotors: state.rotor_speeds,
     };
     let k1 = f(&y0);
-    let k2 = f(&y0.advanced(&k1, 0.5 * dt));
-    let k3 = f(&y0.advanced(&k2, 0.5 * dt));
-    let k4 = f(&y0.advanced(&k3, dt));
-    let sixth = dt / 6.0;
+    let (half_dt, two) = (T::all(0.5 * dt), T::all(2.0));
+    let k2 = f(&y0.advanced(&k1, half_dt));
+    let k3 = f(&y0.advanced(&k2, half_dt));
+    let k4 = f(&y0.advanced(&k3, T::all(dt)));
+    let sixth = T::all(dt / 6.0);
     // y1 = y0 + dt/6 (k1 + 2 k2 + 2 k3 + k4), component by component.
     let attitude =
-        y0.attitude + (k1.attitude + (k2.attitude + k3.attitude) * 2.0 + k4.attitude) * sixth;
+        y0.attitude + (k1.attitude + (k2.attitude + k3.attitude) * two + k4.attitude) * sixth;
     State {
         position: y0.position
-            + (k1.position + (k2.position + k3.position) * 2.0 + k4.position) * sixth,
+            + (k1.position + (k2.position + k3.position) * two + k4.position) * sixth,
         velocity: y0.velocity
-            + (k1.velocity + (k2.velocity + k3.velocity) * 2.0 + k4.velocity) * sixth,
+            + (k1.velocity + (k2.velocity + k3.velocity) * two + k4.velocity) * sixth,
         attitude: UnitQuaternion::new_normalize(attitude),
         body_rates: y0.rates
-            + (k1.body_rates + (k2.body_rates + k3.body_rates) * 2.0 + k4.body_rates) * sixth,
+            + (k1.body_rates + (k2.body_rates + k3.body_rates) * two + k4.body_rates) * sixth,
         rotor_speeds: y0.rotors
-            + (k1.rotor_speeds + (k2.rotor_speeds + k3.rotor_speeds) * 2.0 + k4.rotor_speeds)
+            + (k1.rotor_speeds + (k2.rotor_speeds + k3.rotor_speeds) * two + k4.rotor_speeds)
                 * sixth,
     }
 }
@@ -136,4 +151,126 @@ pub fn rk4_steps(
         s = rk4_step(vehicle, &s, command, env, dt);
     }
     s
+}
+
+/// The instruction sets [`rk4_step_lanes`] can run on, widest first. Every level gives
+/// bit-identical results (no fused multiply-add, no reordering).
+#[doc(hidden)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LaneLevel {
+    /// AVX-512F: one 8 x f64 register per lane value.
+    Avx512,
+    /// AVX2: two 4 x f64 registers per lane value.
+    Avx2,
+    /// Whatever the crate is compiled for (SSE2 on plain x86-64).
+    Baseline,
+}
+
+impl LaneLevel {
+    /// The widest level this CPU supports.
+    pub fn detect() -> LaneLevel {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                return LaneLevel::Avx512;
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                return LaneLevel::Avx2;
+            }
+        }
+        LaneLevel::Baseline
+    }
+
+    /// True when this CPU can run `self`.
+    pub fn is_supported(self) -> bool {
+        match self {
+            #[cfg(target_arch = "x86_64")]
+            LaneLevel::Avx512 => std::arch::is_x86_feature_detected!("avx512f"),
+            #[cfg(target_arch = "x86_64")]
+            LaneLevel::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
+            #[cfg(not(target_arch = "x86_64"))]
+            LaneLevel::Avx512 | LaneLevel::Avx2 => false,
+            LaneLevel::Baseline => true,
+        }
+    }
+}
+
+/// One RK4 step of length `dt` for [`crate::lanes::LANE_COUNT`] flights of the same vehicle at
+/// once: lane `i` of the result is bit-identical to [`rk4_step`] on lane `i`'s state, command
+/// and environment. Runs on the widest instruction set the CPU has (AVX-512F, AVX2, baseline).
+pub fn rk4_step_lanes(
+    vehicle: &Vehicle,
+    state: &State<Lanes>,
+    command: &RotorCommand<Lanes>,
+    env: &Environment<Lanes>,
+    dt: f64,
+) -> State<Lanes> {
+    // Detection is cached by std (an atomic load and a test), cheap beside the step.
+    rk4_step_lanes_at(LaneLevel::detect(), vehicle, state, command, env, dt)
+        .expect("the detected level is supported")
+}
+
+/// [`rk4_step_lanes`] on the given instruction set, or `None` when the CPU lacks it (for tests
+/// and benchmarks comparing the levels).
+#[doc(hidden)]
+#[inline]
+pub fn rk4_step_lanes_at(
+    level: LaneLevel,
+    vehicle: &Vehicle,
+    state: &State<Lanes>,
+    command: &RotorCommand<Lanes>,
+    env: &Environment<Lanes>,
+    dt: f64,
+) -> Option<State<Lanes>> {
+    if !level.is_supported() {
+        return None;
+    }
+    Some(match level {
+        // SAFETY: the CPU supports the level's features, checked just above.
+        #[cfg(target_arch = "x86_64")]
+        LaneLevel::Avx512 => unsafe { rk4_step_lanes_avx512(vehicle, state, command, env, dt) },
+        // SAFETY: as above.
+        #[cfg(target_arch = "x86_64")]
+        LaneLevel::Avx2 => unsafe { rk4_step_lanes_avx2(vehicle, state, command, env, dt) },
+        _ => rk4_step_lanes_baseline(vehicle, state, command, env, dt),
+    })
+}
+
+/// [`rk4_step_lanes`] compiled with AVX-512F enabled.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn rk4_step_lanes_avx512(
+    vehicle: &Vehicle,
+    state: &State<Lanes>,
+    command: &RotorCommand<Lanes>,
+    env: &Environment<Lanes>,
+    dt: f64,
+) -> State<Lanes> {
+    rk4_step_generic(vehicle, state, command, env, dt)
+}
+
+/// [`rk4_step_lanes`] compiled with AVX2 enabled (not FMA: Rust does not fuse anyway, and
+/// results must match the other levels bit for bit).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn rk4_step_lanes_avx2(
+    vehicle: &Vehicle,
+    state: &State<Lanes>,
+    command: &RotorCommand<Lanes>,
+    env: &Environment<Lanes>,
+    dt: f64,
+) -> State<Lanes> {
+    rk4_step_generic(vehicle, state, command, env, dt)
+}
+
+/// [`rk4_step_lanes`] compiled for the baseline target.
+#[inline(never)]
+fn rk4_step_lanes_baseline(
+    vehicle: &Vehicle,
+    state: &State<Lanes>,
+    command: &RotorCommand<Lanes>,
+    env: &Environment<Lanes>,
+    dt: f64,
+) -> State<Lanes> {
+    rk4_step_generic(vehicle, state, command, env, dt)
 }
