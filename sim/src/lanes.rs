@@ -141,3 +141,44 @@ pub fn state_lane<T: Real>(s: &crate::State<T>, i: usize) -> crate::State {
         rotor_speeds: s.rotor_speeds.map(|x| x.extract(i)),
     }
 }
+
+/// The Hamilton product `a b`, written out so it is always inlined (nalgebra's is not, and a
+/// batch loop would then call a function compiled without its vector instructions).
+#[inline(always)]
+pub fn quat_mul<T: Real>(a: &Quaternion<T>, b: &Quaternion<T>) -> Quaternion<T> {
+    Quaternion::new(
+        a.w * b.w - a.i * b.i - a.j * b.j - a.k * b.k,
+        a.w * b.i + a.i * b.w + a.j * b.k - a.k * b.j,
+        a.w * b.j - a.i * b.k + a.j * b.w + a.k * b.i,
+        a.w * b.k + a.i * b.j - a.j * b.i + a.k * b.w,
+    )
+}
+
+/// `q / |q|`.
+#[inline(always)]
+pub fn normalized<T: Real>(q: &Quaternion<T>) -> UnitQuaternion<T> {
+    let inverse_norm = T::one() / (q.w * q.w + q.i * q.i + q.j * q.j + q.k * q.k).simd_sqrt();
+    UnitQuaternion::new_unchecked(Quaternion::new(
+        q.w * inverse_norm,
+        q.i * inverse_norm,
+        q.j * inverse_norm,
+        q.k * inverse_norm,
+    ))
+}
+
+/// `v` rotated by the unit quaternion `q` (`inverse`: by its inverse):
+/// `v + w t + u x t` with `t = 2 u x v`, `u` the vector part.
+#[inline(always)]
+pub fn rotate<T: Real>(q: &UnitQuaternion<T>, v: &Vector3<T>, inverse: bool) -> Vector3<T> {
+    let u = Vector3::new(q.i, q.j, q.k);
+    let u = if inverse { -u } else { u };
+    let cross = |a: &Vector3<T>, b: &Vector3<T>| {
+        Vector3::new(
+            a.y * b.z - a.z * b.y,
+            a.z * b.x - a.x * b.z,
+            a.x * b.y - a.y * b.x,
+        )
+    };
+    let t = cross(&u, v) * T::all(2.0);
+    v + t * q.w + cross(&u, &t)
+}

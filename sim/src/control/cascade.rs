@@ -21,7 +21,7 @@ use simba::simd::SimdBool;
 
 use super::estimator::{Estimate, Estimator, EstimatorSettings};
 use super::{Controller, Mixer, Reference};
-use crate::lanes::Real;
+use crate::lanes::{normalized, quat_mul, rotate, Real};
 use crate::{Measurement, RotorCommand, Vehicle};
 
 /// Standard gravity used by the controllers, m/s^2 (rotorpy's value).
@@ -130,6 +130,11 @@ impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
         &self.settings
     }
 
+    /// The control surfaces.
+    pub fn laws(&self) -> &L {
+        &self.laws
+    }
+
     /// The desired acceleration (gravity included) after the limits, and updates the integral.
     #[inline(always)]
     fn desired_acceleration(&mut self, m: &Estimate<T>, r: &Reference<T>, dt: f64) -> Vector3<T> {
@@ -201,10 +206,10 @@ fn attitude_from_thrust<T: Real>(b3: &Vector3<T>, yaw: T) -> UnitQuaternion<T> {
         (yaw * T::all(0.5)).simd_sin_cos()
     };
     let heading = UnitQuaternion::new_unchecked(Quaternion::new(c, T::zero(), T::zero(), s));
-    let local = heading.inverse_transform_vector(b3);
+    let local = rotate(&heading, b3, true);
     // Shortest arc from z to `local`: axis z x local = (-local.y, local.x, 0).
     let tilt = Quaternion::new(T::one() + local.z, -local.y, local.x, T::zero());
-    heading * UnitQuaternion::new_normalize(tilt)
+    UnitQuaternion::new_unchecked(quat_mul(&heading, &normalized(&tilt)))
 }
 
 /// `m v`, written out: nalgebra's general product is not inlined into the batch loop, and
@@ -216,7 +221,7 @@ fn times<T: Real>(m: &Matrix3<T>, v: &Vector3<T>) -> Vector3<T> {
 
 /// The rotation vector (axis times angle, rad) of `q`, taking the shorter way round.
 #[inline(always)]
-fn rotation_vector<T: Real>(q: &UnitQuaternion<T>) -> Vector3<T> {
+fn rotation_vector<T: Real>(q: &Quaternion<T>) -> Vector3<T> {
     let flip = q.w.simd_lt(T::zero());
     let sign = (-T::one()).select(flip, T::one());
     let v = q.imag() * sign;
@@ -247,12 +252,12 @@ impl<L: CascadeLaws<T>, T: Real> Controller<T> for Cascade<L, T> {
             .update(measurement, &self.commanded_accel, dt);
         let m = &m;
         let a = self.desired_acceleration(m, r, dt);
-        let b3 = m.attitude * Vector3::z();
+        let b3 = rotate(&m.attitude, &Vector3::z(), false);
         let thrust = (T::all(self.mass) * a.dot(&b3))
             .simd_max(T::zero())
             .simd_min(T::all(self.max_thrust));
         let desired = attitude_from_thrust(&a.normalize(), r.yaw);
-        let error = rotation_vector(&(m.attitude.inverse() * desired));
+        let error = rotation_vector(&quat_mul(&m.attitude.conjugate(), &desired));
         let rate_error = -m.body_rates;
         let alpha = Vector3::new(
             self.laws.tilt(error.x, rate_error.x),

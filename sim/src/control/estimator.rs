@@ -21,7 +21,7 @@
 
 use nalgebra::{Quaternion, Scalar, UnitQuaternion, Vector3};
 
-use crate::lanes::Real;
+use crate::lanes::{normalized, quat_mul, Real};
 use crate::Measurement;
 
 /// Gains of the estimator.
@@ -110,8 +110,14 @@ pub struct Estimator<T: Scalar = f64> {
 fn nlerp<T: Real>(a: &UnitQuaternion<T>, b: &UnitQuaternion<T>, t: f64) -> UnitQuaternion<T> {
     let (qa, qb) = (a.quaternion(), b.quaternion());
     let opposite = qa.coords.dot(&qb.coords).simd_lt(T::zero());
-    let qb = Quaternion::from(qb.coords.map(|c| (-c).select(opposite, c)));
-    UnitQuaternion::new_normalize(qa * T::all(1.0 - t) + qb * T::all(t))
+    let (ta, tb) = (T::all(1.0 - t), T::all(t));
+    let mix = |a: T, b: T| a * ta + (-b).select(opposite, b) * tb;
+    normalized(&Quaternion::new(
+        mix(qa.w, qb.w),
+        mix(qa.i, qb.i),
+        mix(qa.j, qb.j),
+        mix(qa.k, qb.k),
+    ))
 }
 
 /// `1 - exp(-h / tau)`, or 1 for `tau <= 0`.
@@ -184,8 +190,8 @@ impl<T: Real> Estimator<T> {
         // First-order quaternion integration of the rates (exact to O((w h)^3) after
         // normalising; w h is below 0.02 rad at 500 Hz in any sane flight).
         let half = e.body_rates * T::all(0.5 * h);
-        e.attitude *=
-            UnitQuaternion::new_normalize(Quaternion::new(T::one(), half.x, half.y, half.z));
+        let turn = normalized(&Quaternion::new(T::one(), half.x, half.y, half.z));
+        e.attitude = UnitQuaternion::new_unchecked(quat_mul(&e.attitude, &turn));
         let sigma = self.velocity_noise().simd_max(T::all(1e-12));
         let ratio = T::all(s.noise_reference) / sigma;
         // powf is a measurable share of a flight; the default exponent needs none.

@@ -14,8 +14,11 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
-use crate::control::{Controller, ControllerKind, FuzzyCascade, PidCascade, Reference};
-use crate::mission::{fly, Failure, Flight, Metrics, MissionConfig, MissionError};
+use crate::control::{
+    CascadeLaws, Controller, ControllerKind, FuzzyCascade, FuzzyLaws, PidCascade, Reference,
+};
+use crate::lanes::{Lanes, Real, LANE_COUNT};
+use crate::mission::{fly, fly_batch, Failure, Flight, Metrics, MissionConfig, MissionError};
 use crate::path::StraightLine;
 use crate::{Disturbance, Measurement, RotorCommand, Sensor, SimError, Vehicle};
 
@@ -90,16 +93,19 @@ impl MissionDraw {
     }
 }
 
-/// One of the shipped controllers, without dynamic dispatch in the control loop.
+/// One of the shipped controllers, chosen at run time; `T = Lanes` flies a batch.
 #[derive(Debug, Clone)]
-pub enum AnyController {
+pub enum AnyController<T: Real = f64> {
     /// The fuzzy cascade.
-    Fuzzy(FuzzyCascade),
+    Fuzzy(FuzzyCascade<T>),
     /// The PID cascade.
-    Pid(PidCascade),
+    Pid(PidCascade<T>),
 }
 
-impl AnyController {
+impl<T: Real> AnyController<T>
+where
+    FuzzyLaws: CascadeLaws<T>,
+{
     /// Which kind it is.
     pub fn kind(&self) -> ControllerKind {
         match self {
@@ -127,16 +133,34 @@ impl AnyController {
         };
         built.ok_or_else(|| MissionError::NoController(vehicle.name.clone()))
     }
+
+    /// The same controller (laws and settings) for a batch of flights in lanes.
+    pub fn for_lanes(&self, vehicle: &Vehicle) -> Result<AnyController<Lanes>, MissionError> {
+        let built = match self {
+            AnyController::Fuzzy(c) => {
+                FuzzyCascade::<Lanes>::new(vehicle, *c.laws(), *c.settings())
+                    .map(AnyController::Fuzzy)
+            }
+            AnyController::Pid(c) => {
+                PidCascade::<Lanes>::new(vehicle, *c.laws(), *c.settings()).map(AnyController::Pid)
+            }
+        };
+        built.ok_or_else(|| MissionError::NoController(vehicle.name.clone()))
+    }
 }
 
-impl Controller for AnyController {
+impl<T: Real> Controller<T> for AnyController<T>
+where
+    FuzzyLaws: CascadeLaws<T>,
+{
     fn reset(&mut self) {
         match self {
             AnyController::Fuzzy(c) => c.reset(),
             AnyController::Pid(c) => c.reset(),
         }
     }
-    fn command(&mut self, m: &Measurement, r: &Reference, dt: f64) -> RotorCommand {
+    #[inline(always)]
+    fn command(&mut self, m: &Measurement<T>, r: &Reference<T>, dt: f64) -> RotorCommand<T> {
         match self {
             AnyController::Fuzzy(c) => c.command(m, r, dt),
             AnyController::Pid(c) => c.command(m, r, dt),
@@ -263,14 +287,7 @@ where
     S: Sensor,
     F: Fn(usize, &mut ChaCha8Rng) -> Result<RunSetup<D, S>, SimError>,
 {
-    let mut rng = ChaCha8Rng::seed_from_u64(run_seed(
-        job.seed,
-        job.table,
-        job.row as u64,
-        job.run as u64,
-    ));
-    let plan = draw.draw(&mut rng);
-    let mut parts = setup(job.row, &mut rng)?;
+    let (plan, mut parts) = draw_run(draw, job, setup)?;
     let flight = fly(
         vehicle,
         &plan,
@@ -303,31 +320,101 @@ where
     F: Fn(usize, &mut ChaCha8Rng) -> Result<RunSetup<D, S>, SimError> + Sync,
 {
     config.validate()?;
-    let jobs: Vec<(usize, usize, usize)> = (0..rows)
-        .flat_map(|row| {
-            (0..controllers.len()).flat_map(move |c| (0..runs).map(move |run| (row, c, run)))
+    let batch_controllers = controllers
+        .iter()
+        .map(|c| c.for_lanes(vehicle))
+        .collect::<Result<Vec<_>, _>>()?;
+    // Batches of LANE_COUNT runs of one controller (rows may share a batch); the last batch of
+    // a controller is padded with copies of its last run, whose results are dropped.
+    let batches: Vec<(usize, Vec<(usize, usize)>)> = (0..controllers.len())
+        .flat_map(|c| {
+            let runs: Vec<(usize, usize)> = (0..rows)
+                .flat_map(|row| (0..runs).map(move |run| (row, run)))
+                .collect();
+            runs.chunks(LANE_COUNT)
+                .map(|chunk| (c, chunk.to_vec()))
+                .collect::<Vec<_>>()
         })
         .collect();
-    let results: Vec<RunResult> = jobs
+    let flown: Vec<Vec<RunResult>> = batches
         .par_iter()
-        .map(|&(row, c, run)| {
-            let job = RunJob {
-                seed,
-                table,
-                row,
-                run,
+        .map(|(c, chunk)| {
+            let job = |i: usize| {
+                let (row, run) = chunk[i.min(chunk.len() - 1)];
+                RunJob {
+                    seed,
+                    table,
+                    row,
+                    run,
+                }
             };
-            let mut controller = controllers[c].clone();
-            let (_, flight) = fly_run(vehicle, draw, config, &mut controller, job, &setup)?;
-            Ok(RunResult::from(&flight))
+            let mut parts = Vec::with_capacity(LANE_COUNT);
+            for i in 0..LANE_COUNT {
+                parts.push(draw_run(draw, job(i), &setup)?);
+            }
+            let plans: [StraightLine; LANE_COUNT] = std::array::from_fn(|i| parts[i].0);
+            let mut setups = parts.into_iter().map(|(_, setup)| setup);
+            let mut take = || setups.next().expect("one setup a lane");
+            let (mut disturbances, mut sensors): (Vec<D>, Vec<S>) = (0..LANE_COUNT)
+                .map(|_| {
+                    let RunSetup {
+                        disturbance,
+                        sensor,
+                    } = take();
+                    (disturbance, sensor)
+                })
+                .unzip();
+            let (disturbances, sensors) = (as_lanes(&mut disturbances), as_lanes(&mut sensors));
+            let mut controller = batch_controllers[*c].clone();
+            let flights = fly_batch(
+                vehicle,
+                &plans,
+                &mut controller,
+                disturbances,
+                sensors,
+                config,
+            )?;
+            Ok(flights[..chunk.len()].iter().map(RunResult::from).collect())
         })
         .collect::<Result<_, ExperimentError>>()?;
-    let mut it = results.into_iter();
+    // `flown` is in (controller, row, run) order; the tables want [row][controller][run].
+    let mut per_controller: Vec<std::vec::IntoIter<RunResult>> = Vec::new();
+    let mut it = flown.into_iter().flatten();
+    for _ in 0..controllers.len() {
+        let all: Vec<RunResult> = it.by_ref().take(rows * runs).collect();
+        per_controller.push(all.into_iter());
+    }
     Ok((0..rows)
         .map(|_| {
-            (0..controllers.len())
-                .map(|_| it.by_ref().take(runs).collect())
+            per_controller
+                .iter_mut()
+                .map(|c| c.by_ref().take(runs).collect())
                 .collect()
         })
         .collect())
+}
+
+/// A batch's per-lane parts as the array `fly_batch` takes.
+fn as_lanes<X>(parts: &mut [X]) -> &mut [X; LANE_COUNT] {
+    parts.try_into().expect("one part a lane")
+}
+
+/// The plan and setup of one run, drawn from the run's random stream as [`fly_run`] does.
+fn draw_run<D, S, F>(
+    draw: &MissionDraw,
+    job: RunJob,
+    setup: &F,
+) -> Result<(StraightLine, RunSetup<D, S>), ExperimentError>
+where
+    F: Fn(usize, &mut ChaCha8Rng) -> Result<RunSetup<D, S>, SimError>,
+{
+    let mut rng = ChaCha8Rng::seed_from_u64(run_seed(
+        job.seed,
+        job.table,
+        job.row as u64,
+        job.run as u64,
+    ));
+    let plan = draw.draw(&mut rng);
+    let parts = setup(job.row, &mut rng)?;
+    Ok((plan, parts))
 }

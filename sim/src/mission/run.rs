@@ -9,6 +9,7 @@ use simba::simd::SimdBool;
 
 use super::{Failure, Flight, Metrics, MissionConfig, MissionError, Sample};
 use crate::control::{Controller, Reference};
+use crate::integrate::rk4_step_lanes;
 use crate::lanes::{from_lanes, state_lane, vector_from_lanes, Gather, Lanes, Real, LANE_COUNT};
 use crate::path::StraightLine;
 use crate::{
@@ -115,16 +116,7 @@ impl Step for Lanes {
         e: &Environment<Lanes>,
         dt: f64,
     ) -> State<Lanes> {
-        // Placeholder until the lane integrator lands: lane by lane.
-        State::gather(&std::array::from_fn(|i| {
-            rk4_step(
-                vehicle,
-                &s.lane(i),
-                &RotorCommand(c.0.lane(i)),
-                &e.lane(i),
-                dt,
-            )
-        }))
+        rk4_step_lanes(vehicle, s, c, e, dt)
     }
 }
 
@@ -178,17 +170,23 @@ fn select_state<T: Real>(mask: T::SimdBool, a: &State<T>, b: &State<T>) -> State
     }
 }
 
-/// Lanes whose state is finite in every component (`x - x` is 0 only for finite `x`).
+/// Lanes whose state is finite in every component (`x - x` is 0 only for finite `x`); a state
+/// so large that its sum overflows (components beyond about 1e307) counts as diverged too.
 #[inline(always)]
 fn finite<T: Real>(s: &State<T>) -> T::SimdBool {
-    let ok = |x: &T| (*x - *x).simd_eq(T::zero());
-    let all = |it: &mut dyn Iterator<Item = &T>, acc: T::SimdBool| it.fold(acc, |a, x| a & ok(x));
-    let acc = ok(&s.position.x);
-    let acc = all(&mut s.position.iter(), acc);
-    let acc = all(&mut s.velocity.iter(), acc);
-    let acc = all(&mut s.attitude.coords.iter(), acc);
-    let acc = all(&mut s.body_rates.iter(), acc);
-    all(&mut s.rotor_speeds.iter(), acc)
+    let ok = |x: T| (x - x).simd_eq(T::zero());
+    let (p, v, q, w, r) = (
+        &s.position,
+        &s.velocity,
+        &s.attitude.coords,
+        &s.body_rates,
+        &s.rotor_speeds,
+    );
+    // One test on the sum instead of one per component: NaN and infinity propagate. Summed
+    // as a tree, so the additions do not wait on each other.
+    let (a, b) = ((p.x + p.y) + (p.z + v.x), (v.y + v.z) + (q.x + q.y));
+    let (c, d) = ((q.z + q.w) + (w.x + w.y), (w.z + r.x) + (r.y + r.z));
+    ok(((a + b) + (c + d)) + r.w)
 }
 
 /// Lanes set in `mask`, as indices.
