@@ -1,9 +1,11 @@
-//! Cost of the physics: one `derivative` and one `rk4_step` for each vehicle preset.
+//! Cost of the physics: one `derivative` and one `rk4_step` for each vehicle preset, and one
+//! `rk4_step_lanes` (eight flights) beside eight scalar `rk4_step`s on the same flights.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use nalgebra::{UnitQuaternion, Vector3, Vector4};
-use sim::integrate::rk4_step_baseline;
-use sim::{derivative, rk4_step, Environment, RotorCommand, State, Vehicle};
+use sim::integrate::{rk4_step_baseline, rk4_step_lanes_at, LaneLevel};
+use sim::lanes::{Gather, Lanes, LANE_COUNT};
+use sim::{derivative, rk4_step, rk4_step_lanes, Environment, RotorCommand, State, Vehicle};
 
 fn physics(c: &mut Criterion) {
     for vehicle in [
@@ -46,7 +48,72 @@ fn physics(c: &mut Criterion) {
                 rk4_step_baseline(v, black_box(&state), &command, &env, 0.001)
             })
         });
+        lanes(c, &vehicle, &state, &command, &env);
     }
+}
+
+/// Eight different flights (the bench state, each lane nudged) stepped as one batch, on every
+/// instruction-set level the CPU has, and the same eight stepped one by one.
+fn lanes(
+    c: &mut Criterion,
+    vehicle: &Vehicle,
+    state: &State,
+    command: &RotorCommand,
+    env: &Environment,
+) {
+    let states: [State; LANE_COUNT] = std::array::from_fn(|i| State {
+        velocity: state.velocity * (1.0 + 0.01 * i as f64),
+        ..*state
+    });
+    let commands: [RotorCommand; LANE_COUNT] =
+        std::array::from_fn(|i| RotorCommand(command.0 * (1.0 - 0.005 * i as f64)));
+    let envs: [Environment; LANE_COUNT] = std::array::from_fn(|i| Environment {
+        wind: env.wind * (0.5 + 0.1 * i as f64),
+        ..*env
+    });
+    let (state_lanes, command_lanes, env_lanes) = (
+        State::<Lanes>::gather(&states),
+        RotorCommand::gather(&commands),
+        Environment::gather(&envs),
+    );
+    c.bench_function(&format!("rk4_step_lanes/{}", vehicle.name), |b| {
+        b.iter(|| {
+            let v = black_box(vehicle);
+            rk4_step_lanes(
+                v,
+                black_box(&state_lanes),
+                &command_lanes,
+                &env_lanes,
+                0.001,
+            )
+        })
+    });
+    for level in [LaneLevel::Avx512, LaneLevel::Avx2, LaneLevel::Baseline] {
+        if level.is_supported() {
+            c.bench_function(&format!("rk4_step_lanes_{level:?}/{}", vehicle.name), |b| {
+                b.iter(|| {
+                    let v = black_box(vehicle);
+                    rk4_step_lanes_at(
+                        level,
+                        v,
+                        black_box(&state_lanes),
+                        &command_lanes,
+                        &env_lanes,
+                        0.001,
+                    )
+                })
+            });
+        }
+    }
+    c.bench_function(&format!("rk4_step_x8/{}", vehicle.name), |b| {
+        b.iter(|| {
+            let v = black_box(vehicle);
+            let states = black_box(&states);
+            let out: [State; LANE_COUNT] =
+                std::array::from_fn(|i| rk4_step(v, &states[i], &commands[i], &envs[i], 0.001));
+            out
+        })
+    });
 }
 
 criterion_group!(benches, physics);

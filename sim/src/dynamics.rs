@@ -174,6 +174,49 @@ fn thrust_only<T: Real>(vehicle: &Vehicle, rotors: &Vector4<T>) -> (Vector3<T>, 
     (force, moment)
 }
 
+// The small products below are written out because nalgebra's generic versions are not inlined
+// into the SIMD builds of the lane step (they ran as out-of-line baseline calls). Each performs
+// exactly nalgebra's operations in nalgebra's order (gemv column by column, `dot` as
+// (a + b) + c, the Hamilton product term by term), so f64 results are unchanged bit for bit.
+
+/// `m v`, as nalgebra's gemv: ((m_i0 v_0 + m_i1 v_1) + m_i2 v_2).
+#[inline(always)]
+fn times<T: Real>(m: &Matrix3<T>, v: &Vector3<T>) -> Vector3<T> {
+    let row = |i| m[(i, 0)] * v.x + m[(i, 1)] * v.y + m[(i, 2)] * v.z;
+    Vector3::new(row(0), row(1), row(2))
+}
+
+/// `m^T v`, as nalgebra's `tr_mul`: the dot product of column i with v.
+#[inline(always)]
+fn transposed_times<T: Real>(m: &Matrix3<T>, v: &Vector3<T>) -> Vector3<T> {
+    let column = |i| m[(0, i)] * v.x + m[(1, i)] * v.y + m[(2, i)] * v.z;
+    Vector3::new(column(0), column(1), column(2))
+}
+
+/// `a x b`, as nalgebra's `cross`.
+#[inline(always)]
+fn cross<T: Real>(a: &Vector3<T>, b: &Vector3<T>) -> Vector3<T> {
+    Vector3::new(
+        a.y * b.z - a.z * b.y,
+        a.z * b.x - a.x * b.z,
+        a.x * b.y - a.y * b.x,
+    )
+}
+
+/// `q (0, v)`, as nalgebra's Hamilton product with a zero real part; the products with that
+/// zero stay (they carry NaN, infinity and the sign of zero exactly as before).
+#[inline(always)]
+fn times_pure<T: Real>(q: &Quaternion<T>, v: &Vector3<T>) -> Quaternion<T> {
+    let zero = T::all(0.0);
+    let (w, x, y, z) = (q.w, q.i, q.j, q.k);
+    Quaternion::new(
+        w * zero - x * v.x - y * v.y - z * v.z,
+        w * v.x + x * zero + y * v.z - z * v.y,
+        w * v.y - x * v.z + y * zero + z * v.x,
+        w * v.z + x * v.y - y * v.x + z * zero,
+    )
+}
+
 /// Rotation matrix of `q / |q|` without a square root: the homogeneous form divided by |q|^2.
 /// Inside an RK4 step the quaternion drifts slightly off unit length; like scipy's
 /// `Rotation.from_quat` (used by rotorpy) this always yields an orthonormal matrix.
@@ -245,17 +288,17 @@ pub(crate) fn derivative_raw<T: Real>(
     env: &Environment<T>,
 ) -> StateDerivative<T> {
     let rotation = rotation_of(attitude);
-    let airspeed = rotation.tr_mul(&(velocity - env.wind));
+    let airspeed = transposed_times(&rotation, &(velocity - env.wind));
     let (force, moment) = body_wrench(vehicle, rates, rotors, &airspeed);
-    let mut acceleration = (rotation * force + env.external_force) * reciprocals.inverse_mass;
+    let mut acceleration =
+        (times(&rotation, &force) + env.external_force) * reciprocals.inverse_mass;
     acceleration.z -= T::all(vehicle.gravity);
-    let gyroscopic = rates.cross(&(reciprocals.inertia * rates));
-    let half_rates = Quaternion::from_imag(rates * T::all(0.5));
+    let gyroscopic = cross(rates, &times(&reciprocals.inertia, rates));
     StateDerivative {
         position: *velocity,
         velocity: acceleration,
-        attitude: attitude * half_rates,
-        body_rates: reciprocals.inverse_inertia * (moment - gyroscopic),
+        attitude: times_pure(attitude, &(rates * T::all(0.5))),
+        body_rates: times(&reciprocals.inverse_inertia, &(moment - gyroscopic)),
         rotor_speeds: (command - rotors) * reciprocals.inverse_time_constant,
     }
 }
