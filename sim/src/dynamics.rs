@@ -65,6 +65,64 @@ pub fn body_wrench<T: Real>(
     rotors: &Vector4<T>,
     airspeed: &Vector3<T>,
 ) -> (Vector3<T>, Vector3<T>) {
+    wrench(
+        vehicle,
+        &RotorGeometry::of(vehicle),
+        rates,
+        rotors,
+        airspeed,
+    )
+}
+
+/// The rotor constants [`body_wrench`] needs, splatted once per step: hub positions by axis
+/// and the signed reaction-torque coefficients. Splatting them inside the rotor loop let LLVM
+/// vectorise across the four rotors instead of across the lanes (shuffles everywhere).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct RotorGeometry<T> {
+    x: [T; 4],
+    y: [T; 4],
+    z: [T; 4],
+    /// direction_i * k_m (one f64 product, as the scalar code always computed it).
+    reaction: [T; 4],
+}
+
+impl<T: Real> RotorGeometry<T> {
+    #[inline(always)]
+    pub(crate) fn of(vehicle: &Vehicle) -> Self {
+        let p = &vehicle.rotor_positions;
+        RotorGeometry {
+            x: std::array::from_fn(|i| T::all(p[i].x)),
+            y: std::array::from_fn(|i| T::all(p[i].y)),
+            z: std::array::from_fn(|i| T::all(p[i].z)),
+            reaction: std::array::from_fn(|i| T::all(vehicle.rotor_directions[i] * vehicle.k_m)),
+        }
+    }
+}
+
+impl<T: Real> RotorGeometry<T> {
+    /// For lanes, the same values hidden from the optimiser: seeing eight copies of one scalar,
+    /// LLVM's SLP vectoriser packs the four rotors into a register instead of the eight lanes and
+    /// shuffles between the two layouts (a third of the lane step's time for rotorpy drag).
+    /// For `f64`, packing the rotors is what we want, so the values stay visible.
+    #[inline(always)]
+    fn opaque_in_lanes(self) -> Self {
+        if T::LANES > 1 {
+            std::hint::black_box(self)
+        } else {
+            self
+        }
+    }
+}
+
+/// [`body_wrench`] with the rotor constants already splatted.
+#[inline(always)]
+fn wrench<T: Real>(
+    vehicle: &Vehicle,
+    geometry: &RotorGeometry<T>,
+    rates: &Vector3<T>,
+    rotors: &Vector4<T>,
+    airspeed: &Vector3<T>,
+) -> (Vector3<T>, Vector3<T>) {
     match vehicle.drag {
         DragModel::Rotorpy {
             parasitic,
@@ -78,9 +136,9 @@ pub fn body_wrench<T: Real>(
             let (mut force, moment) = if planar {
                 // Every preset: hubs in the body x-y plane and no flapping moment, so a third
                 // of the products are known zeros (same arithmetic otherwise).
-                rotor_forces::<T, false>(vehicle, rates, rotors, airspeed, coefficients)
+                rotor_forces::<T, false>(vehicle, geometry, rates, rotors, airspeed, coefficients)
             } else {
-                rotor_forces::<T, true>(vehicle, rates, rotors, airspeed, coefficients)
+                rotor_forces::<T, true>(vehicle, geometry, rates, rotors, airspeed, coefficients)
             };
             force -= splat3::<T>(&parasitic).component_mul(airspeed) * airspeed.norm();
             (force, moment)
@@ -89,12 +147,12 @@ pub fn body_wrench<T: Real>(
             translational,
             rotational,
         } => {
-            let (mut force, mut moment) = thrust_only(vehicle, rotors);
+            let (mut force, mut moment) = thrust_only(vehicle, geometry, rotors);
             force -= splat3::<T>(&translational).component_mul(airspeed);
             moment -= splat3::<T>(&rotational).component_mul(rates);
             (force, moment)
         }
-        DragModel::None => thrust_only(vehicle, rotors),
+        DragModel::None => thrust_only(vehicle, geometry, rotors),
     }
 }
 
@@ -104,12 +162,12 @@ pub fn body_wrench<T: Real>(
 #[inline(always)]
 fn rotor_forces<T: Real, const GENERAL: bool>(
     vehicle: &Vehicle,
+    geometry: &RotorGeometry<T>,
     w: &Vector3<T>,
     rotors: &Vector4<T>,
     a: &Vector3<T>,
     [k_d, k_z, k_h, k_flap]: [f64; 4],
 ) -> (Vector3<T>, Vector3<T>) {
-    let p = &vehicle.rotor_positions;
     let (k_eta, minus_k_d, k_z, k_h, k_flap) = (
         T::all(vehicle.k_eta),
         T::all(-k_d),
@@ -120,7 +178,7 @@ fn rotor_forces<T: Real, const GENERAL: bool>(
     let zero = T::all(0.0);
     let (mut f, mut m) = ([zero; 3], [zero; 3]);
     for i in 0..4 {
-        let (rx, ry, rz) = (T::all(p[i].x), T::all(p[i].y), T::all(p[i].z));
+        let (rx, ry, rz) = (geometry.x[i], geometry.y[i], geometry.z[i]);
         // Airspeed at the hub, u = v_a + omega x r, which is what the rotor sees.
         let (mut ux, mut uy) = (a.x - w.z * ry, a.y + w.z * rx);
         let uz = a.z + (w.x * ry - w.y * rx);
@@ -138,8 +196,8 @@ fn rotor_forces<T: Real, const GENERAL: bool>(
         f[0] += fx;
         f[1] += fy;
         f[2] += fz;
-        // r x f_hub and the reaction torque (direction * k_m is one f64 product, as before).
-        let reaction = T::all(vehicle.rotor_directions[i] * vehicle.k_m);
+        // r x f_hub and the reaction torque.
+        let reaction = geometry.reaction[i];
         m[0] += ry * fz;
         m[1] -= rx * fz;
         m[2] += rx * fy - ry * fx + reaction * s * s;
@@ -157,19 +215,22 @@ fn rotor_forces<T: Real, const GENERAL: bool>(
 
 /// Thrust along body z and the moments of thrust and reaction torque, without air effects.
 #[inline(always)]
-fn thrust_only<T: Real>(vehicle: &Vehicle, rotors: &Vector4<T>) -> (Vector3<T>, Vector3<T>) {
+fn thrust_only<T: Real>(
+    vehicle: &Vehicle,
+    geometry: &RotorGeometry<T>,
+    rotors: &Vector4<T>,
+) -> (Vector3<T>, Vector3<T>) {
     let zero = T::all(0.0);
     let (mut force, mut moment) = (Vector3::repeat(zero), Vector3::repeat(zero));
     let k_eta = T::all(vehicle.k_eta);
     for i in 0..4 {
-        let r = &vehicle.rotor_positions[i];
         let w2 = rotors[i] * rotors[i];
         let thrust = k_eta * w2;
         force.z += thrust;
         // r x (0, 0, T) = (r_y T, -r_x T, 0)
-        moment.x += T::all(r.y) * thrust;
-        moment.y -= T::all(r.x) * thrust;
-        moment.z += T::all(vehicle.rotor_directions[i] * vehicle.k_m) * w2;
+        moment.x += geometry.y[i] * thrust;
+        moment.y -= geometry.x[i] * thrust;
+        moment.z += geometry.reaction[i] * w2;
     }
     (force, moment)
 }
@@ -255,6 +316,8 @@ pub(crate) struct Reciprocals<T: Scalar = f64> {
     pub inverse_mass: T,
     /// 1 / motor time constant.
     pub inverse_time_constant: T,
+    /// The rotor constants, splatted.
+    pub geometry: RotorGeometry<T>,
 }
 
 impl<T: Real> Reciprocals<T> {
@@ -269,6 +332,7 @@ impl<T: Real> Reciprocals<T> {
             inverse_inertia: inverse_inertia.map(T::all),
             inverse_mass: T::all(1.0 / vehicle.mass),
             inverse_time_constant: T::all(1.0 / vehicle.motor_time_constant),
+            geometry: RotorGeometry::of(vehicle).opaque_in_lanes(),
         }
     }
 }
@@ -289,7 +353,7 @@ pub(crate) fn derivative_raw<T: Real>(
 ) -> StateDerivative<T> {
     let rotation = rotation_of(attitude);
     let airspeed = transposed_times(&rotation, &(velocity - env.wind));
-    let (force, moment) = body_wrench(vehicle, rates, rotors, &airspeed);
+    let (force, moment) = wrench(vehicle, &reciprocals.geometry, rates, rotors, &airspeed);
     let mut acceleration =
         (times(&rotation, &force) + env.external_force) * reciprocals.inverse_mass;
     acceleration.z -= T::all(vehicle.gravity);
