@@ -65,94 +65,165 @@ pub fn body_wrench<T: Real>(
     rotors: &Vector4<T>,
     airspeed: &Vector3<T>,
 ) -> (Vector3<T>, Vector3<T>) {
-    wrench(
-        vehicle,
-        &RotorGeometry::of(vehicle),
-        rates,
-        rotors,
-        airspeed,
-    )
+    let c = StepConstants::of(vehicle);
+    match c.aero {
+        Aero::NONE => wrench::<T, { Aero::NONE }>(&c, rates, rotors, airspeed),
+        Aero::LINEAR => wrench::<T, { Aero::LINEAR }>(&c, rates, rotors, airspeed),
+        Aero::PLANAR => wrench::<T, { Aero::PLANAR }>(&c, rates, rotors, airspeed),
+        _ => wrench::<T, { Aero::GENERAL }>(&c, rates, rotors, airspeed),
+    }
 }
 
-/// The rotor constants [`body_wrench`] needs, splatted once per step: hub positions by axis
-/// and the signed reaction-torque coefficients. Splatting them inside the rotor loop let LLVM
-/// vectorise across the four rotors instead of across the lanes (shuffles everywhere).
+/// Which body-wrench code a vehicle takes. Decided once per step and passed as a const
+/// generic, so the four derivative evaluations of RK4 run without branches between them.
+pub(crate) struct Aero;
+
+impl Aero {
+    /// [`DragModel::None`]: thrust and reaction torque only.
+    pub(crate) const NONE: u8 = 0;
+    /// [`DragModel::Linear`].
+    pub(crate) const LINEAR: u8 = 1;
+    /// [`DragModel::Rotorpy`] with every hub in the body x-y plane and k_flap = 0 (all
+    /// presets): a third of the rotor products are known zeros (same arithmetic otherwise).
+    pub(crate) const PLANAR: u8 = 2;
+    /// [`DragModel::Rotorpy`], any hub heights and k_flap.
+    pub(crate) const GENERAL: u8 = 3;
+
+    fn of(vehicle: &Vehicle) -> u8 {
+        match vehicle.drag {
+            DragModel::None => Aero::NONE,
+            DragModel::Linear { .. } => Aero::LINEAR,
+            DragModel::Rotorpy { k_flap, .. } => {
+                if vehicle.rotor_positions.iter().all(|r| r.z == 0.0) && k_flap == 0.0 {
+                    Aero::PLANAR
+                } else {
+                    Aero::GENERAL
+                }
+            }
+        }
+    }
+}
+
+/// Everything about the vehicle the dynamics use, computed once per step in `f64` and splatted
+/// to every lane: reciprocals (so the four derivative evaluations multiply instead of divide),
+/// the rotor geometry and the drag model's coefficients (zero where the model has none).
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct RotorGeometry<T> {
-    x: [T; 4],
-    y: [T; 4],
-    z: [T; 4],
+pub(crate) struct StepConstants<T: Scalar> {
+    /// The inertia.
+    pub inertia: Matrix3<T>,
+    /// Inverse inertia, or NaN everywhere if singular (an unvalidated vehicle then diverges
+    /// visibly instead of panicking).
+    pub inverse_inertia: Matrix3<T>,
+    /// 1 / mass.
+    pub inverse_mass: T,
+    /// 1 / motor time constant.
+    pub inverse_time_constant: T,
+    /// Gravitational acceleration.
+    pub gravity: T,
+    /// Thrust coefficient.
+    k_eta: T,
+    /// Hub positions by axis.
+    rotor_x: [T; 4],
+    rotor_y: [T; 4],
+    rotor_z: [T; 4],
     /// direction_i * k_m (one f64 product, as the scalar code always computed it).
     reaction: [T; 4],
+    /// rotorpy drag: parasitic coefficients, -k_d, k_z, k_h, k_flap.
+    parasitic: Vector3<T>,
+    minus_k_d: T,
+    k_z: T,
+    k_h: T,
+    k_flap: T,
+    /// Linear drag: K_v and K_w.
+    translational: Vector3<T>,
+    rotational: Vector3<T>,
+    /// One of the [`Aero`] kinds.
+    pub aero: u8,
 }
 
-impl<T: Real> RotorGeometry<T> {
+impl<T: Real> StepConstants<T> {
     #[inline(always)]
     pub(crate) fn of(vehicle: &Vehicle) -> Self {
+        let inverse_inertia = vehicle
+            .inertia
+            .try_inverse()
+            .unwrap_or_else(|| Matrix3::from_element(f64::NAN));
         let p = &vehicle.rotor_positions;
-        RotorGeometry {
-            x: std::array::from_fn(|i| T::all(p[i].x)),
-            y: std::array::from_fn(|i| T::all(p[i].y)),
-            z: std::array::from_fn(|i| T::all(p[i].z)),
+        let (mut parasitic, mut rotorpy, mut translational, mut rotational) = (
+            Vector3::zeros(),
+            [0.0; 4],
+            Vector3::zeros(),
+            Vector3::zeros(),
+        );
+        match vehicle.drag {
+            DragModel::Rotorpy {
+                parasitic: c_d,
+                k_d,
+                k_z,
+                k_h,
+                k_flap,
+            } => (parasitic, rotorpy) = (c_d, [-k_d, k_z, k_h, k_flap]),
+            DragModel::Linear {
+                translational: k_v,
+                rotational: k_w,
+            } => (translational, rotational) = (k_v, k_w),
+            DragModel::None => {}
+        }
+        let constants = StepConstants {
+            inertia: vehicle.inertia.map(T::all),
+            inverse_inertia: inverse_inertia.map(T::all),
+            inverse_mass: T::all(1.0 / vehicle.mass),
+            inverse_time_constant: T::all(1.0 / vehicle.motor_time_constant),
+            gravity: T::all(vehicle.gravity),
+            k_eta: T::all(vehicle.k_eta),
+            rotor_x: std::array::from_fn(|i| T::all(p[i].x)),
+            rotor_y: std::array::from_fn(|i| T::all(p[i].y)),
+            rotor_z: std::array::from_fn(|i| T::all(p[i].z)),
             reaction: std::array::from_fn(|i| T::all(vehicle.rotor_directions[i] * vehicle.k_m)),
-        }
-    }
-}
-
-impl<T: Real> RotorGeometry<T> {
-    /// For lanes, the same values hidden from the optimiser: seeing eight copies of one scalar,
-    /// LLVM's SLP vectoriser packs the four rotors into a register instead of the eight lanes and
-    /// shuffles between the two layouts (a third of the lane step's time for rotorpy drag).
-    /// For `f64`, packing the rotors is what we want, so the values stay visible.
-    #[inline(always)]
-    fn opaque_in_lanes(self) -> Self {
+            parasitic: splat3(&parasitic),
+            minus_k_d: T::all(rotorpy[0]),
+            k_z: T::all(rotorpy[1]),
+            k_h: T::all(rotorpy[2]),
+            k_flap: T::all(rotorpy[3]),
+            translational: splat3(&translational),
+            rotational: splat3(&rotational),
+            aero: Aero::of(vehicle),
+        };
         if T::LANES > 1 {
-            std::hint::black_box(self)
+            // Seeing eight copies of one scalar, LLVM's SLP vectoriser packs e.g. the four
+            // rotors into a register instead of the eight lanes, and shuffles between the two
+            // layouts; hidden behind a barrier the constants are plain lane vectors. For f64,
+            // packing the rotors is what we want, so the values stay visible.
+            std::hint::black_box(constants)
         } else {
-            self
+            constants
         }
     }
 }
 
-/// [`body_wrench`] with the rotor constants already splatted.
+/// [`body_wrench`] for the vehicle whose constants are `c`, of kind `AERO` (`c.aero`).
 #[inline(always)]
-fn wrench<T: Real>(
-    vehicle: &Vehicle,
-    geometry: &RotorGeometry<T>,
+fn wrench<T: Real, const AERO: u8>(
+    c: &StepConstants<T>,
     rates: &Vector3<T>,
     rotors: &Vector4<T>,
     airspeed: &Vector3<T>,
 ) -> (Vector3<T>, Vector3<T>) {
-    match vehicle.drag {
-        DragModel::Rotorpy {
-            parasitic,
-            k_d,
-            k_z,
-            k_h,
-            k_flap,
-        } => {
-            let planar = vehicle.rotor_positions.iter().all(|r| r.z == 0.0) && k_flap == 0.0;
-            let coefficients = [k_d, k_z, k_h, k_flap];
-            let (mut force, moment) = if planar {
-                // Every preset: hubs in the body x-y plane and no flapping moment, so a third
-                // of the products are known zeros (same arithmetic otherwise).
-                rotor_forces::<T, false>(vehicle, geometry, rates, rotors, airspeed, coefficients)
-            } else {
-                rotor_forces::<T, true>(vehicle, geometry, rates, rotors, airspeed, coefficients)
-            };
-            force -= splat3::<T>(&parasitic).component_mul(airspeed) * airspeed.norm();
-            (force, moment)
-        }
-        DragModel::Linear {
-            translational,
-            rotational,
-        } => {
-            let (mut force, mut moment) = thrust_only(vehicle, geometry, rotors);
-            force -= splat3::<T>(&translational).component_mul(airspeed);
-            moment -= splat3::<T>(&rotational).component_mul(rates);
-            (force, moment)
-        }
-        DragModel::None => thrust_only(vehicle, geometry, rotors),
+    if AERO == Aero::PLANAR || AERO == Aero::GENERAL {
+        let (mut force, moment) = if AERO == Aero::GENERAL {
+            rotor_forces::<T, true>(c, rates, rotors, airspeed)
+        } else {
+            rotor_forces::<T, false>(c, rates, rotors, airspeed)
+        };
+        force -= c.parasitic.component_mul(airspeed) * airspeed.norm();
+        (force, moment)
+    } else if AERO == Aero::LINEAR {
+        let (mut force, mut moment) = thrust_only(c, rotors);
+        force -= c.translational.component_mul(airspeed);
+        moment -= c.rotational.component_mul(rates);
+        (force, moment)
+    } else {
+        thrust_only(c, rotors)
     }
 }
 
@@ -161,24 +232,16 @@ fn wrench<T: Real>(
 /// taken as zero, which the caller has checked.
 #[inline(always)]
 fn rotor_forces<T: Real, const GENERAL: bool>(
-    vehicle: &Vehicle,
-    geometry: &RotorGeometry<T>,
+    c: &StepConstants<T>,
     w: &Vector3<T>,
     rotors: &Vector4<T>,
     a: &Vector3<T>,
-    [k_d, k_z, k_h, k_flap]: [f64; 4],
 ) -> (Vector3<T>, Vector3<T>) {
-    let (k_eta, minus_k_d, k_z, k_h, k_flap) = (
-        T::all(vehicle.k_eta),
-        T::all(-k_d),
-        T::all(k_z),
-        T::all(k_h),
-        T::all(k_flap),
-    );
+    let (k_eta, minus_k_d, k_z, k_h, k_flap) = (c.k_eta, c.minus_k_d, c.k_z, c.k_h, c.k_flap);
     let zero = T::all(0.0);
     let (mut f, mut m) = ([zero; 3], [zero; 3]);
     for i in 0..4 {
-        let (rx, ry, rz) = (geometry.x[i], geometry.y[i], geometry.z[i]);
+        let (rx, ry, rz) = (c.rotor_x[i], c.rotor_y[i], c.rotor_z[i]);
         // Airspeed at the hub, u = v_a + omega x r, which is what the rotor sees.
         let (mut ux, mut uy) = (a.x - w.z * ry, a.y + w.z * rx);
         let uz = a.z + (w.x * ry - w.y * rx);
@@ -197,7 +260,7 @@ fn rotor_forces<T: Real, const GENERAL: bool>(
         f[1] += fy;
         f[2] += fz;
         // r x f_hub and the reaction torque.
-        let reaction = geometry.reaction[i];
+        let reaction = c.reaction[i];
         m[0] += ry * fz;
         m[1] -= rx * fz;
         m[2] += rx * fy - ry * fx + reaction * s * s;
@@ -215,22 +278,18 @@ fn rotor_forces<T: Real, const GENERAL: bool>(
 
 /// Thrust along body z and the moments of thrust and reaction torque, without air effects.
 #[inline(always)]
-fn thrust_only<T: Real>(
-    vehicle: &Vehicle,
-    geometry: &RotorGeometry<T>,
-    rotors: &Vector4<T>,
-) -> (Vector3<T>, Vector3<T>) {
+fn thrust_only<T: Real>(c: &StepConstants<T>, rotors: &Vector4<T>) -> (Vector3<T>, Vector3<T>) {
     let zero = T::all(0.0);
     let (mut force, mut moment) = (Vector3::repeat(zero), Vector3::repeat(zero));
-    let k_eta = T::all(vehicle.k_eta);
+    let k_eta = c.k_eta;
     for i in 0..4 {
         let w2 = rotors[i] * rotors[i];
         let thrust = k_eta * w2;
         force.z += thrust;
         // r x (0, 0, T) = (r_y T, -r_x T, 0)
-        moment.x += geometry.y[i] * thrust;
-        moment.y -= geometry.x[i] * thrust;
-        moment.z += geometry.reaction[i] * w2;
+        moment.x += c.rotor_y[i] * thrust;
+        moment.y -= c.rotor_x[i] * thrust;
+        moment.z += c.reaction[i] * w2;
     }
     (force, moment)
 }
@@ -302,48 +361,12 @@ pub(crate) fn rotation_of<T: Real>(q: &Quaternion<T>) -> Matrix3<T> {
     )
 }
 
-/// Reciprocals of the vehicle's constants (and the inertia), computed once per step in `f64`
-/// and splatted to every lane, so the four derivative evaluations of RK4 multiply instead of
-/// divide.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Reciprocals<T: Scalar = f64> {
-    /// The inertia, splatted.
-    pub inertia: Matrix3<T>,
-    /// Inverse inertia, or NaN everywhere if singular (an unvalidated vehicle then diverges
-    /// visibly instead of panicking).
-    pub inverse_inertia: Matrix3<T>,
-    /// 1 / mass.
-    pub inverse_mass: T,
-    /// 1 / motor time constant.
-    pub inverse_time_constant: T,
-    /// The rotor constants, splatted.
-    pub geometry: RotorGeometry<T>,
-}
-
-impl<T: Real> Reciprocals<T> {
-    #[inline]
-    pub(crate) fn of(vehicle: &Vehicle) -> Self {
-        let inverse_inertia = vehicle
-            .inertia
-            .try_inverse()
-            .unwrap_or_else(|| Matrix3::from_element(f64::NAN));
-        Reciprocals {
-            inertia: vehicle.inertia.map(T::all),
-            inverse_inertia: inverse_inertia.map(T::all),
-            inverse_mass: T::all(1.0 / vehicle.mass),
-            inverse_time_constant: T::all(1.0 / vehicle.motor_time_constant),
-            geometry: RotorGeometry::of(vehicle).opaque_in_lanes(),
-        }
-    }
-}
-
 /// The derivative with everything precomputed that does not change within a step: the
 /// (possibly non-unit) quaternion, the reciprocals and the already clamped command.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-pub(crate) fn derivative_raw<T: Real>(
-    vehicle: &Vehicle,
-    reciprocals: &Reciprocals<T>,
+pub(crate) fn derivative_raw<T: Real, const AERO: u8>(
+    constants: &StepConstants<T>,
     velocity: &Vector3<T>,
     attitude: &Quaternion<T>,
     rates: &Vector3<T>,
@@ -353,17 +376,16 @@ pub(crate) fn derivative_raw<T: Real>(
 ) -> StateDerivative<T> {
     let rotation = rotation_of(attitude);
     let airspeed = transposed_times(&rotation, &(velocity - env.wind));
-    let (force, moment) = wrench(vehicle, &reciprocals.geometry, rates, rotors, &airspeed);
-    let mut acceleration =
-        (times(&rotation, &force) + env.external_force) * reciprocals.inverse_mass;
-    acceleration.z -= T::all(vehicle.gravity);
-    let gyroscopic = cross(rates, &times(&reciprocals.inertia, rates));
+    let (force, moment) = wrench::<T, AERO>(constants, rates, rotors, &airspeed);
+    let mut acceleration = (times(&rotation, &force) + env.external_force) * constants.inverse_mass;
+    acceleration.z -= constants.gravity;
+    let gyroscopic = cross(rates, &times(&constants.inertia, rates));
     StateDerivative {
         position: *velocity,
         velocity: acceleration,
         attitude: times_pure(attitude, &(rates * T::all(0.5))),
-        body_rates: times(&reciprocals.inverse_inertia, &(moment - gyroscopic)),
-        rotor_speeds: (command - rotors) * reciprocals.inverse_time_constant,
+        body_rates: times(&constants.inverse_inertia, &(moment - gyroscopic)),
+        rotor_speeds: (command - rotors) * constants.inverse_time_constant,
     }
 }
 
@@ -375,14 +397,18 @@ pub fn derivative<T: Real>(
     command: &RotorCommand<T>,
     env: &Environment<T>,
 ) -> StateDerivative<T> {
-    derivative_raw(
-        vehicle,
-        &Reciprocals::of(vehicle),
+    let c = StepConstants::of(vehicle);
+    let (v, q, w, r) = (
         &state.velocity,
         state.attitude.quaternion(),
         &state.body_rates,
         &state.rotor_speeds,
-        &command.clamped(vehicle),
-        env,
-    )
+    );
+    let command = command.clamped(vehicle);
+    match c.aero {
+        Aero::NONE => derivative_raw::<T, { Aero::NONE }>(&c, v, q, w, r, &command, env),
+        Aero::LINEAR => derivative_raw::<T, { Aero::LINEAR }>(&c, v, q, w, r, &command, env),
+        Aero::PLANAR => derivative_raw::<T, { Aero::PLANAR }>(&c, v, q, w, r, &command, env),
+        _ => derivative_raw::<T, { Aero::GENERAL }>(&c, v, q, w, r, &command, env),
+    }
 }

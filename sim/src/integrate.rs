@@ -2,7 +2,7 @@
 
 use nalgebra::{Quaternion, Scalar, UnitQuaternion, Vector3, Vector4};
 
-use crate::dynamics::{derivative_raw, Reciprocals, RotorCommand};
+use crate::dynamics::{derivative_raw, Aero, RotorCommand, StepConstants};
 use crate::environment::Environment;
 use crate::lanes::{Lanes, Real};
 use crate::state::{State, StateDerivative};
@@ -93,17 +93,33 @@ fn rk4_step_generic<T: Real>(
     env: &Environment<T>,
     dt: f64,
 ) -> State<T> {
-    let reciprocals = Reciprocals::<T>::of(vehicle);
+    let constants = StepConstants::<T>::of(vehicle);
     let command = command.clamped(vehicle);
+    match constants.aero {
+        Aero::NONE => rk4::<T, { Aero::NONE }>(&constants, state, &command, env, dt),
+        Aero::LINEAR => rk4::<T, { Aero::LINEAR }>(&constants, state, &command, env, dt),
+        Aero::PLANAR => rk4::<T, { Aero::PLANAR }>(&constants, state, &command, env, dt),
+        _ => rk4::<T, { Aero::GENERAL }>(&constants, state, &command, env, dt),
+    }
+}
+
+/// The RK4 step proper, for one drag-model kind.
+#[inline(always)]
+fn rk4<T: Real, const AERO: u8>(
+    constants: &StepConstants<T>,
+    state: &State<T>,
+    command: &Vector4<T>,
+    env: &Environment<T>,
+    dt: f64,
+) -> State<T> {
     let f = |s: &Stage<T>| {
-        derivative_raw(
-            vehicle,
-            &reciprocals,
+        derivative_raw::<T, AERO>(
+            constants,
             &s.velocity,
             &s.attitude,
             &s.rates,
             &s.rotors,
-            &command,
+            command,
             env,
         )
     };
