@@ -80,39 +80,36 @@ pub fn rk4_step_baseline(
     env: &Environment,
     dt: f64,
 ) -> State {
-    rk4_step_generic(vehicle, state, command, env, dt)
+    rk4_step_generic(vehicle, state, command, env, dt, Inline)
 }
 
-/// The RK4 step for one flight (`f64`) or a batch ([`Lanes`]); step constants are computed in
-/// `f64` and splatted, so every lane performs exactly the scalar step's operations.
-#[inline(always)]
-fn rk4_step_generic<T: Real>(
-    vehicle: &Vehicle,
-    state: &State<T>,
-    command: &RotorCommand<T>,
-    env: &Environment<T>,
-    dt: f64,
-) -> State<T> {
-    let constants = StepConstants::<T>::of(vehicle);
-    let command = command.clamped(vehicle);
-    match constants.aero {
-        Aero::NONE => rk4::<T, { Aero::NONE }>(&constants, state, &command, env, dt),
-        Aero::LINEAR => rk4::<T, { Aero::LINEAR }>(&constants, state, &command, env, dt),
-        Aero::PLANAR => rk4::<T, { Aero::PLANAR }>(&constants, state, &command, env, dt),
-        _ => rk4::<T, { Aero::GENERAL }>(&constants, state, &command, env, dt),
-    }
+/// How the RK4 stages evaluate the derivative: inline, or (for lanes) as a call to a function
+/// compiled on its own for the step's instruction set. A whole inlined lane step is one basic
+/// block of ~9,000 scalar operations, beyond what LLVM's SLP vectoriser packs well (it left
+/// scalar and shuffled code); one evaluation per function is a quarter of that.
+trait Evaluate<T: Real>: Copy {
+    fn derivative<const AERO: u8>(
+        self,
+        constants: &StepConstants<T>,
+        stage: &Stage<T>,
+        command: &Vector4<T>,
+        env: &Environment<T>,
+    ) -> StateDerivative<T>;
 }
 
-/// The RK4 step proper, for one drag-model kind.
-#[inline(always)]
-fn rk4<T: Real, const AERO: u8>(
-    constants: &StepConstants<T>,
-    state: &State<T>,
-    command: &Vector4<T>,
-    env: &Environment<T>,
-    dt: f64,
-) -> State<T> {
-    let f = |s: &Stage<T>| {
+/// Evaluate inline (the scalar step: small enough, and a call would cost more than it saves).
+#[derive(Clone, Copy)]
+struct Inline;
+
+impl<T: Real> Evaluate<T> for Inline {
+    #[inline(always)]
+    fn derivative<const AERO: u8>(
+        self,
+        constants: &StepConstants<T>,
+        s: &Stage<T>,
+        command: &Vector4<T>,
+        env: &Environment<T>,
+    ) -> StateDerivative<T> {
         derivative_raw::<T, AERO>(
             constants,
             &s.velocity,
@@ -122,7 +119,86 @@ fn rk4<T: Real, const AERO: u8>(
             command,
             env,
         )
+    }
+}
+
+/// Defines a unit type that evaluates lane derivatives in a separate function compiled with
+/// `$feature`; it may only be used where the CPU is known to have the feature.
+macro_rules! lane_evaluator {
+    ($name:ident, $function:ident, $feature:literal) => {
+        #[cfg(target_arch = "x86_64")]
+        #[derive(Clone, Copy)]
+        struct $name;
+
+        #[cfg(target_arch = "x86_64")]
+        impl Evaluate<Lanes> for $name {
+            #[inline(always)]
+            fn derivative<const AERO: u8>(
+                self,
+                constants: &StepConstants<Lanes>,
+                stage: &Stage<Lanes>,
+                command: &Vector4<Lanes>,
+                env: &Environment<Lanes>,
+            ) -> StateDerivative<Lanes> {
+                // SAFETY: values of this type exist only inside functions compiled with (and
+                // dispatched to after detecting) the same feature.
+                unsafe { $function::<AERO>(constants, stage, command, env) }
+            }
+        }
+
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $feature)]
+        #[inline(never)]
+        unsafe fn $function<const AERO: u8>(
+            constants: &StepConstants<Lanes>,
+            stage: &Stage<Lanes>,
+            command: &Vector4<Lanes>,
+            env: &Environment<Lanes>,
+        ) -> StateDerivative<Lanes> {
+            Inline.derivative::<AERO>(constants, stage, command, env)
+        }
     };
+}
+
+lane_evaluator!(Avx512Calls, derivative_avx512, "avx512f");
+lane_evaluator!(Avx2Calls, derivative_avx2, "avx2");
+
+/// The RK4 step for one flight (`f64`) or a batch ([`Lanes`]); step constants are computed in
+/// `f64` and splatted, so every lane performs exactly the scalar step's operations.
+#[inline(always)]
+fn rk4_step_generic<T: Real, E: Evaluate<T>>(
+    vehicle: &Vehicle,
+    state: &State<T>,
+    command: &RotorCommand<T>,
+    env: &Environment<T>,
+    dt: f64,
+    evaluate: E,
+) -> State<T> {
+    let constants = StepConstants::<T>::of(vehicle);
+    let command = command.clamped(vehicle);
+    match constants.aero {
+        Aero::NONE => rk4::<T, { Aero::NONE }, E>(&constants, state, &command, env, dt, evaluate),
+        Aero::LINEAR => {
+            rk4::<T, { Aero::LINEAR }, E>(&constants, state, &command, env, dt, evaluate)
+        }
+        Aero::PLANAR => {
+            rk4::<T, { Aero::PLANAR }, E>(&constants, state, &command, env, dt, evaluate)
+        }
+        _ => rk4::<T, { Aero::GENERAL }, E>(&constants, state, &command, env, dt, evaluate),
+    }
+}
+
+/// The RK4 step proper, for one drag-model kind.
+#[inline(always)]
+fn rk4<T: Real, const AERO: u8, E: Evaluate<T>>(
+    constants: &StepConstants<T>,
+    state: &State<T>,
+    command: &Vector4<T>,
+    env: &Environment<T>,
+    dt: f64,
+    evaluate: E,
+) -> State<T> {
+    let f = |s: &Stage<T>| evaluate.derivative::<AERO>(constants, s, command, env);
     let y0 = Stage {
         position: state.position,
         velocity: state.velocity,
@@ -262,7 +338,7 @@ unsafe fn rk4_step_lanes_avx512(
     env: &Environment<Lanes>,
     dt: f64,
 ) -> State<Lanes> {
-    rk4_step_generic(vehicle, state, command, env, dt)
+    rk4_step_generic(vehicle, state, command, env, dt, Avx512Calls)
 }
 
 /// [`rk4_step_lanes`] compiled with AVX2 enabled (not FMA: Rust does not fuse anyway, and
@@ -276,7 +352,7 @@ unsafe fn rk4_step_lanes_avx2(
     env: &Environment<Lanes>,
     dt: f64,
 ) -> State<Lanes> {
-    rk4_step_generic(vehicle, state, command, env, dt)
+    rk4_step_generic(vehicle, state, command, env, dt, Avx2Calls)
 }
 
 /// [`rk4_step_lanes`] compiled for the baseline target.
@@ -288,5 +364,5 @@ fn rk4_step_lanes_baseline(
     env: &Environment<Lanes>,
     dt: f64,
 ) -> State<Lanes> {
-    rk4_step_generic(vehicle, state, command, env, dt)
+    rk4_step_generic(vehicle, state, command, env, dt, Inline)
 }
