@@ -95,6 +95,20 @@ trait Evaluate<T: Real>: Copy {
         command: &Vector4<T>,
         env: &Environment<T>,
     ) -> StateDerivative<T>;
+
+    /// The derivative at `y0 + h k` (the stage is formed where the derivative is taken).
+    #[inline(always)]
+    fn derivative_at<const AERO: u8>(
+        self,
+        constants: &StepConstants<T>,
+        y0: &Stage<T>,
+        k: &StateDerivative<T>,
+        h: T,
+        command: &Vector4<T>,
+        env: &Environment<T>,
+    ) -> StateDerivative<T> {
+        self.derivative::<AERO>(constants, &y0.advanced(k, h), command, env)
+    }
 }
 
 /// Evaluate inline (the scalar step: small enough, and a call would cost more than it saves).
@@ -125,7 +139,7 @@ impl<T: Real> Evaluate<T> for Inline {
 /// Defines a unit type that evaluates lane derivatives in a separate function compiled with
 /// `$feature`; it may only be used where the CPU is known to have the feature.
 macro_rules! lane_evaluator {
-    ($name:ident, $function:ident, $feature:literal) => {
+    ($name:ident, $function:ident, $function_at:ident, $feature:literal) => {
         #[cfg(target_arch = "x86_64")]
         #[derive(Clone, Copy)]
         struct $name;
@@ -144,6 +158,34 @@ macro_rules! lane_evaluator {
                 // dispatched to after detecting) the same feature.
                 unsafe { $function::<AERO>(constants, stage, command, env) }
             }
+
+            #[inline(always)]
+            fn derivative_at<const AERO: u8>(
+                self,
+                constants: &StepConstants<Lanes>,
+                y0: &Stage<Lanes>,
+                k: &StateDerivative<Lanes>,
+                h: Lanes,
+                command: &Vector4<Lanes>,
+                env: &Environment<Lanes>,
+            ) -> StateDerivative<Lanes> {
+                // SAFETY: as above.
+                unsafe { $function_at::<AERO>(constants, y0, k, h, command, env) }
+            }
+        }
+
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $feature)]
+        #[inline(never)]
+        unsafe fn $function_at<const AERO: u8>(
+            constants: &StepConstants<Lanes>,
+            y0: &Stage<Lanes>,
+            k: &StateDerivative<Lanes>,
+            h: Lanes,
+            command: &Vector4<Lanes>,
+            env: &Environment<Lanes>,
+        ) -> StateDerivative<Lanes> {
+            Inline.derivative::<AERO>(constants, &y0.advanced(k, h), command, env)
         }
 
         #[cfg(target_arch = "x86_64")]
@@ -160,8 +202,13 @@ macro_rules! lane_evaluator {
     };
 }
 
-lane_evaluator!(Avx512Calls, derivative_avx512, "avx512f");
-lane_evaluator!(Avx2Calls, derivative_avx2, "avx2");
+lane_evaluator!(
+    Avx512Calls,
+    derivative_avx512,
+    derivative_at_avx512,
+    "avx512f"
+);
+lane_evaluator!(Avx2Calls, derivative_avx2, derivative_at_avx2, "avx2");
 
 /// The RK4 step for one flight (`f64`) or a batch ([`Lanes`]); step constants are computed in
 /// `f64` and splatted, so every lane performs exactly the scalar step's operations.
@@ -208,9 +255,12 @@ fn rk4<T: Real, const AERO: u8, E: Evaluate<T>>(
     };
     let k1 = f(&y0);
     let (half_dt, two) = (T::all(0.5 * dt), T::all(2.0));
-    let k2 = f(&y0.advanced(&k1, half_dt));
-    let k3 = f(&y0.advanced(&k2, half_dt));
-    let k4 = f(&y0.advanced(&k3, T::all(dt)));
+    let at = |k: &StateDerivative<T>, h: T| {
+        evaluate.derivative_at::<AERO>(constants, &y0, k, h, command, env)
+    };
+    let k2 = at(&k1, half_dt);
+    let k3 = at(&k2, half_dt);
+    let k4 = at(&k3, T::all(dt));
     let sixth = T::all(dt / 6.0);
     // y1 = y0 + dt/6 (k1 + 2 k2 + 2 k3 + k4), component by component.
     let attitude =
