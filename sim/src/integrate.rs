@@ -2,7 +2,7 @@
 
 use nalgebra::{Quaternion, Scalar, UnitQuaternion, Vector3, Vector4};
 
-use crate::dynamics::{derivative_raw, Reciprocals, RotorCommand};
+use crate::dynamics::{derivative_raw, Aero, RotorCommand, StepConstants};
 use crate::environment::Environment;
 use crate::lanes::{Lanes, Real};
 use crate::state::{State, StateDerivative};
@@ -80,33 +80,172 @@ pub fn rk4_step_baseline(
     env: &Environment,
     dt: f64,
 ) -> State {
-    rk4_step_generic(vehicle, state, command, env, dt)
+    rk4_step_generic(vehicle, state, command, env, dt, Inline)
 }
+
+/// How the RK4 stages evaluate the derivative: inline, or (for lanes) as a call to a function
+/// compiled on its own for the step's instruction set. A whole inlined lane step is one basic
+/// block of ~9,000 scalar operations, beyond what LLVM's SLP vectoriser packs well (it left
+/// scalar and shuffled code); one evaluation per function is a quarter of that.
+trait Evaluate<T: Real>: Copy {
+    fn derivative<const AERO: u8>(
+        self,
+        constants: &StepConstants<T>,
+        stage: &Stage<T>,
+        command: &Vector4<T>,
+        env: &Environment<T>,
+    ) -> StateDerivative<T>;
+
+    /// The derivative at `y0 + h k` (the stage is formed where the derivative is taken).
+    #[inline(always)]
+    fn derivative_at<const AERO: u8>(
+        self,
+        constants: &StepConstants<T>,
+        y0: &Stage<T>,
+        k: &StateDerivative<T>,
+        h: T,
+        command: &Vector4<T>,
+        env: &Environment<T>,
+    ) -> StateDerivative<T> {
+        self.derivative::<AERO>(constants, &y0.advanced(k, h), command, env)
+    }
+}
+
+/// Evaluate inline (the scalar step: small enough, and a call would cost more than it saves).
+#[derive(Clone, Copy)]
+struct Inline;
+
+impl<T: Real> Evaluate<T> for Inline {
+    #[inline(always)]
+    fn derivative<const AERO: u8>(
+        self,
+        constants: &StepConstants<T>,
+        s: &Stage<T>,
+        command: &Vector4<T>,
+        env: &Environment<T>,
+    ) -> StateDerivative<T> {
+        derivative_raw::<T, AERO>(
+            constants,
+            &s.velocity,
+            &s.attitude,
+            &s.rates,
+            &s.rotors,
+            command,
+            env,
+        )
+    }
+}
+
+/// Defines a unit type that evaluates lane derivatives in a separate function compiled with
+/// `$feature`; it may only be used where the CPU is known to have the feature.
+macro_rules! lane_evaluator {
+    ($name:ident, $function:ident, $function_at:ident, $feature:literal) => {
+        #[cfg(target_arch = "x86_64")]
+        #[derive(Clone, Copy)]
+        struct $name;
+
+        #[cfg(target_arch = "x86_64")]
+        impl Evaluate<Lanes> for $name {
+            #[inline(always)]
+            fn derivative<const AERO: u8>(
+                self,
+                constants: &StepConstants<Lanes>,
+                stage: &Stage<Lanes>,
+                command: &Vector4<Lanes>,
+                env: &Environment<Lanes>,
+            ) -> StateDerivative<Lanes> {
+                // SAFETY: values of this type exist only inside functions compiled with (and
+                // dispatched to after detecting) the same feature.
+                unsafe { $function::<AERO>(constants, stage, command, env) }
+            }
+
+            #[inline(always)]
+            fn derivative_at<const AERO: u8>(
+                self,
+                constants: &StepConstants<Lanes>,
+                y0: &Stage<Lanes>,
+                k: &StateDerivative<Lanes>,
+                h: Lanes,
+                command: &Vector4<Lanes>,
+                env: &Environment<Lanes>,
+            ) -> StateDerivative<Lanes> {
+                // SAFETY: as above.
+                unsafe { $function_at::<AERO>(constants, y0, k, h, command, env) }
+            }
+        }
+
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $feature)]
+        #[inline(never)]
+        unsafe fn $function_at<const AERO: u8>(
+            constants: &StepConstants<Lanes>,
+            y0: &Stage<Lanes>,
+            k: &StateDerivative<Lanes>,
+            h: Lanes,
+            command: &Vector4<Lanes>,
+            env: &Environment<Lanes>,
+        ) -> StateDerivative<Lanes> {
+            Inline.derivative::<AERO>(constants, &y0.advanced(k, h), command, env)
+        }
+
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $feature)]
+        #[inline(never)]
+        unsafe fn $function<const AERO: u8>(
+            constants: &StepConstants<Lanes>,
+            stage: &Stage<Lanes>,
+            command: &Vector4<Lanes>,
+            env: &Environment<Lanes>,
+        ) -> StateDerivative<Lanes> {
+            Inline.derivative::<AERO>(constants, stage, command, env)
+        }
+    };
+}
+
+lane_evaluator!(
+    Avx512Calls,
+    derivative_avx512,
+    derivative_at_avx512,
+    "avx512f"
+);
+lane_evaluator!(Avx2Calls, derivative_avx2, derivative_at_avx2, "avx2");
 
 /// The RK4 step for one flight (`f64`) or a batch ([`Lanes`]); step constants are computed in
 /// `f64` and splatted, so every lane performs exactly the scalar step's operations.
 #[inline(always)]
-fn rk4_step_generic<T: Real>(
+fn rk4_step_generic<T: Real, E: Evaluate<T>>(
     vehicle: &Vehicle,
     state: &State<T>,
     command: &RotorCommand<T>,
     env: &Environment<T>,
     dt: f64,
+    evaluate: E,
 ) -> State<T> {
-    let reciprocals = Reciprocals::<T>::of(vehicle);
+    let constants = StepConstants::<T>::of(vehicle);
     let command = command.clamped(vehicle);
-    let f = |s: &Stage<T>| {
-        derivative_raw(
-            vehicle,
-            &reciprocals,
-            &s.velocity,
-            &s.attitude,
-            &s.rates,
-            &s.rotors,
-            &command,
-            env,
-        )
-    };
+    match constants.aero {
+        Aero::NONE => rk4::<T, { Aero::NONE }, E>(&constants, state, &command, env, dt, evaluate),
+        Aero::LINEAR => {
+            rk4::<T, { Aero::LINEAR }, E>(&constants, state, &command, env, dt, evaluate)
+        }
+        Aero::PLANAR => {
+            rk4::<T, { Aero::PLANAR }, E>(&constants, state, &command, env, dt, evaluate)
+        }
+        _ => rk4::<T, { Aero::GENERAL }, E>(&constants, state, &command, env, dt, evaluate),
+    }
+}
+
+/// The RK4 step proper, for one drag-model kind.
+#[inline(always)]
+fn rk4<T: Real, const AERO: u8, E: Evaluate<T>>(
+    constants: &StepConstants<T>,
+    state: &State<T>,
+    command: &Vector4<T>,
+    env: &Environment<T>,
+    dt: f64,
+    evaluate: E,
+) -> State<T> {
+    let f = |s: &Stage<T>| evaluate.derivative::<AERO>(constants, s, command, env);
     let y0 = Stage {
         position: state.position,
         velocity: state.velocity,
@@ -116,9 +255,12 @@ fn rk4_step_generic<T: Real>(
     };
     let k1 = f(&y0);
     let (half_dt, two) = (T::all(0.5 * dt), T::all(2.0));
-    let k2 = f(&y0.advanced(&k1, half_dt));
-    let k3 = f(&y0.advanced(&k2, half_dt));
-    let k4 = f(&y0.advanced(&k3, T::all(dt)));
+    let at = |k: &StateDerivative<T>, h: T| {
+        evaluate.derivative_at::<AERO>(constants, &y0, k, h, command, env)
+    };
+    let k2 = at(&k1, half_dt);
+    let k3 = at(&k2, half_dt);
+    let k4 = at(&k3, T::all(dt));
     let sixth = T::all(dt / 6.0);
     // y1 = y0 + dt/6 (k1 + 2 k2 + 2 k3 + k4), component by component.
     let attitude =
@@ -246,7 +388,7 @@ unsafe fn rk4_step_lanes_avx512(
     env: &Environment<Lanes>,
     dt: f64,
 ) -> State<Lanes> {
-    rk4_step_generic(vehicle, state, command, env, dt)
+    rk4_step_generic(vehicle, state, command, env, dt, Avx512Calls)
 }
 
 /// [`rk4_step_lanes`] compiled with AVX2 enabled (not FMA: Rust does not fuse anyway, and
@@ -260,7 +402,7 @@ unsafe fn rk4_step_lanes_avx2(
     env: &Environment<Lanes>,
     dt: f64,
 ) -> State<Lanes> {
-    rk4_step_generic(vehicle, state, command, env, dt)
+    rk4_step_generic(vehicle, state, command, env, dt, Avx2Calls)
 }
 
 /// [`rk4_step_lanes`] compiled for the baseline target.
@@ -272,5 +414,5 @@ fn rk4_step_lanes_baseline(
     env: &Environment<Lanes>,
     dt: f64,
 ) -> State<Lanes> {
-    rk4_step_generic(vehicle, state, command, env, dt)
+    rk4_step_generic(vehicle, state, command, env, dt, Inline)
 }
