@@ -4,9 +4,10 @@
 //! and acceleration at both ends, peak speed `1.875 L/T` at mid-way and peak acceleration
 //! `5.774 L/T^2`. `T` is the shortest time that respects the given speed and acceleration limits.
 
-use nalgebra::Vector3;
+use nalgebra::{Scalar, Vector3};
 
 use crate::control::Reference;
+use crate::lanes::{from_lanes, vector_from_lanes, Real};
 
 /// Peak of `ds/du` for the minimum-jerk profile.
 const PEAK_SPEED: f64 = 1.875;
@@ -61,24 +62,7 @@ impl StraightLine {
 
     /// The reference at time `t` (s): at the start before 0, at the goal after `duration`.
     pub fn reference(&self, t: f64) -> Reference {
-        if self.duration <= 0.0 || t >= self.duration {
-            return Reference::hover(self.goal);
-        }
-        if t <= 0.0 {
-            return Reference::hover(self.start);
-        }
-        let u = t / self.duration;
-        let (u2, u3) = (u * u, u * u * u);
-        let s = u3 * (10.0 - 15.0 * u + 6.0 * u2);
-        let ds = 30.0 * u2 * (1.0 - 2.0 * u + u2) / self.duration;
-        let dds = 60.0 * u * (1.0 - 3.0 * u + 2.0 * u2) / (self.duration * self.duration);
-        let d = self.goal - self.start;
-        Reference {
-            position: self.start + d * s,
-            velocity: d * ds,
-            acceleration: d * dds,
-            yaw: 0.0,
-        }
+        Lines::<f64>::of(|_| *self).reference(t)
     }
 
     /// Distance of `p` from the segment start-goal, m (the cross-track deviation).
@@ -95,5 +79,57 @@ impl StraightLine {
     /// Signed distance of `p` past the goal along the direction of travel, m.
     pub fn past_goal(&self, p: &Vector3<f64>) -> f64 {
         (p - self.goal).dot(&self.direction())
+    }
+}
+
+/// One straight line per lane, set up to give every lane's reference at once (one flight's
+/// [`StraightLine::reference`] is the one-lane case, so a batch gives the same bits).
+#[derive(Debug, Clone, Copy)]
+pub struct Lines<T: Scalar> {
+    start: Vector3<T>,
+    goal: Vector3<T>,
+    along: Vector3<T>,
+    duration: T,
+    inverse_duration: T,
+}
+
+impl<T: Real> Lines<T> {
+    /// Lane `i` flies `plan(i)`.
+    pub fn of(plan: impl Fn(usize) -> StraightLine) -> Self {
+        let duration: T = from_lanes(|i| plan(i).duration);
+        Lines {
+            start: vector_from_lanes(|i| plan(i).start),
+            goal: vector_from_lanes(|i| plan(i).goal),
+            along: vector_from_lanes(|i| plan(i).goal - plan(i).start),
+            duration,
+            inverse_duration: T::one() / duration,
+        }
+    }
+
+    /// Every lane's reference at time `t` (s).
+    #[inline(always)]
+    pub fn reference(&self, t: f64) -> Reference<T> {
+        let time = T::all(t);
+        let at_goal = self.duration.simd_le(T::zero()) | time.simd_ge(self.duration);
+        let at_start = !at_goal & time.simd_le(T::zero());
+        let resting = at_goal | at_start;
+        let u = time * self.inverse_duration;
+        let (u2, u3) = (u * u, u * u * u);
+        let s = u3 * (T::all(10.0) - T::all(15.0) * u + T::all(6.0) * u2);
+        let ds = T::all(30.0) * u2 * (T::one() - T::all(2.0) * u + u2) * self.inverse_duration;
+        let dds = T::all(60.0) * u * (T::one() - T::all(3.0) * u + T::all(2.0) * u2)
+            * (self.inverse_duration * self.inverse_duration);
+        let moving = self.start + self.along * s;
+        let still = |x: T| T::zero().select(resting, x);
+        Reference {
+            position: Vector3::new(
+                self.goal.x.select(at_goal, self.start.x.select(at_start, moving.x)),
+                self.goal.y.select(at_goal, self.start.y.select(at_start, moving.y)),
+                self.goal.z.select(at_goal, self.start.z.select(at_start, moving.z)),
+            ),
+            velocity: (self.along * ds).map(still),
+            acceleration: (self.along * dds).map(still),
+            yaw: T::zero(),
+        }
     }
 }

@@ -21,7 +21,7 @@ use simba::simd::SimdBool;
 
 use super::estimator::{Estimate, Estimator, EstimatorSettings};
 use super::{Controller, Mixer, Reference};
-use crate::lanes::{normalized, quat_mul, rotate, Real};
+use crate::lanes::{atan2_first_quadrant, normalized, quat_mul, rotate, Real};
 use crate::{Measurement, RotorCommand, Vehicle};
 
 /// Standard gravity used by the controllers, m/s^2 (rotorpy's value).
@@ -228,7 +228,8 @@ fn rotation_vector<T: Real>(q: &Quaternion<T>) -> Vector3<T> {
     let w = q.w * sign;
     let n = v.norm();
     // angle / sin(angle / 2), with its limit 2 / w at n = 0.
-    let scale = (T::all(2.0) * n.simd_atan2(w) / n).select(n.simd_gt(T::zero()), T::all(2.0) / w);
+    let scale = (T::all(2.0) * atan2_first_quadrant(n, w) / n)
+        .select(n.simd_gt(T::zero()), T::all(2.0) / w);
     v * scale
 }
 

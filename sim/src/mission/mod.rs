@@ -244,6 +244,7 @@ where
 {
     let mut fleet = run::Batch {
         plans,
+        lines: crate::path::Lines::of(|i| plans[i]),
         disturbances,
         sensors,
     };

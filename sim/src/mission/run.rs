@@ -11,7 +11,7 @@ use super::{Failure, Flight, Metrics, MissionConfig, MissionError, Sample};
 use crate::control::{Controller, Reference};
 use crate::integrate::rk4_step_lanes;
 use crate::lanes::{from_lanes, state_lane, vector_from_lanes, Gather, Lanes, Real, LANE_COUNT};
-use crate::path::StraightLine;
+use crate::path::{Lines, StraightLine};
 use crate::{
     rk4_step, Disturbance, Environment, Measurement, RotorCommand, Sensor, State, Vehicle,
 };
@@ -53,6 +53,7 @@ impl<D: Disturbance + ?Sized, S: Sensor + ?Sized> Fleet<f64> for Single<'_, D, S
 /// [`LANE_COUNT`] flights, flight `i` in lane `i`.
 pub(super) struct Batch<'a, D, S> {
     pub plans: &'a [StraightLine; LANE_COUNT],
+    pub lines: Lines<Lanes>,
     pub disturbances: &'a mut [D; LANE_COUNT],
     pub sensors: &'a mut [S; LANE_COUNT],
 }
@@ -63,7 +64,7 @@ impl<D: Disturbance, S: Sensor> Fleet<Lanes> for Batch<'_, D, S> {
     }
     #[inline(always)]
     fn reference(&self, t: f64) -> Reference<Lanes> {
-        Reference::gather(&std::array::from_fn(|i| self.plans[i].reference(t)))
+        self.lines.reference(t)
     }
     #[inline(always)]
     fn environment(&mut self, t: f64, state: &State<Lanes>) -> Environment<Lanes> {
