@@ -66,13 +66,55 @@ pub fn body_wrench<T: Real>(
     airspeed: &Vector3<T>,
 ) -> (Vector3<T>, Vector3<T>) {
     let c = StepConstants::of(vehicle);
-    match c.aero {
+    match c.aero & Aero::DRAG {
         Aero::NONE => wrench::<T, { Aero::NONE }>(&c, rates, rotors, airspeed),
         Aero::LINEAR => wrench::<T, { Aero::LINEAR }>(&c, rates, rotors, airspeed),
         Aero::PLANAR => wrench::<T, { Aero::PLANAR }>(&c, rates, rotors, airspeed),
         _ => wrench::<T, { Aero::GENERAL }>(&c, rates, rotors, airspeed),
     }
 }
+
+/// Runs `$body` with the const `$k` set to the run-time kind `$kind` (one of the eight
+/// [`Aero`] kinds), so the code is compiled once per kind.
+macro_rules! with_aero {
+    ($kind:expr, $k:ident => $body:expr) => {
+        match $kind {
+            0 => {
+                const $k: u8 = 0;
+                $body
+            }
+            1 => {
+                const $k: u8 = 1;
+                $body
+            }
+            2 => {
+                const $k: u8 = 2;
+                $body
+            }
+            3 => {
+                const $k: u8 = 3;
+                $body
+            }
+            4 => {
+                const $k: u8 = 4;
+                $body
+            }
+            5 => {
+                const $k: u8 = 5;
+                $body
+            }
+            6 => {
+                const $k: u8 = 6;
+                $body
+            }
+            _ => {
+                const $k: u8 = 7;
+                $body
+            }
+        }
+    };
+}
+pub(crate) use with_aero;
 
 /// Which body-wrench code a vehicle takes. Decided once per step and passed as a const
 /// generic, so the four derivative evaluations of RK4 run without branches between them.
@@ -88,8 +130,21 @@ impl Aero {
     pub(crate) const PLANAR: u8 = 2;
     /// [`DragModel::Rotorpy`], any hub heights and k_flap.
     pub(crate) const GENERAL: u8 = 3;
+    /// The bits above that name the drag model.
+    pub(crate) const DRAG: u8 = 3;
+    /// Added to the drag kind when the inertia is diagonal (every preset): the inertia products
+    /// are then three multiplications instead of a matrix product.
+    pub(crate) const DIAGONAL: u8 = 4;
 
     fn of(vehicle: &Vehicle) -> u8 {
+        let j = &vehicle.inertia;
+        let diagonal = [j.m12, j.m13, j.m21, j.m23, j.m31, j.m32]
+            .iter()
+            .all(|x| *x == 0.0);
+        Aero::drag_of(vehicle) | if diagonal { Aero::DIAGONAL } else { 0 }
+    }
+
+    fn drag_of(vehicle: &Vehicle) -> u8 {
         match vehicle.drag {
             DragModel::None => Aero::NONE,
             DragModel::Linear { .. } => Aero::LINEAR,
@@ -209,15 +264,15 @@ fn wrench<T: Real, const AERO: u8>(
     rotors: &Vector4<T>,
     airspeed: &Vector3<T>,
 ) -> (Vector3<T>, Vector3<T>) {
-    if AERO == Aero::PLANAR || AERO == Aero::GENERAL {
-        let (mut force, moment) = if AERO == Aero::GENERAL {
+    if AERO & Aero::DRAG == Aero::PLANAR || AERO & Aero::DRAG == Aero::GENERAL {
+        let (mut force, moment) = if AERO & Aero::DRAG == Aero::GENERAL {
             rotor_forces::<T, true>(c, rates, rotors, airspeed)
         } else {
             rotor_forces::<T, false>(c, rates, rotors, airspeed)
         };
         force -= c.parasitic.component_mul(airspeed) * airspeed.norm();
         (force, moment)
-    } else if AERO == Aero::LINEAR {
+    } else if AERO & Aero::DRAG == Aero::LINEAR {
         let (mut force, mut moment) = thrust_only(c, rotors);
         force -= c.translational.component_mul(airspeed);
         moment -= c.rotational.component_mul(rates);
@@ -323,17 +378,15 @@ fn cross<T: Real>(a: &Vector3<T>, b: &Vector3<T>) -> Vector3<T> {
     )
 }
 
-/// `q (0, v)`, as nalgebra's Hamilton product with a zero real part; the products with that
-/// zero stay (they carry NaN, infinity and the sign of zero exactly as before).
+/// `q (0, v)`: the Hamilton product with a pure quaternion.
 #[inline(always)]
 fn times_pure<T: Real>(q: &Quaternion<T>, v: &Vector3<T>) -> Quaternion<T> {
-    let zero = T::all(0.0);
     let (w, x, y, z) = (q.w, q.i, q.j, q.k);
     Quaternion::new(
-        w * zero - x * v.x - y * v.y - z * v.z,
-        w * v.x + x * zero + y * v.z - z * v.y,
-        w * v.y - x * v.z + y * zero + z * v.x,
-        w * v.z + x * v.y - y * v.x + z * zero,
+        -(x * v.x + y * v.y + z * v.z),
+        w * v.x + y * v.z - z * v.y,
+        w * v.y - x * v.z + z * v.x,
+        w * v.z + x * v.y - y * v.x,
     )
 }
 
@@ -379,12 +432,20 @@ pub(crate) fn derivative_raw<T: Real, const AERO: u8>(
     let (force, moment) = wrench::<T, AERO>(constants, rates, rotors, &airspeed);
     let mut acceleration = (times(&rotation, &force) + env.external_force) * constants.inverse_mass;
     acceleration.z -= constants.gravity;
-    let gyroscopic = cross(rates, &times(&constants.inertia, rates));
+    let diagonal = AERO & Aero::DIAGONAL != 0;
+    let inertia_times = |m: &Matrix3<T>, v: &Vector3<T>| {
+        if diagonal {
+            Vector3::new(m.m11 * v.x, m.m22 * v.y, m.m33 * v.z)
+        } else {
+            times(m, v)
+        }
+    };
+    let gyroscopic = cross(rates, &inertia_times(&constants.inertia, rates));
     StateDerivative {
         position: *velocity,
         velocity: acceleration,
         attitude: times_pure(attitude, &(rates * T::all(0.5))),
-        body_rates: times(&constants.inverse_inertia, &(moment - gyroscopic)),
+        body_rates: inertia_times(&constants.inverse_inertia, &(moment - gyroscopic)),
         rotor_speeds: (command - rotors) * constants.inverse_time_constant,
     }
 }
@@ -405,10 +466,5 @@ pub fn derivative<T: Real>(
         &state.rotor_speeds,
     );
     let command = command.clamped(vehicle);
-    match c.aero {
-        Aero::NONE => derivative_raw::<T, { Aero::NONE }>(&c, v, q, w, r, &command, env),
-        Aero::LINEAR => derivative_raw::<T, { Aero::LINEAR }>(&c, v, q, w, r, &command, env),
-        Aero::PLANAR => derivative_raw::<T, { Aero::PLANAR }>(&c, v, q, w, r, &command, env),
-        _ => derivative_raw::<T, { Aero::GENERAL }>(&c, v, q, w, r, &command, env),
-    }
+    with_aero!(c.aero, K => derivative_raw::<T, K>(&c, v, q, w, r, &command, env))
 }

@@ -2,7 +2,7 @@
 
 use nalgebra::{Quaternion, Scalar, UnitQuaternion, Vector3, Vector4};
 
-use crate::dynamics::{derivative_raw, Aero, RotorCommand, StepConstants};
+use crate::dynamics::{derivative_raw, with_aero, RotorCommand, StepConstants};
 use crate::environment::Environment;
 use crate::lanes::{Lanes, Real};
 use crate::state::{State, StateDerivative};
@@ -223,16 +223,7 @@ fn rk4_step_generic<T: Real, E: Evaluate<T>>(
 ) -> State<T> {
     let constants = StepConstants::<T>::of(vehicle);
     let command = command.clamped(vehicle);
-    match constants.aero {
-        Aero::NONE => rk4::<T, { Aero::NONE }, E>(&constants, state, &command, env, dt, evaluate),
-        Aero::LINEAR => {
-            rk4::<T, { Aero::LINEAR }, E>(&constants, state, &command, env, dt, evaluate)
-        }
-        Aero::PLANAR => {
-            rk4::<T, { Aero::PLANAR }, E>(&constants, state, &command, env, dt, evaluate)
-        }
-        _ => rk4::<T, { Aero::GENERAL }, E>(&constants, state, &command, env, dt, evaluate),
-    }
+    with_aero!(constants.aero, K => rk4::<T, K, E>(&constants, state, &command, env, dt, evaluate))
 }
 
 /// The RK4 step proper, for one drag-model kind.

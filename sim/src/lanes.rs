@@ -237,7 +237,10 @@ mod tests {
         let ys: [f64; LANE_COUNT] = std::array::from_fn(|i| 0.1 + i as f64);
         let lanes = atan2_first_quadrant(Lanes::gather(&ys), Lanes::all(2.5));
         for (i, y) in ys.iter().enumerate() {
-            assert_eq!(lanes.lane(i).to_bits(), atan2_first_quadrant(*y, 2.5).to_bits());
+            assert_eq!(
+                lanes.lane(i).to_bits(),
+                atan2_first_quadrant(*y, 2.5).to_bits()
+            );
         }
     }
 }

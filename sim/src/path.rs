@@ -117,15 +117,23 @@ impl<T: Real> Lines<T> {
         let (u2, u3) = (u * u, u * u * u);
         let s = u3 * (T::all(10.0) - T::all(15.0) * u + T::all(6.0) * u2);
         let ds = T::all(30.0) * u2 * (T::one() - T::all(2.0) * u + u2) * self.inverse_duration;
-        let dds = T::all(60.0) * u * (T::one() - T::all(3.0) * u + T::all(2.0) * u2)
+        let dds = T::all(60.0)
+            * u
+            * (T::one() - T::all(3.0) * u + T::all(2.0) * u2)
             * (self.inverse_duration * self.inverse_duration);
         let moving = self.start + self.along * s;
         let still = |x: T| T::zero().select(resting, x);
         Reference {
             position: Vector3::new(
-                self.goal.x.select(at_goal, self.start.x.select(at_start, moving.x)),
-                self.goal.y.select(at_goal, self.start.y.select(at_start, moving.y)),
-                self.goal.z.select(at_goal, self.start.z.select(at_start, moving.z)),
+                self.goal
+                    .x
+                    .select(at_goal, self.start.x.select(at_start, moving.x)),
+                self.goal
+                    .y
+                    .select(at_goal, self.start.y.select(at_start, moving.y)),
+                self.goal
+                    .z
+                    .select(at_goal, self.start.z.select(at_start, moving.z)),
             ),
             velocity: (self.along * ds).map(still),
             acceleration: (self.along * dds).map(still),

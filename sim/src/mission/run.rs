@@ -171,11 +171,12 @@ fn select_state<T: Real>(mask: T::SimdBool, a: &State<T>, b: &State<T>) -> State
     }
 }
 
-/// Lanes whose state is finite in every component (`x - x` is 0 only for finite `x`); a state
+/// Lanes whose state is finite in every component; a state
 /// so large that its sum overflows (components beyond about 1e307) counts as diverged too.
 #[inline(always)]
 fn finite<T: Real>(s: &State<T>) -> T::SimdBool {
-    let ok = |x: T| (x - x).simd_eq(T::zero());
+    // `x * 0` is 0 for finite `x` and NaN for NaN or infinity.
+    let ok = |x: T| (x * T::zero()).simd_eq(T::zero());
     let (p, v, q, w, r) = (
         &s.position,
         &s.velocity,
