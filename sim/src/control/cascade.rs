@@ -181,10 +181,11 @@ impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
             );
         }
         let (_, decay, target_decay) = self.decays;
+        let inverse_rise = T::all(1.0 / (1.0 - decay));
         let (decay, target_decay) = (T::all(decay), T::all(target_decay));
         let command = if self.motor_time_constant > self.settings.motor_tau {
             let target = wanted + (self.rotor_model - wanted) * target_decay;
-            ((target - self.rotor_model * decay) / (T::one() - decay))
+            ((target - self.rotor_model * decay) * inverse_rise)
                 .map(|w| w.simd_max(lo).simd_min(hi))
         } else {
             wanted
@@ -227,9 +228,9 @@ fn rotation_vector<T: Real>(q: &Quaternion<T>) -> Vector3<T> {
     let v = q.imag() * sign;
     let w = q.w * sign;
     let n = v.norm();
-    // angle / sin(angle / 2), with its limit 2 / w at n = 0.
-    let scale = (T::all(2.0) * atan2_first_quadrant(n, w) / n)
-        .select(n.simd_gt(T::zero()), T::all(2.0) / w);
+    // angle / sin(angle / 2); at n = 0 the vector part is zero and so is the result (the
+    // floor on n only avoids 0 / 0).
+    let scale = T::all(2.0) * atan2_first_quadrant(n, w) / n.simd_max(T::all(f64::MIN_POSITIVE));
     v * scale
 }
 
@@ -257,7 +258,7 @@ impl<L: CascadeLaws<T>, T: Real> Controller<T> for Cascade<L, T> {
         let thrust = (T::all(self.mass) * a.dot(&b3))
             .simd_max(T::zero())
             .simd_min(T::all(self.max_thrust));
-        let desired = attitude_from_thrust(&a.normalize(), r.yaw);
+        let desired = attitude_from_thrust(&(a * (T::one() / a.norm())), r.yaw);
         let error = rotation_vector(&quat_mul(&m.attitude.conjugate(), &desired));
         let rate_error = -m.body_rates;
         let alpha = Vector3::new(
