@@ -7,7 +7,7 @@ use super::{CodegenError, Float};
 use crate::ir::{Aggregation, Controller, Expr, Hedge, Output, SNorm, Shape, TNorm};
 
 /// Values per scratch array: small enough for LLVM to keep every slot in a register.
-const SLOTS_PER_ARRAY: usize = 256;
+pub(super) const SLOTS_PER_ARRAY: usize = 256;
 
 /// A computed value: one slot of the scratch arrays.
 ///
@@ -54,6 +54,10 @@ impl Emitter {
         }
     }
 
+    pub fn float(&self) -> Float {
+        self.float
+    }
+
     pub fn float_type(&self) -> TokenStream {
         match self.float {
             Float::F64 => quote!(f64),
@@ -97,6 +101,16 @@ impl Emitter {
             quote!(let mut #name: [#ty; #len] = [#zero; #len];)
         });
         quote!(#(#arrays)*)
+    }
+
+    /// The scratch arrays' names and lengths, for declarations of another element type.
+    pub fn arrays(&self) -> Vec<(Ident, usize)> {
+        (0..self.next.div_ceil(SLOTS_PER_ARRAY))
+            .map(|a| {
+                let len = SLOTS_PER_ARRAY.min(self.next - a * SLOTS_PER_ARRAY);
+                (format_ident!("s{}", a), len)
+            })
+            .collect()
     }
 
     /// `sqrt(x)` for `x >= 0` without `std`.

@@ -11,6 +11,7 @@
 //! and so need `std`.
 
 mod emit;
+mod lanes;
 mod mamdani;
 
 use proc_macro2::{Ident, Span, TokenStream};
@@ -212,6 +213,22 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
             .outputs
             .iter()
             .all(|o| o.resolution.is_none() || o.defuzzifier.is_weighted());
+    let lanes = lane_items(
+        &e,
+        &lanes::LaneBody {
+            float: &float,
+            input_ty: &input_ty,
+            n_inputs: controller.inputs.len(),
+            n_outputs: controller.outputs.len(),
+            arrays: lanes::lane_arrays(e.arrays().iter().map(|(_, len)| len).sum()),
+            statements: &e.statements,
+            results,
+            straight_line,
+            doc: String::new(),
+        },
+        &input_fields,
+    );
+    let (lane_helpers, lane_methods) = (&lanes.helpers, &lanes.methods);
 
     Ok(quote! {
         #type_doc
@@ -280,8 +297,13 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
                 }
             }
         }
+        #lane_helpers
 
         impl #ty {
+            /// The number of inputs.
+            pub const INPUT_COUNT: usize = #n_inputs;
+            /// The number of outputs.
+            pub const OUTPUT_COUNT: usize = #n_outputs;
             /// The inputs' names, in declaration order.
             pub const INPUTS: [&'static str; #n_inputs] = [#(#input_names),*];
             /// The outputs' names, in declaration order.
@@ -316,6 +338,7 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
             }
 
             #helpers
+            #lane_methods
         }
         };
 
@@ -337,6 +360,65 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
         #dependency
     })
 }
+
+/// The items behind `eval_lanes`: helpers for the `const _` scope and methods for the impl.
+struct LaneItems {
+    helpers: TokenStream,
+    methods: TokenStream,
+}
+
+fn lane_items(
+    e: &Emitter,
+    body: &lanes::LaneBody<'_>,
+    input_fields: &[Ident],
+) -> LaneItems {
+    // Reciprocals everywhere: the maxima defuzzifiers compare with the height to 4 ulps, and the
+    // lane tests find them within the same bound as the other outputs (tests/tests/lanes.rs).
+    let reciprocals = true;
+    let rewriter = lanes::Rewriter {
+        inputs: input_fields,
+        float: e.float(),
+        reciprocals,
+    };
+    let doc = if body.straight_line {
+        LANES_DOC.to_string()
+    } else {
+        LANES_FALLBACK_DOC.to_string()
+    };
+    let method = lanes::eval_lanes(&rewriter, &lanes::LaneBody { doc, ..body.clone() });
+    if !body.straight_line {
+        return LaneItems {
+            helpers: TokenStream::new(),
+            methods: method,
+        };
+    }
+    let sqrt = rewriter.helper(e.helpers());
+    LaneItems {
+        helpers: lanes::lane_helpers(body.float),
+        methods: quote!(#method #sqrt),
+    }
+}
+
+const LANES_DOC: &str = "Evaluates N independent input sets at once, lane by lane (SIMD-friendly): \
+`inputs[i][l]` is input `i` (declaration order, as in `INPUTS`) of lane `l`, and the result's \
+`[k][l]` output `k` of lane `l`.
+
+Every statement of `eval` becomes a loop over the lanes that LLVM vectorises. The function is \
+`#[inline(always)]` so that it is compiled with the caller's target features: call it from a \
+function with `#[target_feature(enable = \"avx512f\")]` (or `\"avx2\"`) to get 8 (or 4) `f64` \
+lanes per instruction, with the baseline SSE2 it gets 2.
+
+Divisions by constants are multiplications by their reciprocals (rounded to nearest) here, so \
+lane `l` agrees with `eval` on lane `l`'s inputs to within a few ulps, not bit for bit: \
+measured at most 1.6 epsilon times the output range (tests/tests/lanes.rs). Divisions by \
+computed values (the weighted average's sum, the centroid's area) stay divisions.";
+
+const LANES_FALLBACK_DOC: &str = "Evaluates N independent input sets at once: \
+`inputs[i][l]` is input `i` (declaration order, as in `INPUTS`) of lane `l`, and the result's \
+`[k][l]` output `k` of lane `l`.
+
+This controller is not straight-line code (a curved term or a sampled output loops), so this \
+calls `eval` once per lane; the results are exactly `eval`'s.";
 
 fn field_doc(doc: &[String], name: &str, lo: f64, hi: f64, unit: Option<&str>) -> TokenStream {
     let mut lines = doc.to_vec();

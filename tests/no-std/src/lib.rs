@@ -26,5 +26,17 @@ pub fn evaluate_all(x: f32) -> f32 {
     })
     .y as f32;
     let d = Defuzzifiers::eval(&DefuzzifiersInput { x, z: 0.0 });
-    pd + pd32 + hedged + d.centroid + d.bisector + d.mom
+    pd + pd32 + hedged + d.centroid + d.bisector + d.mom + evaluate_lanes(x)
+}
+
+/// `eval_lanes` of each controller on four lanes, summed.
+pub fn evaluate_lanes(x: f32) -> f32 {
+    let x64 = f64::from(x);
+    let [pd] = Pd::eval_lanes([[x64, -x64, 0.0, 1.0], [0.0; 4]]);
+    let [pd32] = Pd32::eval_lanes([[x, -x, 0.0, 1.0], [x; 4]]);
+    let [hedged] = Hedged::eval_lanes([[x64; 4], [5.0; 4]]);
+    let d = Defuzzifiers::eval_lanes([[x, 0.5, -x, 2.0], [0.0; 4]]);
+    (pd.iter().sum::<f64>() + hedged.iter().sum::<f64>()) as f32
+        + pd32.iter().sum::<f32>()
+        + d.iter().flatten().sum::<f32>()
 }

@@ -1,0 +1,319 @@
+//! `eval_lanes`: the scalar statements rewritten to run on N lanes at once.
+//!
+//! The statements of `eval_traced` are reused, not generated a second time: each one is
+//! rewritten token by token (a slot `s0[k]` becomes `s0[k][l]`, `input.field` becomes
+//! `inputs[i][l]`, the branch-free helpers become plain ones) and wrapped in a loop over the
+//! lanes, which LLVM vectorises statement by statement. The scalar code is left untouched.
+
+use proc_macro2::{Delimiter, Group, Ident, Literal, Punct, Spacing, TokenStream, TokenTree};
+use quote::{format_ident, quote};
+
+use super::emit::SLOTS_PER_ARRAY;
+use super::Float;
+
+/// Slots per lane array. Much smaller than the scalar arrays: LLVM splits small arrays into
+/// registers quickly, while long arrays of lane vectors made the build time grow faster than the
+/// statement count (45 s for 1,200 statements with 256 slots per array).
+const LANE_SLOTS: usize = 4;
+
+/// The lane array and index of a scalar slot.
+fn lane_slot(array: usize, index: usize) -> (Ident, Literal) {
+    let global = array * SLOTS_PER_ARRAY + index;
+    (
+        format_ident!("l{}", global / LANE_SLOTS),
+        Literal::usize_unsuffixed(global % LANE_SLOTS),
+    )
+}
+
+/// The lane arrays for `slots` slots, as `(name, length)`.
+pub(super) fn lane_arrays(slots: usize) -> Vec<(Ident, usize)> {
+    (0..slots.div_ceil(LANE_SLOTS))
+        .map(|a| {
+            (
+                format_ident!("l{}", a),
+                LANE_SLOTS.min(slots - a * LANE_SLOTS),
+            )
+        })
+        .collect()
+}
+
+/// What a rewrite indexes.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Mode {
+    /// Slots, flags and inputs of lane `l`.
+    Lane,
+    /// Slots as whole lane arrays.
+    Arrays,
+    /// Helper names only.
+    Helper,
+}
+
+/// How the scalar tokens map to lane tokens.
+pub(super) struct Rewriter<'a> {
+    /// The input struct's field names, in declaration order.
+    pub inputs: &'a [Ident],
+    pub float: Float,
+    /// Whether `x / constant` becomes `x * (1 / constant)`.
+    pub reciprocals: bool,
+}
+
+/// Scalar helper names and their lane counterparts.
+const RENAMES: [(&str, &str); 4] = [
+    ("select", "lane_select"),
+    ("at_most", "lane_at_most"),
+    ("at_least", "lane_at_least"),
+    ("__sqrt", "__sqrt_lanes"),
+];
+
+impl Rewriter<'_> {
+    /// `tokens` with slots, flags and input fields indexed by the lane `l`, helpers renamed and
+    /// (if enabled) divisions by literals turned into multiplications.
+    pub fn statement(&self, tokens: TokenStream) -> TokenStream {
+        self.rewrite(tokens, Mode::Lane)
+    }
+
+    /// A slot as its lane array, `[F; N]`.
+    pub fn value(&self, tokens: TokenStream) -> TokenStream {
+        self.rewrite(tokens, Mode::Arrays)
+    }
+
+    /// `tokens` with the helpers renamed only (for the helper functions themselves).
+    pub fn helper(&self, tokens: TokenStream) -> TokenStream {
+        self.rewrite(tokens, Mode::Helper)
+    }
+
+    fn rewrite(&self, tokens: TokenStream, mode: Mode) -> TokenStream {
+        let index = mode == Mode::Lane;
+        let lane = || quote!([l]);
+        let trees: Vec<TokenTree> = tokens.into_iter().collect();
+        let mut out = TokenStream::new();
+        let mut i = 0;
+        while i < trees.len() {
+            match &trees[i] {
+                TokenTree::Ident(id) if index && id == "input" && is_dot(trees.get(i + 1)) => {
+                    if let Some(TokenTree::Ident(field)) = trees.get(i + 2) {
+                        let position = self
+                            .inputs
+                            .iter()
+                            .position(|f| f == field)
+                            .expect("every field the statements read is an input");
+                        let position = Literal::usize_unsuffixed(position);
+                        out.extend(quote!(inputs[#position][l]));
+                        i += 3;
+                        continue;
+                    }
+                    out.extend([trees[i].clone()]);
+                }
+                TokenTree::Ident(id) if mode != Mode::Helper && is_numbered(id, "s") => {
+                    // A slot: `sA[k]` moves to its lane array and gains the lane index.
+                    let slot = match trees.get(i + 1) {
+                        Some(TokenTree::Group(g)) if g.delimiter() == Delimiter::Bracket => {
+                            g.stream().to_string().parse::<usize>().ok()
+                        }
+                        _ => None,
+                    };
+                    let array = id.to_string()[1..].parse::<usize>().ok();
+                    if let (Some(array), Some(slot)) = (array, slot) {
+                        let (name, k) = lane_slot(array, slot);
+                        out.extend(if index { quote!(#name[#k][l]) } else { quote!(#name[#k]) });
+                        i += 2;
+                        continue;
+                    }
+                    out.extend([trees[i].clone()]);
+                }
+                TokenTree::Ident(id) if index && is_numbered(id, "ok") => {
+                    out.extend([trees[i].clone()]);
+                    out.extend(lane());
+                }
+                TokenTree::Ident(id) => {
+                    let renamed = RENAMES
+                        .iter()
+                        .find(|(from, _)| id == from)
+                        .map(|(_, to)| Ident::new(to, id.span()));
+                    out.extend([TokenTree::Ident(renamed.unwrap_or_else(|| id.clone()))]);
+                }
+                TokenTree::Punct(p)
+                    if self.reciprocals && p.as_char() == '/' && p.spacing() == Spacing::Alone =>
+                {
+                    // `/ c` or `/ -c` with a literal c.
+                    let negated = matches!(trees.get(i + 1), Some(TokenTree::Punct(m)) if m.as_char() == '-');
+                    let at = if negated { i + 2 } else { i + 1 };
+                    let reciprocal = match trees.get(at) {
+                        Some(TokenTree::Literal(lit)) => self.reciprocal(lit, negated),
+                        _ => None,
+                    };
+                    match reciprocal {
+                        Some(r) => {
+                            out.extend([TokenTree::Punct(Punct::new('*', Spacing::Alone))]);
+                            out.extend(r);
+                            i = at + 1;
+                            continue;
+                        }
+                        None => out.extend([trees[i].clone()]),
+                    }
+                }
+                TokenTree::Group(g) => {
+                    let mut inner = Group::new(g.delimiter(), self.rewrite(g.stream(), mode));
+                    inner.set_span(g.span());
+                    out.extend([TokenTree::Group(inner)]);
+                }
+                other => out.extend([other.clone()]),
+            }
+            i += 1;
+        }
+        out
+    }
+
+    /// `1 / lit` (negated if asked) rounded to nearest in the float type, as a literal; `None`
+    /// when the literal is not a float or its reciprocal is not a normal number.
+    fn reciprocal(&self, lit: &Literal, negated: bool) -> Option<TokenStream> {
+        let text = lit.to_string();
+        let digits = text
+            .strip_suffix("f64")
+            .or_else(|| text.strip_suffix("f32"))?;
+        let value: f64 = digits.parse().ok()?;
+        let value = if negated { -value } else { value };
+        let (reciprocal, normal) = match self.float {
+            Float::F64 => {
+                let r = 1.0 / value;
+                (r, r.is_normal())
+            }
+            Float::F32 => {
+                let r = 1.0 / value as f32;
+                (f64::from(r), r.is_normal())
+            }
+        };
+        if !normal {
+            return None;
+        }
+        let literal = match self.float {
+            Float::F64 => Literal::f64_suffixed(reciprocal.abs()),
+            Float::F32 => Literal::f32_suffixed(reciprocal.abs() as f32),
+        };
+        // Parenthesised so that a negative reciprocal binds as one factor.
+        Some(if reciprocal < 0.0 {
+            quote!((-#literal))
+        } else {
+            quote!(#literal)
+        })
+    }
+}
+
+fn is_dot(tree: Option<&TokenTree>) -> bool {
+    matches!(tree, Some(TokenTree::Punct(p)) if p.as_char() == '.')
+}
+
+/// Whether `id` is `prefix` followed by decimal digits only, such as `s0` or `ok12`.
+fn is_numbered(id: &Ident, prefix: &str) -> bool {
+    let text = id.to_string();
+    text.strip_prefix(prefix)
+        .is_some_and(|rest| !rest.is_empty() && rest.bytes().all(|b| b.is_ascii_digit()))
+}
+
+/// The lane versions of `select`, `at_most` and `at_least`: plain comparisons and selects of
+/// values, which LLVM turns into blends and `minpd` / `maxpd` in a vectorised loop. The scalar
+/// helpers' `asm!` barrier and `_mm_min_sd` would force one lane at a time.
+pub(super) fn lane_helpers(float: &TokenStream) -> TokenStream {
+    quote! {
+        #[inline(always)]
+        #[allow(dead_code)]
+        fn lane_select(condition: bool, a: #float, b: #float) -> #float {
+            if condition { a } else { b }
+        }
+        /// `min` / `max` with `minpd` / `maxpd` semantics: a NaN receiver yields the bound, as
+        /// the scalar `BranchFree` does.
+        #[allow(dead_code)]
+        trait Lanewise {
+            fn lane_at_most(self, bound: Self) -> Self;
+            fn lane_at_least(self, bound: Self) -> Self;
+        }
+        impl Lanewise for #float {
+            #[inline(always)]
+            fn lane_at_most(self, bound: Self) -> Self {
+                if self < bound { self } else { bound }
+            }
+            #[inline(always)]
+            fn lane_at_least(self, bound: Self) -> Self {
+                if self > bound { self } else { bound }
+            }
+        }
+    }
+}
+
+/// The parts `eval_lanes` is made of.
+#[derive(Clone)]
+pub(super) struct LaneBody<'a> {
+    pub float: &'a TokenStream,
+    pub input_ty: &'a Ident,
+    pub n_inputs: usize,
+    pub n_outputs: usize,
+    /// The scratch arrays as `(name, length)`.
+    pub arrays: Vec<(Ident, usize)>,
+    pub statements: &'a [TokenStream],
+    /// The slots holding the outputs.
+    pub results: &'a [TokenStream],
+    pub straight_line: bool,
+    pub doc: String,
+}
+
+/// `eval_lanes`: the rewritten statements for straight-line controllers, otherwise `eval` once
+/// per lane.
+pub(super) fn eval_lanes(rw: &Rewriter<'_>, b: &LaneBody<'_>) -> TokenStream {
+    let float = b.float;
+    let input_ty = b.input_ty;
+    let doc = b.doc.lines().map(|line| {
+        let line = format!(" {line}");
+        quote!(#[doc = #line])
+    });
+    let zero = match rw.float {
+        Float::F64 => quote!(0f64),
+        Float::F32 => quote!(0f32),
+    };
+    let (n_in, n_out) = (
+        Literal::usize_unsuffixed(b.n_inputs),
+        Literal::usize_unsuffixed(b.n_outputs),
+    );
+    let signature = quote! {
+        #(#doc)*
+        #[inline(always)]
+        #[allow(clippy::all, unused_variables, unused_mut, non_snake_case)]
+        pub fn eval_lanes<const N: usize>(inputs: [[#float; N]; #n_in]) -> [[#float; N]; #n_out]
+    };
+    if !b.straight_line {
+        return quote! {
+            #signature {
+                let mut outputs = [[#zero; N]; #n_out];
+                for l in 0..N {
+                    let input = #input_ty::from(::core::array::from_fn::<#float, #n_in, _>(|i| inputs[i][l]));
+                    let lane: [#float; #n_out] = Self::eval(&input).into();
+                    for (output, value) in outputs.iter_mut().zip(lane) {
+                        output[l] = value;
+                    }
+                }
+                outputs
+            }
+        };
+    }
+    let arrays = b.arrays.iter().map(|(name, len)| {
+        let len = Literal::usize_unsuffixed(*len);
+        quote!(let mut #name: [[#float; N]; #len] = [[#zero; N]; #len];)
+    });
+    let flags = (0..b.n_inputs).map(|i| {
+        let ok = format_ident!("ok{}", i);
+        let i = Literal::usize_unsuffixed(i);
+        quote!(let #ok: [#float; N] = ::core::array::from_fn(|l| (inputs[#i][l] == inputs[#i][l]) as u8 as #float);)
+    });
+    let statements = b.statements.iter().map(|s| {
+        let s = rw.statement(s.clone());
+        quote!(for l in 0..N { #s })
+    });
+    let results = b.results.iter().map(|r| rw.value(r.clone()));
+    quote! {
+        #signature {
+            #(#arrays)*
+            #(#flags)*
+            #(#statements)*
+            [#(#results),*]
+        }
+    }
+}
