@@ -378,6 +378,16 @@ fn cross<T: Real>(a: &Vector3<T>, b: &Vector3<T>) -> Vector3<T> {
     )
 }
 
+/// `m v` for an inertia (or inverse inertia) `m`, three products when it is `diagonal`.
+#[inline(always)]
+fn inertia_times<T: Real>(diagonal: bool, m: &Matrix3<T>, v: &Vector3<T>) -> Vector3<T> {
+    if diagonal {
+        Vector3::new(m.m11 * v.x, m.m22 * v.y, m.m33 * v.z)
+    } else {
+        times(m, v)
+    }
+}
+
 /// `q (0, v)`: the Hamilton product with a pure quaternion.
 #[inline(always)]
 fn times_pure<T: Real>(q: &Quaternion<T>, v: &Vector3<T>) -> Quaternion<T> {
@@ -433,19 +443,12 @@ pub(crate) fn derivative_raw<T: Real, const AERO: u8>(
     let mut acceleration = (times(&rotation, &force) + env.external_force) * constants.inverse_mass;
     acceleration.z -= constants.gravity;
     let diagonal = AERO & Aero::DIAGONAL != 0;
-    let inertia_times = |m: &Matrix3<T>, v: &Vector3<T>| {
-        if diagonal {
-            Vector3::new(m.m11 * v.x, m.m22 * v.y, m.m33 * v.z)
-        } else {
-            times(m, v)
-        }
-    };
-    let gyroscopic = cross(rates, &inertia_times(&constants.inertia, rates));
+    let gyroscopic = cross(rates, &inertia_times(diagonal, &constants.inertia, rates));
     StateDerivative {
         position: *velocity,
         velocity: acceleration,
         attitude: times_pure(attitude, &(rates * T::all(0.5))),
-        body_rates: inertia_times(&constants.inverse_inertia, &(moment - gyroscopic)),
+        body_rates: inertia_times(diagonal, &constants.inverse_inertia, &(moment - gyroscopic)),
         rotor_speeds: (command - rotors) * constants.inverse_time_constant,
     }
 }

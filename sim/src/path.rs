@@ -122,22 +122,28 @@ impl<T: Real> Lines<T> {
             * (T::one() - T::all(3.0) * u + T::all(2.0) * u2)
             * (self.inverse_duration * self.inverse_duration);
         let moving = self.start + self.along * s;
-        let still = |x: T| T::zero().select(resting, x);
+        let (v, a) = (self.along * ds, self.along * dds);
+        let zero = T::zero();
+        // Written out: nalgebra's `map` is not inlined into a batch loop.
+        let pick =
+            |goal: T, start: T, on_line: T| goal.select(at_goal, start.select(at_start, on_line));
         Reference {
             position: Vector3::new(
-                self.goal
-                    .x
-                    .select(at_goal, self.start.x.select(at_start, moving.x)),
-                self.goal
-                    .y
-                    .select(at_goal, self.start.y.select(at_start, moving.y)),
-                self.goal
-                    .z
-                    .select(at_goal, self.start.z.select(at_start, moving.z)),
+                pick(self.goal.x, self.start.x, moving.x),
+                pick(self.goal.y, self.start.y, moving.y),
+                pick(self.goal.z, self.start.z, moving.z),
             ),
-            velocity: (self.along * ds).map(still),
-            acceleration: (self.along * dds).map(still),
-            yaw: T::zero(),
+            velocity: Vector3::new(
+                zero.select(resting, v.x),
+                zero.select(resting, v.y),
+                zero.select(resting, v.z),
+            ),
+            acceleration: Vector3::new(
+                zero.select(resting, a.x),
+                zero.select(resting, a.y),
+                zero.select(resting, a.z),
+            ),
+            yaw: zero,
         }
     }
 }

@@ -142,8 +142,9 @@ impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
         let ev = r.velocity - m.velocity;
         let s = &self.settings;
         let limit = s.integral_limit / s.integral_gain.max(f64::MIN_POSITIVE);
-        self.integral = (self.integral + ep * T::all(dt))
-            .map(|i| i.simd_max(T::all(-limit)).simd_min(T::all(limit)));
+        let bounded = |i: T| i.simd_max(T::all(-limit)).simd_min(T::all(limit));
+        let i = self.integral + ep * T::all(dt);
+        self.integral = Vector3::new(bounded(i.x), bounded(i.y), bounded(i.z));
         let feedback = Vector3::new(
             self.laws.lateral(ep.x, ev.x),
             self.laws.lateral(ep.y, ev.y),
@@ -185,8 +186,9 @@ impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
         let (decay, target_decay) = (T::all(decay), T::all(target_decay));
         let command = if self.motor_time_constant > self.settings.motor_tau {
             let target = wanted + (self.rotor_model - wanted) * target_decay;
-            ((target - self.rotor_model * decay) * inverse_rise)
-                .map(|w| w.simd_max(lo).simd_min(hi))
+            let w = (target - self.rotor_model * decay) * inverse_rise;
+            let limit = |w: T| w.simd_max(lo).simd_min(hi);
+            Vector4::new(limit(w.x), limit(w.y), limit(w.z), limit(w.w))
         } else {
             wanted
         };
@@ -217,7 +219,8 @@ fn attitude_from_thrust<T: Real>(b3: &Vector3<T>, yaw: T) -> UnitQuaternion<T> {
 /// would then miss its vector instructions.
 #[inline(always)]
 fn times<T: Real>(m: &Matrix3<T>, v: &Vector3<T>) -> Vector3<T> {
-    Vector3::from_fn(|r, _| m[(r, 0)] * v.x + m[(r, 1)] * v.y + m[(r, 2)] * v.z)
+    let row = |r: usize| m[(r, 0)] * v.x + m[(r, 1)] * v.y + m[(r, 2)] * v.z;
+    Vector3::new(row(0), row(1), row(2))
 }
 
 /// The rotation vector (axis times angle, rad) of `q`, taking the shorter way round.

@@ -6,7 +6,7 @@ use fuzzy_macros::fuzzy_controller;
 use super::{Cascade, CascadeLaws, CascadeSettings};
 use simba::simd::AutoSimd;
 
-use crate::lanes::{Lanes, Real};
+use crate::lanes::{Lanes, Real, LANE_COUNT};
 use crate::Vehicle;
 
 fuzzy_controller!(pub Lateral = "../rules/quad_position.fz" :: lateral);
@@ -18,28 +18,23 @@ fuzzy_controller!(pub Yaw = "../rules/quad_attitude.fz" :: yaw);
 #[derive(Debug, Clone, Copy, Default)]
 pub struct FuzzyLaws;
 
-/// Evaluates a two-input, one-output rule base on each lane.
-// TODO(lanes): replace with the macro's eval_lanes once it lands.
-#[inline(always)]
-fn per_lane<const N: usize>(eval: impl Fn(f64, f64) -> f64, a: [f64; N], b: [f64; N]) -> [f64; N] {
-    std::array::from_fn(|l| eval(a[l], b[l]))
-}
-
+/// `FuzzyLaws` call the macro's `eval_lanes` for one flight (one lane) and for a batch (eight):
+/// the same arithmetic either way, so a batch stays bit-identical to single flights.
 macro_rules! laws {
-    ($($method:ident: $controller:ident, $input:ident { $a:ident, $b:ident } -> $out:ident;)*) => {
+    ($($method:ident: $controller:ident;)*) => {
         impl CascadeLaws<f64> for FuzzyLaws {
             $(
-                #[inline]
-                fn $method(&self, $a: f64, $b: f64) -> f64 {
-                    $controller::eval(&$input { $a, $b }).$out
+                #[inline(always)]
+                fn $method(&self, a: f64, b: f64) -> f64 {
+                    $controller::eval_lanes::<1>([[a], [b]])[0][0]
                 }
             )*
         }
         impl CascadeLaws<Lanes> for FuzzyLaws {
             $(
                 #[inline(always)]
-                fn $method(&self, $a: Lanes, $b: Lanes) -> Lanes {
-                    AutoSimd(per_lane(|$a, $b| $controller::eval(&$input { $a, $b }).$out, $a.0, $b.0))
+                fn $method(&self, a: Lanes, b: Lanes) -> Lanes {
+                    AutoSimd($controller::eval_lanes::<LANE_COUNT>([a.0, b.0])[0])
                 }
             )*
         }
@@ -47,10 +42,10 @@ macro_rules! laws {
 }
 
 laws! {
-    lateral: Lateral, LateralInput { ep, ev } -> accel;
-    vertical: Vertical, VerticalInput { ep, ev } -> accel;
-    tilt: Tilt, TiltInput { angle, rate } -> alpha;
-    yaw: Yaw, YawInput { angle, rate } -> alpha;
+    lateral: Lateral;
+    vertical: Vertical;
+    tilt: Tilt;
+    yaw: Yaw;
 }
 
 /// The fuzzy cascade (`T = Lanes` flies a batch).

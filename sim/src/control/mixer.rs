@@ -45,7 +45,8 @@ impl Mixer {
     /// Column `j` of the allocation inverse times `x`, added to `sum` (rows = rotors).
     #[inline(always)]
     fn add_column<T: Real>(&self, sum: Vector4<T>, j: usize, x: T) -> Vector4<T> {
-        Vector4::from_fn(|i, _| sum[i] + T::all(self.to_squares[(i, j)]) * x)
+        let row = |i: usize| sum[i] + T::all(self.to_squares[(i, j)]) * x;
+        Vector4::new(row(0), row(1), row(2), row(3))
     }
 
     /// Rotor speeds (rad/s) for a collective thrust (N) and body torques (N m). When a rotor
@@ -74,8 +75,10 @@ impl Mixer {
                 k = up.select(d.simd_gt(T::zero()), down.select(d.simd_lt(T::zero()), k));
             }
             let scaled = base + tilt * k.simd_max(T::zero()).simd_min(T::one());
-            Vector4::from_fn(|i, _| wanted[i].select(fits, scaled[i]))
+            let pick = |i: usize| wanted[i].select(fits, scaled[i]);
+            Vector4::new(pick(0), pick(1), pick(2), pick(3))
         };
-        RotorCommand(squares.map(|s| s.simd_max(lo).simd_min(hi).simd_sqrt()))
+        let speed = |i: usize| squares[i].simd_max(lo).simd_min(hi).simd_sqrt();
+        RotorCommand(Vector4::new(speed(0), speed(1), speed(2), speed(3)))
     }
 }
