@@ -79,6 +79,7 @@ impl Disturbance for NoWind {
     fn environment(&mut self, _t: f64, _state: &State) -> Environment {
         Environment::calm()
     }
+    #[inline]
     fn environment_lazy(&mut self, _t: f64, _state: &dyn Fn() -> State) -> Environment {
         Environment::calm()
     }
@@ -98,6 +99,7 @@ impl Disturbance for ConstantWind {
             external_force: Vector3::zeros(),
         }
     }
+    #[inline]
     fn environment_lazy(&mut self, _t: f64, _state: &dyn Fn() -> State) -> Environment {
         Environment {
             wind: self.wind,
@@ -120,6 +122,7 @@ impl Disturbance for ConstantForce {
             external_force: self.force,
         }
     }
+    #[inline]
     fn environment_lazy(&mut self, _t: f64, _state: &dyn Fn() -> State) -> Environment {
         Environment {
             wind: Vector3::zeros(),

@@ -125,7 +125,7 @@ impl Step for Lanes {
 struct Segment<T: Real> {
     start: Vector3<T>,
     along: Vector3<T>,
-    length_squared: T,
+    inverse_length_squared: T,
     degenerate: T::SimdBool,
     goal: Vector3<T>,
     direction: Vector3<T>,
@@ -138,21 +138,22 @@ impl<T: Real> Segment<T> {
         Segment {
             start: vector_from_lanes(|i| plan(i).start),
             along,
-            length_squared,
+            inverse_length_squared: T::one() / length_squared,
             degenerate: length_squared.simd_eq(T::zero()),
             goal: vector_from_lanes(|i| plan(i).goal),
             direction: vector_from_lanes(|i| plan(i).direction()),
         }
     }
 
-    /// Distance of `p` from the segment.
+    /// Squared distance of `p` from the segment (the loop takes square roots only where it
+    /// needs a distance, not a comparison).
     #[inline(always)]
-    fn cross_track(&self, p: &Vector3<T>) -> T {
-        let s = ((p - self.start).dot(&self.along) / self.length_squared)
+    fn cross_track_squared(&self, p: &Vector3<T>) -> T {
+        let s = ((p - self.start).dot(&self.along) * self.inverse_length_squared)
             .simd_max(T::zero())
             .simd_min(T::one());
         let s = T::zero().select(self.degenerate, s);
-        (p - (self.start + self.along * s)).norm()
+        (p - (self.start + self.along * s)).norm_squared()
     }
 }
 
@@ -238,7 +239,8 @@ where
     let all = T::zero().simd_eq(T::zero());
     let mut active = all;
     let mut arrived = !all;
-    let (mut path_length, mut max_cross, mut sum_sq_cross) = (T::zero(), T::zero(), T::zero());
+    let (mut path_length, mut max_cross_squared, mut sum_sq_cross) =
+        (T::zero(), T::zero(), T::zero());
     let (mut overshoot, mut last_outside) = (T::zero(), T::zero());
     let (mut arrival_time, mut left_at_arrival) = (T::zero(), T::zero());
     let mut failures: [Option<Failure>; N] = [None; N];
@@ -272,22 +274,31 @@ where
         path_length += moved.select(active & !arrived, T::zero());
         state = select_state(active, &next, &state);
         let p = state.position;
-        let cross = segment.cross_track(&p);
-        max_cross = max_cross.simd_max(cross).select(active, max_cross);
-        sum_sq_cross += (cross * cross).select(active, T::zero());
+        let cross_squared = segment.cross_track_squared(&p);
+        max_cross_squared = max_cross_squared
+            .simd_max(cross_squared)
+            .select(active, max_cross_squared);
+        sum_sq_cross += cross_squared.select(active, T::zero());
         let past = (p - segment.goal).dot(&segment.direction);
         overshoot = overshoot.simd_max(past).select(active, overshoot);
-        let to_goal = (p - segment.goal).norm();
+        let to_goal_squared = (p - segment.goal).norm_squared();
         last_outside = T::all(t).select(
-            active & to_goal.simd_gt(T::all(config.settle_band)),
+            active & to_goal_squared.simd_gt(T::all(config.settle_band.powi(2))),
             last_outside,
         );
         let arriving = active
             & !arrived
-            & to_goal.simd_le(T::all(config.arrival_radius))
-            & state.velocity.norm().simd_le(T::all(config.arrival_speed));
-        arrival_time = T::all(t).select(arriving, arrival_time);
-        left_at_arrival = to_goal.select(arriving, left_at_arrival);
+            & to_goal_squared.simd_le(T::all(config.arrival_radius.powi(2)))
+            & state
+                .velocity
+                .norm_squared()
+                .simd_le(T::all(config.arrival_speed.powi(2)));
+        if arriving.any() {
+            arrival_time = T::all(t).select(arriving, arrival_time);
+            left_at_arrival = to_goal_squared
+                .simd_sqrt()
+                .select(arriving, left_at_arrival);
+        }
         arrived = arrived | arriving;
         let grounded = active & p.z.simd_lt(T::zero());
         for i in lanes_of(grounded.bitmask(), N) {
@@ -345,7 +356,7 @@ where
                 paper_error: path_length - distance,
                 arrival_time: arrived.then(|| arrival_time.extract(i)),
                 final_error,
-                max_cross_track: max_cross.extract(i),
+                max_cross_track: max_cross_squared.extract(i).sqrt(),
                 rms_cross_track: (sum_sq_cross.extract(i) / ended_at[i].max(1) as f64).sqrt(),
                 overshoot: overshoot.extract(i),
                 settling_time,
