@@ -380,8 +380,15 @@ fn lane_items(
         float: e.float(),
         reciprocals,
     };
+    let (wide, narrow, float) = match e.float() {
+        Float::F64 => ("8", "4", "f64"),
+        Float::F32 => ("16", "8", "f32"),
+    };
     let doc = if body.straight_line {
-        LANES_DOC.to_string()
+        LANES_DOC
+            .replace("WIDE", wide)
+            .replace("NARROW", narrow)
+            .replace("FLOAT", float)
     } else {
         LANES_FALLBACK_DOC.to_string()
     };
@@ -405,8 +412,8 @@ const LANES_DOC: &str = "Evaluates N independent input sets at once, lane by lan
 
 Every statement of `eval` becomes a loop over the lanes that LLVM vectorises. The function is \
 `#[inline(always)]` so that it is compiled with the caller's target features: call it from a \
-function with `#[target_feature(enable = \"avx512f\")]` (or `\"avx2\"`) to get 8 (or 4) `f64` \
-lanes per instruction, with the baseline SSE2 it gets 2.
+function with `#[target_feature(enable = \"avx512f\")]` (or `\"avx2\"`) to get WIDE (or NARROW) `FLOAT` \
+lanes per instruction.
 
 Divisions by constants are multiplications by their reciprocals (rounded to nearest) here, so \
 lane `l` agrees with `eval` on lane `l`'s inputs to within a few ulps, not bit for bit: \
