@@ -100,6 +100,9 @@ fn inputs(c: &Controller, seed: u64) -> Vec<Vec<f64>> {
     all
 }
 
+/// eval_lanes::<N> on up to N inputs, one output vector per input.
+type LanesFn = dyn Fn(&[Vec<f64>]) -> Vec<Vec<f64>>;
+
 /// What one controller, compiled in one float type, offers the check.
 struct Compiled<'a> {
     epsilon: f64,
@@ -110,9 +113,9 @@ struct Compiled<'a> {
     narrow: &'a dyn Fn(f64) -> f64,
     eval: &'a dyn Fn(&[f64]) -> Vec<f64>,
     /// eval_lanes::<8> on up to 8 inputs (missing lanes padded).
-    lanes8: &'a dyn Fn(&[Vec<f64>]) -> Vec<Vec<f64>>,
+    lanes8: &'a LanesFn,
     /// eval_lanes::<N> for other N, checked against `lanes8`.
-    narrower: &'a [(usize, &'a dyn Fn(&[Vec<f64>]) -> Vec<Vec<f64>>)],
+    narrower: &'a [(usize, &'a LanesFn)],
 }
 
 /// Checks every input; returns the worst |lanes - eval| in epsilons x output range.
@@ -124,8 +127,10 @@ fn check(c: &Controller, k: &Compiled<'_>) -> f64 {
         .collect();
     let mut worst = 0.0f64;
     let mut failures = Vec::new();
-    let all: Vec<(usize, &dyn Fn(&[Vec<f64>]) -> Vec<Vec<f64>>)> =
-        [(8, k.lanes8)].into_iter().chain(k.narrower.iter().copied()).collect();
+    let all: Vec<(usize, &LanesFn)> = [(8, k.lanes8)]
+        .into_iter()
+        .chain(k.narrower.iter().copied())
+        .collect();
     for (width, lanes) in all {
         for batch in xs.chunks(width) {
             let got = lanes(batch);
@@ -134,14 +139,23 @@ fn check(c: &Controller, k: &Compiled<'_>) -> f64 {
                 // The same values as the eight-lane version, bit for bit.
                 let wide = (k.lanes8)(batch);
                 for (a, b) in got.iter().flatten().zip(wide.iter().flatten()) {
-                    assert_eq!(a.to_bits(), b.to_bits(), "{} N={width} at {batch:?}", c.name);
+                    assert_eq!(
+                        a.to_bits(),
+                        b.to_bits(),
+                        "{} N={width} at {batch:?}",
+                        c.name
+                    );
                 }
                 continue;
             }
             for (x, lane) in batch.iter().zip(&got) {
                 let scalar = (k.eval)(x);
                 let reference = engine.eval(x).unwrap();
-                for (o, ((g, s), r)) in c.outputs.iter().zip(lane.iter().zip(&scalar).zip(&reference)) {
+                for (o, ((g, s), r)) in c
+                    .outputs
+                    .iter()
+                    .zip(lane.iter().zip(&scalar).zip(&reference))
+                {
                     let range = o.variable.range.width();
                     let ulps = (g - s).abs() / (range * k.epsilon);
                     let exact_required = !k.straight_line && g.to_bits() != s.to_bits();
@@ -158,7 +172,8 @@ fn check(c: &Controller, k: &Compiled<'_>) -> f64 {
                     // own agreement with the engine is that test's business.
                     let sampled = o.resolution.is_some() && !o.defuzzifier.is_weighted();
                     let off = (g - r).abs() / range;
-                    if !(sampled && k.epsilon > 1e-10) && !(off <= k.engine_tolerance) {
+                    let within = off <= k.engine_tolerance;
+                    if !(within || (sampled && k.epsilon > 1e-10)) {
                         failures.push(format!(
                             "{}.{} at {x:?}: lanes {g}, engine {r}",
                             c.name, o.variable.name

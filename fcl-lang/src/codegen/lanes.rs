@@ -115,7 +115,11 @@ impl Rewriter<'_> {
                     let array = id.to_string()[1..].parse::<usize>().ok();
                     if let (Some(array), Some(slot)) = (array, slot) {
                         let (name, k) = lane_slot(array, slot);
-                        out.extend(if index { quote!(#name[#k][l]) } else { quote!(#name[#k]) });
+                        out.extend(if index {
+                            quote!(#name[#k][l])
+                        } else {
+                            quote!(#name[#k])
+                        });
                         i += 2;
                         continue;
                     }
@@ -136,7 +140,8 @@ impl Rewriter<'_> {
                     if self.reciprocals && p.as_char() == '/' && p.spacing() == Spacing::Alone =>
                 {
                     // `/ c` or `/ -c` with a literal c.
-                    let negated = matches!(trees.get(i + 1), Some(TokenTree::Punct(m)) if m.as_char() == '-');
+                    let negated =
+                        matches!(trees.get(i + 1), Some(TokenTree::Punct(m)) if m.as_char() == '-');
                     let at = if negated { i + 2 } else { i + 1 };
                     let reciprocal = match trees.get(at) {
                         Some(TokenTree::Literal(lit)) => self.reciprocal(lit, negated),

@@ -367,11 +367,7 @@ struct LaneItems {
     methods: TokenStream,
 }
 
-fn lane_items(
-    e: &Emitter,
-    body: &lanes::LaneBody<'_>,
-    input_fields: &[Ident],
-) -> LaneItems {
+fn lane_items(e: &Emitter, body: &lanes::LaneBody<'_>, input_fields: &[Ident]) -> LaneItems {
     // Reciprocals everywhere: the maxima defuzzifiers compare with the height to 4 ulps, and the
     // lane tests find them within the same bound as the other outputs (tests/tests/lanes.rs).
     let reciprocals = true;
@@ -392,7 +388,13 @@ fn lane_items(
     } else {
         LANES_FALLBACK_DOC.to_string()
     };
-    let method = lanes::eval_lanes(&rewriter, &lanes::LaneBody { doc, ..body.clone() });
+    let method = lanes::eval_lanes(
+        &rewriter,
+        &lanes::LaneBody {
+            doc,
+            ..body.clone()
+        },
+    );
     if !body.straight_line {
         return LaneItems {
             helpers: TokenStream::new(),
