@@ -19,6 +19,7 @@ fn main() {
         type_name: "Generated".into(),
         visibility: Default::default(),
         float: Default::default(),
+        lanes: false,
         source_path: None,
     };
     let tokens = fcl_lang::codegen::generate(c, &options)

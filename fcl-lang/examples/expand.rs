@@ -24,6 +24,7 @@ fn main() {
         type_name: "Generated".into(),
         visibility: Default::default(),
         float,
+        lanes: false,
         source_path: None,
     };
     print!(

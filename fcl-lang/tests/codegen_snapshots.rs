@@ -17,6 +17,7 @@ fn expansion(file: &str, type_name: &str, float: Float) -> String {
         type_name: type_name.to_string(),
         visibility: quote_pub(),
         float,
+        lanes: true,
         source_path: Some(format!("rules/{file}")),
     };
     let tokens = generate(&controllers[0], &options).unwrap();

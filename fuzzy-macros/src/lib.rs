@@ -3,6 +3,7 @@
 //! ```text
 //! fuzzy_controller!(pub Tipper = "rules/tipper.fz");              // the file's only controller
 //! fuzzy_controller!(pub Pd32 = "rules/pd.fz" :: pd, f32);          // a named controller, in f32
+//! fuzzy_controller!(pub Many = "rules/pd.fz", lanes);             // with eval_lanes::<N> too
 //! ```
 //!
 //! Paths are relative to the invoking crate's `CARGO_MANIFEST_DIR`. All the work is done by
@@ -12,13 +13,14 @@ use proc_macro::TokenStream;
 use syn::parse::{Parse, ParseStream};
 use syn::{Ident, LitStr, Token, Visibility};
 
-/// `VIS NAME = "PATH" [:: CONTROLLER] [, f32 | f64]`.
+/// `VIS NAME = "PATH" [:: CONTROLLER] [, f32 | f64] [, lanes]`.
 struct Invocation {
     visibility: Visibility,
     name: Ident,
     path: LitStr,
     controller: Option<Ident>,
-    float: Option<Ident>,
+    /// The flags after the path: a float type and/or `lanes`.
+    flags: Vec<Ident>,
 }
 
 impl Parse for Invocation {
@@ -32,17 +34,19 @@ impl Parse for Invocation {
         } else {
             None
         };
-        let float = if input.parse::<Option<Token![,]>>()?.is_some() {
-            Some(input.parse()?)
-        } else {
-            None
-        };
+        let mut flags = Vec::new();
+        while input.parse::<Option<Token![,]>>()?.is_some() {
+            if input.is_empty() {
+                break;
+            }
+            flags.push(input.parse()?);
+        }
         Ok(Invocation {
             visibility,
             name,
             path,
             controller,
-            float,
+            flags,
         })
     }
 }
@@ -67,16 +71,30 @@ fn expand(
     inv: &Invocation,
     visibility: &proc_macro2::TokenStream,
 ) -> Result<proc_macro2::TokenStream, (proc_macro2::Span, String)> {
-    let float = match inv.float.as_ref().map(|f| f.to_string()).as_deref() {
-        None | Some("f64") => fcl_lang::codegen::Float::F64,
-        Some("f32") => fcl_lang::codegen::Float::F32,
-        Some(other) => {
-            return Err((
-                inv.float.as_ref().map_or(inv.name.span(), |f| f.span()),
-                format!("expected `f32` or `f64`, found `{other}`"),
-            ))
+    let mut float = None;
+    let mut lanes = false;
+    for flag in &inv.flags {
+        let chosen = match flag.to_string().as_str() {
+            "f64" => fcl_lang::codegen::Float::F64,
+            "f32" => fcl_lang::codegen::Float::F32,
+            "lanes" if !lanes => {
+                lanes = true;
+                continue;
+            }
+            other => {
+                return Err((
+                    flag.span(),
+                    format!(
+                        "expected `f32`, `f64` or `lanes` (each at most once), found `{other}`"
+                    ),
+                ))
+            }
+        };
+        if float.replace(chosen).is_some() {
+            return Err((flag.span(), "the float type is given twice".to_string()));
         }
-    };
+    }
+    let float = float.unwrap_or_default();
     let root = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".to_string());
     let path = std::path::Path::new(&root).join(inv.path.value());
     let shown = inv.path.value();
@@ -119,6 +137,7 @@ fn expand(
         type_name: inv.name.to_string(),
         visibility: visibility.clone(),
         float,
+        lanes,
         source_path: Some(path.display().to_string()),
     };
     fcl_lang::codegen::generate(controller, &options).map_err(|e| (inv.path.span(), e.to_string()))

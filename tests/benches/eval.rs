@@ -10,9 +10,9 @@ use fcl_lang::{compile, Controller, Engine, SourceFile};
 use fuzzy_macros::fuzzy_controller;
 
 fuzzy_controller!(Tipper = "../rules/tipper.fz");
-fuzzy_controller!(Pd = "../rules/pd.fz");
+fuzzy_controller!(Pd = "../rules/pd.fz", lanes);
 fuzzy_controller!(Pd32 = "../rules/pd.fz", f32);
-fuzzy_controller!(Lateral = "../rules/quad_position.fz" :: lateral);
+fuzzy_controller!(Lateral = "../rules/quad_position.fz" :: lateral, lanes);
 
 /// `eval_lanes::<8>` compiled for AVX-512 and for AVX2, and the widest one this CPU runs.
 macro_rules! wide_lanes {

@@ -196,7 +196,7 @@ macro_rules! lanes {
     ($test:ident: $file:literal :: $name:ident, $float:ident, $engine_tolerance:expr, [$($n:literal),*]) => {
         #[test]
         fn $test() {
-            fuzzy_controller!(G = $file::$name, $float);
+            fuzzy_controller!(G = $file::$name, $float, lanes);
             const IN: usize = G::INPUT_COUNT;
             const OUT: usize = G::OUTPUT_COUNT;
             fn run<const N: usize>(batch: &[Vec<f64>]) -> Vec<Vec<f64>> {

@@ -41,6 +41,9 @@ pub struct Options {
     pub float: Float,
     /// The rule file's absolute path, tied to the build with `include_bytes!` when given.
     pub source_path: Option<String>,
+    /// Whether to generate `eval_lanes` too. Off by default: it is a second copy of the body
+    /// for the compiler to optimise, which a large controller pays for in build time.
+    pub lanes: bool,
 }
 
 /// Why a controller cannot be compiled to code.
@@ -213,22 +216,26 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
             .outputs
             .iter()
             .all(|o| o.resolution.is_none() || o.defuzzifier.is_weighted());
-    let lanes = lane_items(
-        &e,
-        &lanes::LaneBody {
-            float: &float,
-            input_ty: &input_ty,
-            n_inputs: controller.inputs.len(),
-            n_outputs: controller.outputs.len(),
-            arrays: lanes::lane_arrays(e.arrays().iter().map(|(_, len)| len).sum()),
-            statements: &e.statements,
-            results,
-            straight_line,
-            doc: String::new(),
-        },
-        &input_fields,
-    );
-    let (lane_helpers, lane_methods) = (&lanes.helpers, &lanes.methods);
+    let (lane_helpers, lane_methods) = if options.lanes {
+        let lanes = lane_items(
+            &e,
+            &lanes::LaneBody {
+                float: &float,
+                input_ty: &input_ty,
+                n_inputs: controller.inputs.len(),
+                n_outputs: controller.outputs.len(),
+                arrays: lanes::lane_arrays(e.arrays().iter().map(|(_, len)| len).sum()),
+                statements: &e.statements,
+                results,
+                straight_line,
+                doc: String::new(),
+            },
+            &input_fields,
+        );
+        (lanes.helpers, lanes.methods)
+    } else {
+        (TokenStream::new(), TokenStream::new())
+    };
 
     Ok(quote! {
         #type_doc

@@ -9,10 +9,10 @@ use simba::simd::AutoSimd;
 use crate::lanes::{Lanes, Real, LANE_COUNT};
 use crate::Vehicle;
 
-fuzzy_controller!(pub Lateral = "../rules/quad_position.fz" :: lateral);
-fuzzy_controller!(pub Vertical = "../rules/quad_position.fz" :: vertical);
-fuzzy_controller!(pub Tilt = "../rules/quad_attitude.fz" :: tilt);
-fuzzy_controller!(pub Yaw = "../rules/quad_attitude.fz" :: yaw);
+fuzzy_controller!(pub Lateral = "../rules/quad_position.fz" :: lateral, lanes);
+fuzzy_controller!(pub Vertical = "../rules/quad_position.fz" :: vertical, lanes);
+fuzzy_controller!(pub Tilt = "../rules/quad_attitude.fz" :: tilt, lanes);
+fuzzy_controller!(pub Yaw = "../rules/quad_attitude.fz" :: yaw, lanes);
 
 /// The rule bases as [`CascadeLaws`]; no state of its own.
 #[derive(Debug, Clone, Copy, Default)]

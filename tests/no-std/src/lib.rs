@@ -7,10 +7,10 @@
 
 use fuzzy_macros::fuzzy_controller;
 
-fuzzy_controller!(pub Pd = "../../rules/pd.fz");
-fuzzy_controller!(pub Pd32 = "../../rules/pd.fz", f32);
-fuzzy_controller!(pub Hedged = "../fz/coverage.fz" :: ops_min);
-fuzzy_controller!(pub Defuzzifiers = "../fz/coverage.fz" :: defuzz_min_max, f32);
+fuzzy_controller!(pub Pd = "../../rules/pd.fz", lanes);
+fuzzy_controller!(pub Pd32 = "../../rules/pd.fz", f32, lanes);
+fuzzy_controller!(pub Hedged = "../fz/coverage.fz" :: ops_min, lanes);
+fuzzy_controller!(pub Defuzzifiers = "../fz/coverage.fz" :: defuzz_min_max, f32, lanes);
 
 /// One evaluation of each controller, so that every generated function is type-checked in use.
 pub fn evaluate_all(x: f32) -> f32 {

@@ -14,12 +14,14 @@ use crate::common::{load, select, EXIT_ERRORS, EXIT_USAGE};
     long_about = "Print the Rust code that `fuzzy_controller!` generates for a controller, \
         formatted with prettyplease.\n\n\
         The output is what `fuzzy_controller!(pub NAME = \"FILE\" :: CONTROLLER)` expands to: \
-        the type NAME with its constants, `eval` and `eval_traced`, the NAMEInput and \
+        the type NAME with its constants, `eval` and `eval_traced` (and `eval_lanes` with \
+        --lanes), the NAMEInput and \
         NAMEOutput structs, and the `include_bytes!` of the file's absolute path that ties it to \
         the build.",
     after_help = "Examples:\n  \
         fuzzc expand rules/pd.fz                     type `Pd`, f64\n  \
         fuzzc expand rules/pd.fz --f32 --name Pd32   as `fuzzy_controller!(pub Pd32 = \"rules/pd.fz\", f32)`\n  \
+        fuzzc expand rules/pd.fz --lanes             with `eval_lanes::<N>`\n  \
         fuzzc expand many.fz --controller altitude\n\n\
         Exit codes: 0 printed, 2 the file cannot be read, has errors or uses a construct the \
         generator does not support, 64 bad arguments (unknown controller, bad type name)."
@@ -33,6 +35,9 @@ pub struct Args {
     /// Generate `f32` code instead of `f64`.
     #[arg(long)]
     f32: bool,
+    /// Generate `eval_lanes` too (as the macro's `lanes` flag does).
+    #[arg(long)]
+    lanes: bool,
     /// The generated type's name [default: the controller's name in UpperCamelCase].
     #[arg(long, value_name = "TYPE")]
     name: Option<String>,
@@ -55,6 +60,7 @@ pub fn run(args: &Args) -> ExitCode {
         type_name,
         visibility: quote::quote!(pub),
         float: if args.f32 { Float::F32 } else { Float::F64 },
+        lanes: args.lanes,
         // As the macro does: the file's absolute path, tied to the build by `include_bytes!`.
         source_path: std::fs::canonicalize(&args.file)
             .ok()
