@@ -262,36 +262,27 @@ where
     run::fly_lanes(vehicle, &mut fleet, controller, config)
 }
 
-/// The batch loop compiled for AVX-512F.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-unsafe fn fly_batch_avx512<C, D, S>(
-    vehicle: &Vehicle,
-    fleet: &mut run::Batch<'_, D, S>,
-    controller: &mut C,
-    config: &MissionConfig,
-) -> Result<[Flight; LANE_COUNT], MissionError>
-where
-    C: Controller<Lanes> + ?Sized,
-    D: Disturbance,
-    S: Sensor,
-{
-    run::fly_lanes(vehicle, fleet, controller, config)
+/// Defines the batch loop compiled for one instruction set.
+macro_rules! batch_loop_for {
+    ($name:ident, $feature:literal) => {
+        #[doc = concat!("The batch loop compiled for ", $feature, ".")]
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $feature)]
+        unsafe fn $name<C, D, S>(
+            vehicle: &Vehicle,
+            fleet: &mut run::Batch<'_, D, S>,
+            controller: &mut C,
+            config: &MissionConfig,
+        ) -> Result<[Flight; LANE_COUNT], MissionError>
+        where
+            C: Controller<Lanes> + ?Sized,
+            D: Disturbance,
+            S: Sensor,
+        {
+            run::fly_lanes(vehicle, fleet, controller, config)
+        }
+    };
 }
 
-/// The batch loop compiled for AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn fly_batch_avx2<C, D, S>(
-    vehicle: &Vehicle,
-    fleet: &mut run::Batch<'_, D, S>,
-    controller: &mut C,
-    config: &MissionConfig,
-) -> Result<[Flight; LANE_COUNT], MissionError>
-where
-    C: Controller<Lanes> + ?Sized,
-    D: Disturbance,
-    S: Sensor,
-{
-    run::fly_lanes(vehicle, fleet, controller, config)
-}
+batch_loop_for!(fly_batch_avx512, "avx512f");
+batch_loop_for!(fly_batch_avx2, "avx2");
