@@ -37,10 +37,6 @@ pub trait Gather: Sized {
     fn gather(items: &[Self::Single; LANE_COUNT]) -> Self;
     /// The value in lane `i`.
     fn lane(&self, i: usize) -> Self::Single;
-    /// Every lane holds `item`.
-    fn splat_all(item: &Self::Single) -> Self {
-        Self::gather(&[*item; LANE_COUNT])
-    }
 }
 
 impl Gather for Lanes {

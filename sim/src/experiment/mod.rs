@@ -348,22 +348,15 @@ where
                     run,
                 }
             };
-            let mut parts = Vec::with_capacity(LANE_COUNT);
+            let mut plans = Vec::with_capacity(LANE_COUNT);
+            let (mut disturbances, mut sensors) = (Vec::new(), Vec::new());
             for i in 0..LANE_COUNT {
-                parts.push(draw_run(draw, job(i), &setup)?);
+                let (plan, parts) = draw_run(draw, job(i), &setup)?;
+                plans.push(plan);
+                disturbances.push(parts.disturbance);
+                sensors.push(parts.sensor);
             }
-            let plans: [StraightLine; LANE_COUNT] = std::array::from_fn(|i| parts[i].0);
-            let mut setups = parts.into_iter().map(|(_, setup)| setup);
-            let mut take = || setups.next().expect("one setup a lane");
-            let (mut disturbances, mut sensors): (Vec<D>, Vec<S>) = (0..LANE_COUNT)
-                .map(|_| {
-                    let RunSetup {
-                        disturbance,
-                        sensor,
-                    } = take();
-                    (disturbance, sensor)
-                })
-                .unzip();
+            let plans: [StraightLine; LANE_COUNT] = std::array::from_fn(|i| plans[i]);
             let (disturbances, sensors) = (as_lanes(&mut disturbances), as_lanes(&mut sensors));
             let mut controller = batch_controllers[*c].clone();
             let flights = fly_batch(
