@@ -1,11 +1,13 @@
-//! Cost of the physics: one `derivative` and one `rk4_step` for each vehicle preset, and one
-//! `rk4_step_lanes` (eight flights) beside eight scalar `rk4_step`s on the same flights.
+//! Cost of the physics: one `derivative` and one RK4 step for each vehicle preset, and one lane
+//! step (eight flights) beside eight scalar steps on the same flights. Steps use a prepared
+//! [`Stepper`], as the mission loop does; `rk4_step` (preparing one per call) is shown beside.
+//! `cargo bench -p sim --bench physics -- --warm-up-time 1 --measurement-time 2`
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use nalgebra::{UnitQuaternion, Vector3, Vector4};
-use sim::integrate::{rk4_step_baseline, rk4_step_lanes_at, LaneLevel};
+use sim::integrate::{rk4_step_baseline, LaneLevel};
 use sim::lanes::{Gather, Lanes, LANE_COUNT};
-use sim::{derivative, rk4_step, rk4_step_lanes, Environment, RotorCommand, State, Vehicle};
+use sim::{derivative, rk4_step, Environment, RotorCommand, State, Stepper, Vehicle};
 
 fn physics(c: &mut Criterion) {
     for vehicle in [
@@ -29,6 +31,10 @@ fn physics(c: &mut Criterion) {
         };
         c.bench_function(&format!("derivative/{}", vehicle.name), |b| {
             b.iter(|| derivative(black_box(&vehicle), black_box(&state), &command, &env))
+        });
+        let stepper = Stepper::<f64>::new(&vehicle);
+        c.bench_function(&format!("step/{}", vehicle.name), |b| {
+            b.iter(|| black_box(&stepper).step(black_box(&state), &command, &env, 0.001))
         });
         c.bench_function(&format!("rk4_step/{}", vehicle.name), |b| {
             b.iter(|| {
@@ -76,26 +82,18 @@ fn lanes(
         RotorCommand::gather(&commands),
         Environment::gather(&envs),
     );
-    c.bench_function(&format!("rk4_step_lanes/{}", vehicle.name), |b| {
+    let stepper = Stepper::<Lanes>::new(vehicle);
+    c.bench_function(&format!("step_lanes/{}", vehicle.name), |b| {
         b.iter(|| {
-            let v = black_box(vehicle);
-            rk4_step_lanes(
-                v,
-                black_box(&state_lanes),
-                &command_lanes,
-                &env_lanes,
-                0.001,
-            )
+            black_box(&stepper).step(black_box(&state_lanes), &command_lanes, &env_lanes, 0.001)
         })
     });
     for level in [LaneLevel::Avx512, LaneLevel::Avx2, LaneLevel::Baseline] {
         if level.is_supported() {
-            c.bench_function(&format!("rk4_step_lanes_{level:?}/{}", vehicle.name), |b| {
+            c.bench_function(&format!("step_lanes_{level:?}/{}", vehicle.name), |b| {
                 b.iter(|| {
-                    let v = black_box(vehicle);
-                    rk4_step_lanes_at(
+                    black_box(&stepper).step_at(
                         level,
-                        v,
                         black_box(&state_lanes),
                         &command_lanes,
                         &env_lanes,
@@ -105,12 +103,12 @@ fn lanes(
             });
         }
     }
-    c.bench_function(&format!("rk4_step_x8/{}", vehicle.name), |b| {
+    let single = Stepper::<f64>::new(vehicle);
+    c.bench_function(&format!("step_x8/{}", vehicle.name), |b| {
         b.iter(|| {
-            let v = black_box(vehicle);
-            let states = black_box(&states);
+            let (stepper, states) = (black_box(&single), black_box(&states));
             let out: [State; LANE_COUNT] =
-                std::array::from_fn(|i| rk4_step(v, &states[i], &commands[i], &envs[i], 0.001));
+                std::array::from_fn(|i| stepper.step(&states[i], &commands[i], &envs[i], 0.001));
             out
         })
     });

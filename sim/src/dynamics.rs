@@ -26,10 +26,15 @@ impl<T: Real> RotorCommand<T> {
     /// This command clamped to the vehicle's speed limits (NaN stays NaN, so divergence shows).
     #[inline(always)]
     pub fn clamped(&self, vehicle: &Vehicle) -> Vector4<T> {
-        let (min, max) = (
+        self.clamped_to(
             T::all(vehicle.rotor_speed_min),
             T::all(vehicle.rotor_speed_max),
-        );
+        )
+    }
+
+    /// This command clamped to `[min, max]`, as [`RotorCommand::clamped`].
+    #[inline(always)]
+    pub(crate) fn clamped_to(&self, min: T, max: T) -> Vector4<T> {
         // Comparisons and per-lane selects, not min/max (which drop a NaN) or clamp (which
         // panics on bad limits): below min gives min, else above max gives max, else w.
         self.0
@@ -159,8 +164,8 @@ impl Aero {
     }
 }
 
-/// Everything about the vehicle the dynamics use, computed once per step in `f64` and splatted
-/// to every lane: reciprocals (so the four derivative evaluations multiply instead of divide),
+/// Everything about the vehicle the dynamics use, computed once in `f64` (per flight, by
+/// [`crate::integrate::Stepper`]) and splatted to every lane: reciprocals (so the four derivative evaluations multiply instead of divide),
 /// the rotor geometry and the drag model's coefficients (zero where the model has none).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct StepConstants<T: Scalar> {
@@ -192,6 +197,14 @@ pub(crate) struct StepConstants<T: Scalar> {
     /// Linear drag: K_v and K_w.
     translational: Vector3<T>,
     rotational: Vector3<T>,
+    /// Linear drag as `K_v = k_x I + (k_y - k_x) e2 e2^T + (k_z - k_x) e3 e3^T`: the extra
+    /// coefficients along body y and z, and whether the one along y is zero (a vehicle
+    /// symmetric about z, as every preset; then body y's direction is not needed).
+    translational_extra: (T, T),
+    axial: bool,
+    /// The rotor speed limits the command is clamped to.
+    pub speed_min: T,
+    pub speed_max: T,
     /// One of the [`Aero`] kinds.
     pub aero: u8,
 }
@@ -242,6 +255,13 @@ impl<T: Real> StepConstants<T> {
             k_flap: T::all(rotorpy[3]),
             translational: splat3(&translational),
             rotational: splat3(&rotational),
+            translational_extra: (
+                T::all(translational.y - translational.x),
+                T::all(translational.z - translational.x),
+            ),
+            axial: translational.y == translational.x,
+            speed_min: T::all(vehicle.rotor_speed_min),
+            speed_max: T::all(vehicle.rotor_speed_max),
             aero: Aero::of(vehicle),
         };
         if T::LANES > 1 {
@@ -368,6 +388,12 @@ fn transposed_times<T: Real>(m: &Matrix3<T>, v: &Vector3<T>) -> Vector3<T> {
     Vector3::new(column(0), column(1), column(2))
 }
 
+/// `a . b`, as nalgebra's `dot`: (a_x b_x + a_y b_y) + a_z b_z.
+#[inline(always)]
+fn dot<T: Real>(a: &Vector3<T>, b: &Vector3<T>) -> T {
+    a.x * b.x + a.y * b.y + a.z * b.z
+}
+
 /// `a x b`, as nalgebra's `cross`.
 #[inline(always)]
 fn cross<T: Real>(a: &Vector3<T>, b: &Vector3<T>) -> Vector3<T> {
@@ -424,6 +450,46 @@ pub(crate) fn rotation_of<T: Real>(q: &Quaternion<T>) -> Matrix3<T> {
     )
 }
 
+/// Force in the world frame and moment in the body frame under the paper's linear drag,
+/// without the rotation matrix: the thrust acts along body z (`b3`), and the drag
+/// `-R K_v R^T u` of the airspeed `u` is `-(k_x u + (k_y - k_x)(b2 . u) b2 + (k_z - k_x)(b3 . u) b3)`
+/// since `R R^T = I`. Half the operations of rotating the airspeed in and the force out; equal
+/// to [`wrench`]'s result up to rounding.
+#[inline(always)]
+fn linear_drag_world<T: Real>(
+    c: &StepConstants<T>,
+    q: &Quaternion<T>,
+    velocity: &Vector3<T>,
+    rates: &Vector3<T>,
+    rotors: &Vector4<T>,
+    wind: &Vector3<T>,
+) -> (Vector3<T>, Vector3<T>) {
+    let (w, x, y, z) = (q.w, q.i, q.j, q.k);
+    // Columns of the rotation matrix of q / |q| (see `rotation_of`), in the form
+    // `1 - 2 s (..)` on the diagonal.
+    let two_s = T::all(2.0) / (w * w + x * x + y * y + z * z);
+    let one = T::one();
+    let b3 = Vector3::new(
+        two_s * (x * z + w * y),
+        two_s * (y * z - w * x),
+        one - two_s * (x * x + y * y),
+    );
+    let u = velocity - wind;
+    let (k_y, k_z) = c.translational_extra;
+    let mut drag = u * c.translational.x + b3 * (k_z * dot(&b3, &u));
+    if !c.axial {
+        let b2 = Vector3::new(
+            two_s * (x * y - w * z),
+            one - two_s * (x * x + z * z),
+            two_s * (y * z + w * x),
+        );
+        drag += b2 * (k_y * dot(&b2, &u));
+    }
+    let (thrust, mut moment) = thrust_only(c, rotors);
+    moment -= c.rotational.component_mul(rates);
+    (b3 * thrust.z - drag, moment)
+}
+
 /// The derivative with everything precomputed that does not change within a step: the
 /// (possibly non-unit) quaternion, the reciprocals and the already clamped command.
 #[allow(clippy::too_many_arguments)]
@@ -437,10 +503,15 @@ pub(crate) fn derivative_raw<T: Real, const AERO: u8>(
     command: &Vector4<T>,
     env: &Environment<T>,
 ) -> StateDerivative<T> {
-    let rotation = rotation_of(attitude);
-    let airspeed = transposed_times(&rotation, &(velocity - env.wind));
-    let (force, moment) = wrench::<T, AERO>(constants, rates, rotors, &airspeed);
-    let mut acceleration = (times(&rotation, &force) + env.external_force) * constants.inverse_mass;
+    let (world_force, moment) = if AERO & Aero::DRAG == Aero::LINEAR {
+        linear_drag_world(constants, attitude, velocity, rates, rotors, &env.wind)
+    } else {
+        let rotation = rotation_of(attitude);
+        let airspeed = transposed_times(&rotation, &(velocity - env.wind));
+        let (force, moment) = wrench::<T, AERO>(constants, rates, rotors, &airspeed);
+        (times(&rotation, &force), moment)
+    };
+    let mut acceleration = (world_force + env.external_force) * constants.inverse_mass;
     acceleration.z -= constants.gravity;
     let diagonal = AERO & Aero::DIAGONAL != 0;
     let gyroscopic = cross(rates, &inertia_times(diagonal, &constants.inertia, rates));

@@ -34,6 +34,40 @@ impl<T: Real> Stage<T> {
     }
 }
 
+/// A vehicle prepared for RK4 steps: the reciprocals, inverse inertia, rotor geometry, drag
+/// coefficients and speed limits every step uses, computed once instead of once a step (for a
+/// batch that was a sixth of the step's time). `T` is `f64` for one flight or [`Lanes`] for a
+/// batch; [`rk4_step`] and [`rk4_step_lanes`] prepare one for a single step.
+#[derive(Clone, Copy, Debug)]
+pub struct Stepper<T: Scalar = f64> {
+    constants: StepConstants<T>,
+}
+
+impl<T: Real> Stepper<T> {
+    /// The stepper of `vehicle` (not validated: a singular inertia gives NaN derivatives, so an
+    /// invalid vehicle diverges visibly instead of panicking).
+    pub fn new(vehicle: &Vehicle) -> Self {
+        Stepper {
+            constants: StepConstants::of(vehicle),
+        }
+    }
+}
+
+impl Stepper {
+    /// One RK4 step; see [`rk4_step`].
+    #[inline]
+    pub fn step(&self, state: &State, command: &RotorCommand, env: &Environment, dt: f64) -> State {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU supports AVX2, checked just above.
+                return unsafe { rk4_step_avx2(&self.constants, state, command, env, dt) };
+            }
+        }
+        rk4_step_generic(&self.constants, state, command, env, dt, Inline)
+    }
+}
+
 /// One RK4 step of length `dt` (s, > 0; the mission and replay loops validate it) with the
 /// command and environment held constant over the step (zero-order hold, as rotorpy's `step`).
 /// The command is clamped to the speed limits once, and the quaternion is renormalised at the end.
@@ -41,6 +75,7 @@ impl<T: Real> Stage<T> {
 /// On x86-64 CPUs with AVX2 the same code runs compiled for AVX2 (wider registers, three-operand
 /// instructions; about a quarter fewer instructions). Rust never fuses or reorders floating-point
 /// operations, so both builds give bit-identical results ([`rk4_step_baseline`] is the other one).
+/// A loop over many steps should prepare a [`Stepper`] once instead.
 pub fn rk4_step(
     vehicle: &Vehicle,
     state: &State,
@@ -48,27 +83,20 @@ pub fn rk4_step(
     env: &Environment,
     dt: f64,
 ) -> State {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { rk4_step_avx2(vehicle, state, command, env, dt) };
-        }
-    }
-    rk4_step_baseline(vehicle, state, command, env, dt)
+    Stepper::<f64>::new(vehicle).step(state, command, env, dt)
 }
 
 /// [`rk4_step`] compiled with AVX2 enabled.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn rk4_step_avx2(
-    vehicle: &Vehicle,
+    constants: &StepConstants<f64>,
     state: &State,
     command: &RotorCommand,
     env: &Environment,
     dt: f64,
 ) -> State {
-    rk4_step_baseline(vehicle, state, command, env, dt)
+    rk4_step_generic(constants, state, command, env, dt, Inline)
 }
 
 /// [`rk4_step`] compiled for the baseline target only (no AVX2 dispatch); bit-identical to it.
@@ -80,7 +108,7 @@ pub fn rk4_step_baseline(
     env: &Environment,
     dt: f64,
 ) -> State {
-    rk4_step_generic(vehicle, state, command, env, dt, Inline)
+    rk4_step_generic(&StepConstants::of(vehicle), state, command, env, dt, Inline)
 }
 
 /// How the RK4 stages evaluate the derivative: inline, or (for lanes) as a call to a function
@@ -214,16 +242,15 @@ lane_evaluator!(Avx2Calls, derivative_avx2, derivative_at_avx2, "avx2");
 /// `f64` and splatted, so every lane performs exactly the scalar step's operations.
 #[inline(always)]
 fn rk4_step_generic<T: Real, E: Evaluate<T>>(
-    vehicle: &Vehicle,
+    constants: &StepConstants<T>,
     state: &State<T>,
     command: &RotorCommand<T>,
     env: &Environment<T>,
     dt: f64,
     evaluate: E,
 ) -> State<T> {
-    let constants = StepConstants::<T>::of(vehicle);
-    let command = command.clamped(vehicle);
-    with_aero!(constants.aero, K => rk4::<T, K, E>(&constants, state, &command, env, dt, evaluate))
+    let command = command.clamped_to(constants.speed_min, constants.speed_max);
+    with_aero!(constants.aero, K => rk4::<T, K, E>(constants, state, &command, env, dt, evaluate))
 }
 
 /// The RK4 step proper, for one drag-model kind.
@@ -279,9 +306,10 @@ pub fn rk4_steps(
     dt: f64,
     steps: usize,
 ) -> State {
+    let stepper = Stepper::<f64>::new(vehicle);
     let mut s = *state;
     for _ in 0..steps {
-        s = rk4_step(vehicle, &s, command, env, dt);
+        s = stepper.step(&s, command, env, dt);
     }
     s
 }
@@ -328,9 +356,53 @@ impl LaneLevel {
     }
 }
 
+impl Stepper<Lanes> {
+    /// One RK4 step for [`crate::lanes::LANE_COUNT`] flights; see [`rk4_step_lanes`].
+    #[inline]
+    pub fn step(
+        &self,
+        state: &State<Lanes>,
+        command: &RotorCommand<Lanes>,
+        env: &Environment<Lanes>,
+        dt: f64,
+    ) -> State<Lanes> {
+        // Detection is cached by std (an atomic load and a test), cheap beside the step.
+        self.step_at(LaneLevel::detect(), state, command, env, dt)
+            .expect("the detected level is supported")
+    }
+
+    /// [`Stepper::step`] on the given instruction set, or `None` when the CPU lacks it (for
+    /// tests and benchmarks comparing the levels).
+    #[doc(hidden)]
+    #[inline]
+    pub fn step_at(
+        &self,
+        level: LaneLevel,
+        state: &State<Lanes>,
+        command: &RotorCommand<Lanes>,
+        env: &Environment<Lanes>,
+        dt: f64,
+    ) -> Option<State<Lanes>> {
+        if !level.is_supported() {
+            return None;
+        }
+        let c = &self.constants;
+        Some(match level {
+            // SAFETY: the CPU supports the level's features, checked just above.
+            #[cfg(target_arch = "x86_64")]
+            LaneLevel::Avx512 => unsafe { rk4_step_lanes_avx512(c, state, command, env, dt) },
+            // SAFETY: as above.
+            #[cfg(target_arch = "x86_64")]
+            LaneLevel::Avx2 => unsafe { rk4_step_lanes_avx2(c, state, command, env, dt) },
+            _ => rk4_step_lanes_baseline(c, state, command, env, dt),
+        })
+    }
+}
+
 /// One RK4 step of length `dt` for [`crate::lanes::LANE_COUNT`] flights of the same vehicle at
 /// once: lane `i` of the result is bit-identical to [`rk4_step`] on lane `i`'s state, command
 /// and environment. Runs on the widest instruction set the CPU has (AVX-512F, AVX2, baseline).
+/// A loop over many steps should prepare a [`Stepper`] once instead.
 pub fn rk4_step_lanes(
     vehicle: &Vehicle,
     state: &State<Lanes>,
@@ -338,15 +410,11 @@ pub fn rk4_step_lanes(
     env: &Environment<Lanes>,
     dt: f64,
 ) -> State<Lanes> {
-    // Detection is cached by std (an atomic load and a test), cheap beside the step.
-    rk4_step_lanes_at(LaneLevel::detect(), vehicle, state, command, env, dt)
-        .expect("the detected level is supported")
+    Stepper::<Lanes>::new(vehicle).step(state, command, env, dt)
 }
 
-/// [`rk4_step_lanes`] on the given instruction set, or `None` when the CPU lacks it (for tests
-/// and benchmarks comparing the levels).
+/// [`rk4_step_lanes`] on the given instruction set, or `None` when the CPU lacks it.
 #[doc(hidden)]
-#[inline]
 pub fn rk4_step_lanes_at(
     level: LaneLevel,
     vehicle: &Vehicle,
@@ -355,55 +423,44 @@ pub fn rk4_step_lanes_at(
     env: &Environment<Lanes>,
     dt: f64,
 ) -> Option<State<Lanes>> {
-    if !level.is_supported() {
-        return None;
-    }
-    Some(match level {
-        // SAFETY: the CPU supports the level's features, checked just above.
-        #[cfg(target_arch = "x86_64")]
-        LaneLevel::Avx512 => unsafe { rk4_step_lanes_avx512(vehicle, state, command, env, dt) },
-        // SAFETY: as above.
-        #[cfg(target_arch = "x86_64")]
-        LaneLevel::Avx2 => unsafe { rk4_step_lanes_avx2(vehicle, state, command, env, dt) },
-        _ => rk4_step_lanes_baseline(vehicle, state, command, env, dt),
-    })
+    Stepper::<Lanes>::new(vehicle).step_at(level, state, command, env, dt)
 }
 
-/// [`rk4_step_lanes`] compiled with AVX-512F enabled.
+/// The lane step compiled with AVX-512F enabled.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 unsafe fn rk4_step_lanes_avx512(
-    vehicle: &Vehicle,
+    constants: &StepConstants<Lanes>,
     state: &State<Lanes>,
     command: &RotorCommand<Lanes>,
     env: &Environment<Lanes>,
     dt: f64,
 ) -> State<Lanes> {
-    rk4_step_generic(vehicle, state, command, env, dt, Avx512Calls)
+    rk4_step_generic(constants, state, command, env, dt, Avx512Calls)
 }
 
-/// [`rk4_step_lanes`] compiled with AVX2 enabled (not FMA: Rust does not fuse anyway, and
-/// results must match the other levels bit for bit).
+/// The lane step compiled with AVX2 enabled (not FMA: Rust does not fuse anyway, and results
+/// must match the other levels bit for bit).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn rk4_step_lanes_avx2(
-    vehicle: &Vehicle,
+    constants: &StepConstants<Lanes>,
     state: &State<Lanes>,
     command: &RotorCommand<Lanes>,
     env: &Environment<Lanes>,
     dt: f64,
 ) -> State<Lanes> {
-    rk4_step_generic(vehicle, state, command, env, dt, Avx2Calls)
+    rk4_step_generic(constants, state, command, env, dt, Avx2Calls)
 }
 
-/// [`rk4_step_lanes`] compiled for the baseline target.
+/// The lane step compiled for the baseline target.
 #[inline(never)]
 fn rk4_step_lanes_baseline(
-    vehicle: &Vehicle,
+    constants: &StepConstants<Lanes>,
     state: &State<Lanes>,
     command: &RotorCommand<Lanes>,
     env: &Environment<Lanes>,
     dt: f64,
 ) -> State<Lanes> {
-    rk4_step_generic(vehicle, state, command, env, dt, Inline)
+    rk4_step_generic(constants, state, command, env, dt, Inline)
 }

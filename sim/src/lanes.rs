@@ -23,10 +23,63 @@ pub trait Real: SimdRealField<Element = f64> + Copy {
     fn all(value: f64) -> Self {
         Self::splat(value)
     }
+
+    /// Runs `work`: inline for `f64`; for [`Lanes`], in a function of its own compiled for the
+    /// widest instruction set the CPU has (see [`on_widest`]).
+    #[inline(always)]
+    fn out_of_line<R>(work: impl FnOnce() -> R) -> R {
+        work()
+    }
 }
 
 impl Real for f64 {}
-impl Real for Lanes {}
+impl Real for Lanes {
+    #[inline(always)]
+    fn out_of_line<R>(work: impl FnOnce() -> R) -> R {
+        on_widest(work)
+    }
+}
+
+/// Runs `work` (which should be `#[inline(always)]`, as closures passed here are) in a function
+/// compiled for AVX-512F, AVX2 or the baseline, whichever is the widest the CPU has. Lane code
+/// relies on LLVM's SLP vectoriser to turn `[f64; 8]` arithmetic into vector instructions; in a
+/// large function it also merges unrelated statements and then shuffles between the layouts,
+/// so the hot parts (the fuzzy surfaces, the controller) are compiled on their own. The results
+/// are bit-identical at every level (no fused or reordered operations).
+#[inline(always)]
+pub fn on_widest<R>(work: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU supports AVX-512F, checked just above.
+            return unsafe { on_avx512(work) };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe { on_avx2(work) };
+        }
+    }
+    on_baseline(work)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline(never)]
+unsafe fn on_avx512<R>(work: impl FnOnce() -> R) -> R {
+    work()
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline(never)]
+unsafe fn on_avx2<R>(work: impl FnOnce() -> R) -> R {
+    work()
+}
+
+#[inline(never)]
+fn on_baseline<R>(work: impl FnOnce() -> R) -> R {
+    work()
+}
 
 /// Moves per-flight values into lanes and back: `gather` lane `i` from `items[i]`, `lane(i)`
 /// takes it out again.

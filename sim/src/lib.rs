@@ -26,7 +26,7 @@ pub mod vehicle;
 pub use dynamics::{body_wrench, derivative, RotorCommand};
 pub use environment::{Disturbance, Environment};
 pub use error::SimError;
-pub use integrate::{rk4_step, rk4_step_lanes, DEFAULT_DT};
+pub use integrate::{rk4_step, rk4_step_lanes, Stepper, DEFAULT_DT};
 pub use replay::{read_command_csv, replay, write_trajectory_csv};
 pub use sensor::{Measurement, Sensor};
 pub use state::{State, StateDerivative};

@@ -15,7 +15,7 @@ use nalgebra::Vector4;
 use crate::dynamics::RotorCommand;
 use crate::environment::Environment;
 use crate::error::{validate_time_step, SimError};
-use crate::integrate::rk4_step;
+use crate::integrate::Stepper;
 use crate::state::State;
 use crate::vehicle::Vehicle;
 
@@ -109,13 +109,14 @@ pub fn replay_in(
     let mut out = Vec::with_capacity(samples as usize);
     let mut state = *initial;
     let mut current = 0;
+    let stepper = Stepper::<f64>::new(vehicle);
     out.push((start, state));
     for k in 0..steps {
         let t = start + k as f64 * dt;
         while current + 1 < commands.len() && commands[current + 1].0 <= t + 1e-9 * dt {
             current += 1;
         }
-        state = rk4_step(vehicle, &state, &RotorCommand(commands[current].1), env, dt);
+        state = stepper.step(&state, &RotorCommand(commands[current].1), env, dt);
         let done = k + 1;
         if done % every == 0 || done == steps {
             out.push((start + done as f64 * dt, state));

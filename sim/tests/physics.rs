@@ -520,3 +520,54 @@ fn avx2_dispatch_is_bit_identical_to_the_baseline_build() {
         assert_eq!(fast, slow, "{}", v.name);
     }
 }
+
+/// The linear drag is applied in the world frame without a rotation matrix (thrust along body
+/// z, drag `-R K_v R^T u`); it must agree with rotating the airspeed in, applying the body-frame
+/// wrench and rotating the force out, for the symmetric preset and for different K_v per axis.
+#[test]
+fn linear_drag_in_the_world_frame_matches_the_body_frame_wrench() {
+    let asymmetric = Vehicle {
+        drag: DragModel::Linear {
+            translational: Vector3::new(3.6, 1.5, 7.0),
+            rotational: Vector3::new(0.52, 0.4, 0.5),
+        },
+        ..Vehicle::paper()
+    };
+    for v in [Vehicle::paper(), asymmetric] {
+        for k in 0..20 {
+            let f = k as f64;
+            let state = State {
+                position: Vector3::new(1.0, 2.0, 3.0),
+                velocity: Vector3::new(4.0 - 0.3 * f, -2.0 + 0.2 * f, 1.5 - 0.1 * f),
+                attitude: UnitQuaternion::from_euler_angles(0.3 - 0.05 * f, -0.7 + 0.06 * f, f),
+                body_rates: Vector3::new(0.4, -1.3 + 0.1 * f, 0.2),
+                rotor_speeds: Vector4::new(250.0, 262.0, 240.0 + f, 255.0),
+            };
+            let env = Environment {
+                wind: Vector3::new(3.0, -1.0 + 0.1 * f, 0.5),
+                external_force: Vector3::new(10.0, -f, 2.0),
+            };
+            let d = derivative(&v, &state, &RotorCommand(state.rotor_speeds), &env);
+            let r = state.attitude.to_rotation_matrix();
+            let airspeed = r.transpose() * (state.velocity - env.wind);
+            let (force, moment) =
+                sim::body_wrench(&v, &state.body_rates, &state.rotor_speeds, &airspeed);
+            let expected = (r * force + env.external_force) / v.mass - Vector3::z() * v.gravity;
+            assert!(
+                (d.velocity - expected).norm() < 1e-12 * expected.norm().max(1.0),
+                "{} case {k}: {:?} against {:?}",
+                v.name,
+                d.velocity,
+                expected
+            );
+            let w = state.body_rates;
+            let expected_rates =
+                v.inertia.try_inverse().unwrap() * (moment - w.cross(&(v.inertia * w)));
+            assert!(
+                (d.body_rates - expected_rates).norm() < 1e-12 * expected_rates.norm().max(1.0),
+                "{} case {k}",
+                v.name
+            );
+        }
+    }
+}

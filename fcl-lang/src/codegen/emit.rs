@@ -165,7 +165,7 @@ impl Emitter {
             linear_inputs.push(self.bind(quote!(#x * #ok)));
             let mut terms = Vec::new();
             for t in &v.terms {
-                let m = membership(self, &t.shape, &quote!(#x));
+                let m = membership(self, &t.shape, &quote!(#x), (v.range.lo, v.range.hi));
                 terms.push(self.bind(quote!((#m) * #ok)));
             }
             memberships.push(terms);
@@ -368,11 +368,22 @@ impl Emitter {
     }
 }
 
-/// The membership of the (clamped, non-NaN) value `x` in `shape`, as an expression.
-pub(super) fn membership(e: &mut Emitter, shape: &Shape, x: &TokenStream) -> TokenStream {
+/// The membership of the non-NaN value `x` in `shape`, as an expression; `x` is known to lie in
+/// `domain` (the input's range once clamped), so a vertical edge at or beyond it is a constant 1.
+pub(super) fn membership(
+    e: &mut Emitter,
+    shape: &Shape,
+    x: &TokenStream,
+    domain: (f64, f64),
+) -> TokenStream {
     let l = |v: f64| e.lit(v);
     let (zero, one, half) = (l(0.0), l(1.0), l(0.5));
+    // A shoulder at the range's end (`triangle(lo, lo, b)`, the usual outer term) would
+    // otherwise compare the clamped value with its own bound, in every evaluation.
     let step_up = |a: f64, e: &Emitter| {
+        if a <= domain.0 {
+            return one.clone();
+        }
         let a_l = e.lit(a);
         quote!(select(#x >= #a_l, #one, #zero))
     };
@@ -386,6 +397,9 @@ pub(super) fn membership(e: &mut Emitter, shape: &Shape, x: &TokenStream) -> Tok
     };
     let falling = |c: f64, d: f64, e: &Emitter| {
         if c == d {
+            if d >= domain.1 {
+                return one.clone();
+            }
             let d = e.lit(d);
             quote!(select(#x <= #d, #one, #zero))
         } else {

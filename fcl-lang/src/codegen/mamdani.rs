@@ -618,7 +618,9 @@ fn sampled(
     // The aggregated membership at `x`, folded in rule order as the engine does.
     let mut value = quote!(#zero);
     for (t, d) in conclusions {
-        let m = super::emit::membership(e, &o.variable.terms[*t].shape, &quote!(x));
+        // Grid points may round just outside the range: no domain is assumed.
+        let unbounded = (f64::NEG_INFINITY, f64::INFINITY);
+        let m = super::emit::membership(e, &o.variable.terms[*t].shape, &quote!(x), unbounded);
         let implied = match implication {
             Implication::Min => quote!(#d.at_most(#m)),
             Implication::Prod => quote!(#d * (#m)),

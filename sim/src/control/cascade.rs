@@ -21,7 +21,7 @@ use simba::simd::SimdBool;
 
 use super::estimator::{Estimate, Estimator, EstimatorSettings};
 use super::{Controller, Mixer, Reference};
-use crate::lanes::{atan2_first_quadrant, normalized, quat_mul, rotate, Real};
+use crate::lanes::{atan2_first_quadrant, quat_mul, rotate, Real};
 use crate::{Measurement, RotorCommand, Vehicle};
 
 /// Standard gravity used by the controllers, m/s^2 (rotorpy's value).
@@ -38,6 +38,21 @@ pub trait CascadeLaws<T = f64> {
     fn tilt(&self, angle_error: T, rate_error: T) -> T;
     /// Angular acceleration (rad/s^2) about body z from heading (rad) and yaw-rate errors.
     fn yaw(&self, angle_error: T, rate_error: T) -> T;
+
+    /// [`CascadeLaws::lateral`] on x and y at once. Override it when evaluating both together
+    /// is cheaper (the fuzzy laws evaluate them as one batch of twice the lanes).
+    #[inline(always)]
+    fn lateral_xy(&self, position_error: [T; 2], velocity_error: [T; 2]) -> [T; 2] {
+        let ([px, py], [vx, vy]) = (position_error, velocity_error);
+        [self.lateral(px, vx), self.lateral(py, vy)]
+    }
+
+    /// [`CascadeLaws::tilt`] about x and y at once, as [`CascadeLaws::lateral_xy`].
+    #[inline(always)]
+    fn tilt_xy(&self, angle_error: [T; 2], rate_error: [T; 2]) -> [T; 2] {
+        let ([ax, ay], [rx, ry]) = (angle_error, rate_error);
+        [self.tilt(ax, rx), self.tilt(ay, ry)]
+    }
 }
 
 /// Tuning of the parts of the cascade outside the control surfaces.
@@ -145,11 +160,8 @@ impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
         let bounded = |i: T| i.simd_max(T::all(-limit)).simd_min(T::all(limit));
         let i = self.integral + ep * T::all(dt);
         self.integral = Vector3::new(bounded(i.x), bounded(i.y), bounded(i.z));
-        let feedback = Vector3::new(
-            self.laws.lateral(ep.x, ev.x),
-            self.laws.lateral(ep.y, ev.y),
-            self.laws.vertical(ep.z, ev.z),
-        );
+        let [x, y] = self.laws.lateral_xy([ep.x, ep.y], [ev.x, ev.y]);
+        let feedback = Vector3::new(x, y, self.laws.vertical(ep.z, ev.z));
         let mut a = r.acceleration + feedback + self.integral * T::all(s.integral_gain);
         if s.disturbance_feedforward {
             a -= m.disturbance;
@@ -157,13 +169,16 @@ impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
         a.z += T::all(GRAVITY);
         let a_max = s.thrust_margin * self.max_thrust / self.mass;
         a.z = a.z.simd_max(T::all(s.min_vertical)).simd_min(T::all(a_max));
-        let horizontal = (a.x * a.x + a.y * a.y).simd_sqrt();
-        let room = (T::all(a_max * a_max) - a.z * a.z)
-            .simd_max(T::zero())
-            .simd_sqrt();
-        let allowed = (a.z * T::all(self.tan_max_tilt)).simd_min(room);
-        // Where the tilt limit binds, shrink the horizontal part (elsewhere the scale is 1).
-        let scale = (allowed / horizontal).select(horizontal.simd_gt(allowed), T::one());
+        // The horizontal part may be as long as the tilt limit and the thrust left over from
+        // the vertical part allow; compared squared (a.z > 0), so one square root is enough.
+        let horizontal_squared = a.x * a.x + a.y * a.y;
+        let tilt_bound = a.z * T::all(self.tan_max_tilt);
+        let room_squared = (T::all(a_max * a_max) - a.z * a.z).simd_max(T::zero());
+        let allowed_squared = (tilt_bound * tilt_bound).simd_min(room_squared);
+        // Where the limit binds, shrink the horizontal part (elsewhere the scale is 1).
+        let scale = (allowed_squared / horizontal_squared)
+            .simd_sqrt()
+            .select(horizontal_squared.simd_gt(allowed_squared), T::one());
         a.x *= scale;
         a.y *= scale;
         a
@@ -197,22 +212,26 @@ impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
     }
 }
 
-/// The attitude with body z along `b3` (unit, upward: the cascade keeps `b3.z > 0`) and
-/// heading `yaw`: the yaw rotation, then the shortest tilt from vertical to `b3` in the yawed
-/// frame. Trigonometry-free when every lane's heading is zero (then the heading rotation is
-/// exactly the identity, and lanes stay bit-identical to single flights).
+/// The attitude with body z along `a` (upward: the cascade keeps `a.z > 0`) and heading `yaw`:
+/// the yaw rotation, then the shortest tilt from vertical to `a` in the yawed frame. Returned
+/// scaled by a positive factor instead of normalised: [`rotation_vector`] does not depend on
+/// the scale, and skipping both normalisations takes two square roots and two divisions off
+/// the controller's longest chain. Trigonometry-free when every lane's heading is zero (then
+/// the heading rotation is exactly the identity, and lanes stay bit-identical to single
+/// flights).
 #[inline(always)]
-fn attitude_from_thrust<T: Real>(b3: &Vector3<T>, yaw: T) -> UnitQuaternion<T> {
+fn attitude_from_thrust<T: Real>(a: &Vector3<T>, yaw: T) -> Quaternion<T> {
     let (s, c) = if yaw.simd_eq(T::zero()).all() {
         (T::zero(), T::one())
     } else {
         (yaw * T::all(0.5)).simd_sin_cos()
     };
     let heading = UnitQuaternion::new_unchecked(Quaternion::new(c, T::zero(), T::zero(), s));
-    let local = rotate(&heading, b3, true);
-    // Shortest arc from z to `local`: axis z x local = (-local.y, local.x, 0).
-    let tilt = Quaternion::new(T::one() + local.z, -local.y, local.x, T::zero());
-    UnitQuaternion::new_unchecked(quat_mul(&heading, &normalized(&tilt)))
+    let local = rotate(&heading, a, true);
+    // Shortest arc from z to `local`, times |a| |2 cos(half the tilt)|: axis z x local =
+    // (-local.y, local.x, 0).
+    let tilt = Quaternion::new(a.norm() + local.z, -local.y, local.x, T::zero());
+    quat_mul(heading.quaternion(), &tilt)
 }
 
 /// `m v`, written out: nalgebra's general product is not inlined into the batch loop, and
@@ -223,7 +242,8 @@ fn times<T: Real>(m: &Matrix3<T>, v: &Vector3<T>) -> Vector3<T> {
     Vector3::new(row(0), row(1), row(2))
 }
 
-/// The rotation vector (axis times angle, rad) of `q`, taking the shorter way round.
+/// The rotation vector (axis times angle, rad) of `q` scaled by any positive factor, taking
+/// the shorter way round.
 #[inline(always)]
 fn rotation_vector<T: Real>(q: &Quaternion<T>) -> Vector3<T> {
     let flip = q.w.simd_lt(T::zero());
@@ -252,6 +272,22 @@ impl<L: CascadeLaws<T>, T: Real> Controller<T> for Cascade<L, T> {
         r: &Reference<T>,
         dt: f64,
     ) -> RotorCommand<T> {
+        T::out_of_line(
+            #[inline(always)]
+            || self.update(measurement, r, dt),
+        )
+    }
+}
+
+impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
+    /// [`Controller::command`], inlined into whatever compiles it.
+    #[inline(always)]
+    fn update(
+        &mut self,
+        measurement: &Measurement<T>,
+        r: &Reference<T>,
+        dt: f64,
+    ) -> RotorCommand<T> {
         let m = self
             .estimator
             .update(measurement, &self.commanded_accel, dt);
@@ -261,14 +297,13 @@ impl<L: CascadeLaws<T>, T: Real> Controller<T> for Cascade<L, T> {
         let thrust = (T::all(self.mass) * a.dot(&b3))
             .simd_max(T::zero())
             .simd_min(T::all(self.max_thrust));
-        let desired = attitude_from_thrust(&(a * (T::one() / a.norm())), r.yaw);
-        let error = rotation_vector(&quat_mul(&m.attitude.conjugate(), &desired));
+        let desired = attitude_from_thrust(&a, r.yaw);
+        let error = rotation_vector(&quat_mul(m.attitude.conjugate().quaternion(), &desired));
         let rate_error = -m.body_rates;
-        let alpha = Vector3::new(
-            self.laws.tilt(error.x, rate_error.x),
-            self.laws.tilt(error.y, rate_error.y),
-            self.laws.yaw(error.z, rate_error.z),
-        );
+        let [x, y] = self
+            .laws
+            .tilt_xy([error.x, error.y], [rate_error.x, rate_error.y]);
+        let alpha = Vector3::new(x, y, self.laws.yaw(error.z, rate_error.z));
         let w = m.body_rates;
         let torque = times(&self.inertia, &alpha) + w.cross(&times(&self.inertia, &w));
         let wanted = self.mixer.mix(thrust, &torque).0;

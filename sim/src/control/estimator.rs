@@ -95,13 +95,18 @@ impl Blends {
 }
 
 /// The estimator's memory between updates. All lanes of a batch start together, so "first
-/// update" and "history known" are the same for every lane and stay plain branches.
+/// update" and "history known" are the same for every lane and stay plain branches, on a count
+/// (not `Option`s: moving those through the batch loop cost shuffles).
 #[derive(Debug, Clone)]
 pub struct Estimator<T: Scalar = f64> {
     settings: EstimatorSettings,
     blends: Blends,
-    state: Option<Estimate<T>>,
-    history: [Option<Vector3<T>>; 2],
+    estimate: Estimate<T>,
+    /// The last two velocity measurements, newest first.
+    history: [Vector3<T>; 2],
+    /// Measurements folded in since the reset, counted up to 2: the estimate is valid from 1,
+    /// the history from 2.
+    seen: u8,
     second_difference: T,
 }
 
@@ -132,19 +137,26 @@ fn blend(h: f64, tau: f64) -> f64 {
 impl<T: Real> Estimator<T> {
     /// An estimator that has seen nothing yet.
     pub fn new(settings: EstimatorSettings) -> Self {
+        let zero = Vector3::zeros();
         Estimator {
             blends: Blends::new(0.0, &settings),
             settings,
-            state: None,
-            history: [None, None],
+            estimate: Estimate {
+                position: zero,
+                velocity: zero,
+                disturbance: zero,
+                attitude: UnitQuaternion::identity(),
+                body_rates: zero,
+            },
+            history: [zero; 2],
+            seen: 0,
             second_difference: T::zero(),
         }
     }
 
     /// Forgets everything (a new flight).
     pub fn reset(&mut self) {
-        self.state = None;
-        self.history = [None, None];
+        self.seen = 0;
         self.second_difference = T::zero();
     }
 
@@ -156,11 +168,12 @@ impl<T: Real> Estimator<T> {
 
     #[inline(always)]
     fn track_noise(&mut self, velocity: &Vector3<T>) {
-        if let [Some(v1), Some(v2)] = self.history {
+        if self.seen >= 2 {
+            let [v1, v2] = self.history;
             let d2 = (velocity - v1 * T::all(2.0) + v2).norm_squared() * T::all(1.0 / 3.0);
             self.second_difference += (d2 - self.second_difference) * T::all(self.blends.noise);
         }
-        self.history = [Some(*velocity), self.history[0]];
+        self.history = [*velocity, self.history[0]];
     }
 
     /// Folds in the measurement `m`, taken `h` seconds after the previous one, with
@@ -172,17 +185,19 @@ impl<T: Real> Estimator<T> {
             self.blends = Blends::new(h, &s);
         }
         self.track_noise(&m.velocity);
-        let Some(mut e) = self.state else {
-            let first = Estimate {
+        let first = self.seen == 0;
+        self.seen = (self.seen + 1).min(2);
+        if first {
+            self.estimate = Estimate {
                 position: m.position,
                 velocity: m.velocity,
                 disturbance: Vector3::zeros(),
                 attitude: m.attitude,
                 body_rates: m.body_rates,
             };
-            self.state = Some(first);
-            return first;
-        };
+            return self.estimate;
+        }
+        let mut e = self.estimate;
         // Predict over the last period, then correct.
         let accel = commanded + e.disturbance;
         e.position += e.velocity * T::all(h) + accel * T::all(0.5 * h * h);
@@ -209,7 +224,7 @@ impl<T: Real> Estimator<T> {
         e.position += (m.position - e.position) * T::all(self.blends.position);
         e.attitude = nlerp(&e.attitude, &m.attitude, self.blends.attitude);
         e.body_rates = m.body_rates;
-        self.state = Some(e);
+        self.estimate = e;
         e
     }
 }

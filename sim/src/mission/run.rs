@@ -9,12 +9,10 @@ use simba::simd::SimdBool;
 
 use super::{Failure, Flight, Metrics, MissionConfig, MissionError, Sample};
 use crate::control::{Controller, Reference};
-use crate::integrate::rk4_step_lanes;
+use crate::integrate::Stepper;
 use crate::lanes::{from_lanes, state_lane, vector_from_lanes, Gather, Lanes, Real, LANE_COUNT};
 use crate::path::{Lines, StraightLine};
-use crate::{
-    rk4_step, Disturbance, Environment, Measurement, RotorCommand, Sensor, State, Vehicle,
-};
+use crate::{Disturbance, Environment, Measurement, RotorCommand, Sensor, State, Vehicle};
 
 /// The per-flight parts of a mission: plans, disturbances and sensors, one per lane.
 pub(super) trait Fleet<T: Real> {
@@ -91,9 +89,9 @@ impl<D: Disturbance, S: Sensor> Fleet<Lanes> for Batch<'_, D, S> {
 
 /// One physics step, for one flight or for lanes.
 pub(super) trait Step: Real {
-    /// [`rk4_step`] on every lane.
+    /// [`Stepper::step`] on every lane.
     fn step(
-        vehicle: &Vehicle,
+        stepper: &Stepper<Self>,
         state: &State<Self>,
         command: &RotorCommand<Self>,
         env: &Environment<Self>,
@@ -103,21 +101,21 @@ pub(super) trait Step: Real {
 
 impl Step for f64 {
     #[inline]
-    fn step(vehicle: &Vehicle, s: &State, c: &RotorCommand, e: &Environment, dt: f64) -> State {
-        rk4_step(vehicle, s, c, e, dt)
+    fn step(stepper: &Stepper, s: &State, c: &RotorCommand, e: &Environment, dt: f64) -> State {
+        stepper.step(s, c, e, dt)
     }
 }
 
 impl Step for Lanes {
     #[inline]
     fn step(
-        vehicle: &Vehicle,
+        stepper: &Stepper<Lanes>,
         s: &State<Lanes>,
         c: &RotorCommand<Lanes>,
         e: &Environment<Lanes>,
         dt: f64,
     ) -> State<Lanes> {
-        rk4_step_lanes(vehicle, s, c, e, dt)
+        stepper.step(s, c, e, dt)
     }
 }
 
@@ -224,6 +222,7 @@ where
         .record_every
         .map(|r| ((r / dt).round() as usize).max(1));
     let segment = Segment::<T>::of(|i| plans[i]);
+    let stepper = Stepper::<T>::new(vehicle);
 
     controller.reset();
     let start: [State; N] = std::array::from_fn(|i| State::hover_at(vehicle, plans[i].start));
@@ -261,7 +260,7 @@ where
             }
         }
         let env = fleet.environment(t, &state);
-        let next = T::step(vehicle, &state, &command, &env, dt);
+        let next = T::step(&stepper, &state, &command, &env, dt);
         step += 1;
         t = step as f64 * dt;
         let was_active = active.bitmask();
