@@ -188,6 +188,9 @@ pub(crate) struct StepConstants<T: Scalar> {
     rotor_z: [T; 4],
     /// direction_i * k_m (one f64 product, as the scalar code always computed it).
     reaction: [T; 4],
+    /// (J_z - J_y) / J_x, (J_x - J_z) / J_y, (J_y - J_x) / J_z: the gyroscopic term of a
+    /// diagonal inertia, `J^-1 (w x J w)`, per product of the other two rates.
+    gyroscopic: Vector3<T>,
     /// rotorpy drag: parasitic coefficients, -k_d, k_z, k_h, k_flap.
     parasitic: Vector3<T>,
     minus_k_d: T,
@@ -248,6 +251,14 @@ impl<T: Real> StepConstants<T> {
             rotor_y: std::array::from_fn(|i| T::all(p[i].y)),
             rotor_z: std::array::from_fn(|i| T::all(p[i].z)),
             reaction: std::array::from_fn(|i| T::all(vehicle.rotor_directions[i] * vehicle.k_m)),
+            gyroscopic: {
+                let j = vehicle.inertia.diagonal();
+                splat3(&Vector3::new(
+                    (j.z - j.y) / j.x,
+                    (j.x - j.z) / j.y,
+                    (j.y - j.x) / j.z,
+                ))
+            },
             parasitic: splat3(&parasitic),
             minus_k_d: T::all(rotorpy[0]),
             k_z: T::all(rotorpy[1]),
@@ -404,16 +415,6 @@ fn cross<T: Real>(a: &Vector3<T>, b: &Vector3<T>) -> Vector3<T> {
     )
 }
 
-/// `m v` for an inertia (or inverse inertia) `m`, three products when it is `diagonal`.
-#[inline(always)]
-fn inertia_times<T: Real>(diagonal: bool, m: &Matrix3<T>, v: &Vector3<T>) -> Vector3<T> {
-    if diagonal {
-        Vector3::new(m.m11 * v.x, m.m22 * v.y, m.m33 * v.z)
-    } else {
-        times(m, v)
-    }
-}
-
 /// `q (0, v)`: the Hamilton product with a pure quaternion.
 #[inline(always)]
 fn times_pure<T: Real>(q: &Quaternion<T>, v: &Vector3<T>) -> Quaternion<T> {
@@ -513,13 +514,24 @@ pub(crate) fn derivative_raw<T: Real, const AERO: u8>(
     };
     let mut acceleration = (world_force + env.external_force) * constants.inverse_mass;
     acceleration.z -= constants.gravity;
-    let diagonal = AERO & Aero::DIAGONAL != 0;
-    let gyroscopic = cross(rates, &inertia_times(diagonal, &constants.inertia, rates));
+    let angular = if AERO & Aero::DIAGONAL != 0 {
+        // J^-1 (M - w x J w), per axis: M_x / J_x - (J_z - J_y) / J_x w_y w_z, and so on.
+        let (w, g) = (rates, &constants.gyroscopic);
+        let inverse = &constants.inverse_inertia;
+        Vector3::new(
+            inverse.m11 * moment.x - g.x * (w.y * w.z),
+            inverse.m22 * moment.y - g.y * (w.z * w.x),
+            inverse.m33 * moment.z - g.z * (w.x * w.y),
+        )
+    } else {
+        let gyroscopic = cross(rates, &times(&constants.inertia, rates));
+        times(&constants.inverse_inertia, &(moment - gyroscopic))
+    };
     StateDerivative {
         position: *velocity,
         velocity: acceleration,
         attitude: times_pure(attitude, &(rates * T::all(0.5))),
-        body_rates: inertia_times(diagonal, &constants.inverse_inertia, &(moment - gyroscopic)),
+        body_rates: angular,
         rotor_speeds: (command - rotors) * constants.inverse_time_constant,
     }
 }

@@ -1,10 +1,10 @@
 //! Fixed-step classical Runge-Kutta 4 with the quaternion renormalised after each step.
 
-use nalgebra::{Quaternion, Scalar, UnitQuaternion, Vector3, Vector4};
+use nalgebra::{Quaternion, Scalar, Vector3, Vector4};
 
 use crate::dynamics::{derivative_raw, with_aero, RotorCommand, StepConstants};
 use crate::environment::Environment;
-use crate::lanes::{Lanes, Real};
+use crate::lanes::{normalized, Lanes, Real};
 use crate::state::{State, StateDerivative};
 use crate::vehicle::Vehicle;
 
@@ -288,7 +288,7 @@ fn rk4<T: Real, const AERO: u8, E: Evaluate<T>>(
             + (k1.position + (k2.position + k3.position) * two + k4.position) * sixth,
         velocity: y0.velocity
             + (k1.velocity + (k2.velocity + k3.velocity) * two + k4.velocity) * sixth,
-        attitude: UnitQuaternion::new_normalize(attitude),
+        attitude: normalized(&attitude),
         body_rates: y0.rates
             + (k1.body_rates + (k2.body_rates + k3.body_rates) * two + k4.body_rates) * sixth,
         rotor_speeds: y0.rotors

@@ -94,7 +94,7 @@ pub trait Sensor {
     fn measure(&mut self, t: f64, truth: &State) -> Measurement;
 
     /// True if every measurement is exactly the true state (a batch then skips taking the
-    /// states out of their lanes). Default false.
+    /// states out of their lanes; it asks once, before the flight). Default false.
     fn exact(&self) -> bool {
         false
     }

@@ -39,19 +39,30 @@ pub trait CascadeLaws<T = f64> {
     /// Angular acceleration (rad/s^2) about body z from heading (rad) and yaw-rate errors.
     fn yaw(&self, angle_error: T, rate_error: T) -> T;
 
-    /// [`CascadeLaws::lateral`] on x and y at once. Override it when evaluating both together
-    /// is cheaper (the fuzzy laws evaluate them as one batch of twice the lanes).
+    /// The position loop's three surfaces at once: lateral on x and y, vertical on z.
+    /// Override it when evaluating them together is cheaper (the fuzzy laws do).
     #[inline(always)]
-    fn lateral_xy(&self, position_error: [T; 2], velocity_error: [T; 2]) -> [T; 2] {
-        let ([px, py], [vx, vy]) = (position_error, velocity_error);
-        [self.lateral(px, vx), self.lateral(py, vy)]
+    fn position_loop(&self, position_error: &Vector3<T>, velocity_error: &Vector3<T>) -> Vector3<T>
+    where
+        T: Real,
+    {
+        let (p, v) = (position_error, velocity_error);
+        Vector3::new(
+            self.lateral(p.x, v.x),
+            self.lateral(p.y, v.y),
+            self.vertical(p.z, v.z),
+        )
     }
 
-    /// [`CascadeLaws::tilt`] about x and y at once, as [`CascadeLaws::lateral_xy`].
+    /// The attitude loop's three surfaces at once: tilt about x and y, yaw about z, as
+    /// [`CascadeLaws::position_loop`].
     #[inline(always)]
-    fn tilt_xy(&self, angle_error: [T; 2], rate_error: [T; 2]) -> [T; 2] {
-        let ([ax, ay], [rx, ry]) = (angle_error, rate_error);
-        [self.tilt(ax, rx), self.tilt(ay, ry)]
+    fn attitude_loop(&self, angle_error: &Vector3<T>, rate_error: &Vector3<T>) -> Vector3<T>
+    where
+        T: Real,
+    {
+        let (a, r) = (angle_error, rate_error);
+        Vector3::new(self.tilt(a.x, r.x), self.tilt(a.y, r.y), self.yaw(a.z, r.z))
     }
 }
 
@@ -160,8 +171,7 @@ impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
         let bounded = |i: T| i.simd_max(T::all(-limit)).simd_min(T::all(limit));
         let i = self.integral + ep * T::all(dt);
         self.integral = Vector3::new(bounded(i.x), bounded(i.y), bounded(i.z));
-        let [x, y] = self.laws.lateral_xy([ep.x, ep.y], [ev.x, ev.y]);
-        let feedback = Vector3::new(x, y, self.laws.vertical(ep.z, ev.z));
+        let feedback = self.laws.position_loop(&ep, &ev);
         let mut a = r.acceleration + feedback + self.integral * T::all(s.integral_gain);
         if s.disturbance_feedforward {
             a -= m.disturbance;
@@ -300,10 +310,7 @@ impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
         let desired = attitude_from_thrust(&a, r.yaw);
         let error = rotation_vector(&quat_mul(m.attitude.conjugate().quaternion(), &desired));
         let rate_error = -m.body_rates;
-        let [x, y] = self
-            .laws
-            .tilt_xy([error.x, error.y], [rate_error.x, rate_error.y]);
-        let alpha = Vector3::new(x, y, self.laws.yaw(error.z, rate_error.z));
+        let alpha = self.laws.attitude_loop(&error, &rate_error);
         let w = m.body_rates;
         let torque = times(&self.inertia, &alpha) + w.cross(&times(&self.inertia, &w));
         let wanted = self.mixer.mix(thrust, &torque).0;

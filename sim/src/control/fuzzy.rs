@@ -6,6 +6,8 @@ use fuzzy_macros::fuzzy_controller;
 use super::{Cascade, CascadeLaws, CascadeSettings};
 use simba::simd::AutoSimd;
 
+use nalgebra::Vector3;
+
 use crate::lanes::{on_widest, Lanes, Real, LANE_COUNT};
 use crate::Vehicle;
 
@@ -24,23 +26,11 @@ trait Surface {
     fn lanes<const N: usize>(inputs: [[f64; N]; 2]) -> [f64; N];
 }
 
-/// Evaluates `S` on `N` lanes in a function of its own ([`on_widest`]): inlined into the
-/// controller, LLVM's SLP vectoriser merged the surfaces' statements with each other and with
-/// the cascade's, then shuffled the comparison masks bit by bit (up to three times the
-/// instructions). On their own they are plain vector code.
-#[inline(always)]
-fn out_of_line<S: Surface, const N: usize>(a: [f64; N], b: [f64; N]) -> [f64; N] {
-    on_widest(
-        #[inline(always)]
-        || S::lanes([a, b]),
-    )
-}
-
-/// `FuzzyLaws` call the macro's `eval_lanes` for one flight (one lane) and for a batch (eight,
-/// out of line): the same arithmetic either way, so a batch stays bit-identical to single
-/// flights. The x and y axes go through one call of twice the lanes.
+/// `FuzzyLaws` call the macro's `eval_lanes` for one flight (one lane) and for a batch (eight):
+/// the same arithmetic either way, so a batch stays bit-identical to single flights. Each loop's
+/// x and y axes go through one call of twice the lanes.
 macro_rules! laws {
-    ($($method:ident: $controller:ident;)* [$($pair:ident: $paired:ident;)*]) => {
+    ($($method:ident: $controller:ident;)*) => {
         $(
             impl Surface for $controller {
                 #[inline(always)]
@@ -56,37 +46,63 @@ macro_rules! laws {
                     $controller::lanes::<1>([[a], [b]])[0]
                 }
             )*
-            $(
-                #[inline(always)]
-                fn $pair(&self, a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
-                    $paired::lanes::<2>([a, b])
-                }
-            )*
+            #[inline(always)]
+            fn position_loop(&self, p: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+                let [x, y] = Lateral::lanes::<2>([[p.x, p.y], [v.x, v.y]]);
+                Vector3::new(x, y, self.vertical(p.z, v.z))
+            }
+            #[inline(always)]
+            fn attitude_loop(&self, a: &Vector3<f64>, r: &Vector3<f64>) -> Vector3<f64> {
+                let [x, y] = Tilt::lanes::<2>([[a.x, a.y], [r.x, r.y]]);
+                Vector3::new(x, y, self.yaw(a.z, r.z))
+            }
         }
         impl CascadeLaws<Lanes> for FuzzyLaws {
             $(
                 #[inline(always)]
                 fn $method(&self, a: Lanes, b: Lanes) -> Lanes {
-                    AutoSimd(out_of_line::<$controller, LANE_COUNT>(a.0, b.0))
+                    AutoSimd($controller::lanes::<LANE_COUNT>([a.0, b.0]))
                 }
             )*
-            $(
-                #[inline(always)]
-                fn $pair(&self, a: [Lanes; 2], b: [Lanes; 2]) -> [Lanes; 2] {
-                    let out = out_of_line::<$paired, { 2 * LANE_COUNT }>(joined(a), joined(b));
-                    [
-                        AutoSimd(std::array::from_fn(|i| out[i])),
-                        AutoSimd(std::array::from_fn(|i| out[LANE_COUNT + i])),
-                    ]
-                }
-            )*
+            #[inline(always)]
+            fn position_loop(&self, p: &Vector3<Lanes>, v: &Vector3<Lanes>) -> Vector3<Lanes> {
+                out_of_line::<Lateral, Vertical>(p, v)
+            }
+            #[inline(always)]
+            fn attitude_loop(&self, a: &Vector3<Lanes>, r: &Vector3<Lanes>) -> Vector3<Lanes> {
+                out_of_line::<Tilt, Yaw>(a, r)
+            }
         }
     };
 }
 
+/// One loop's surfaces for a batch: `XY` on x and y as one evaluation of twice the lanes, `Z` on
+/// z, in a function of their own ([`on_widest`]). Inlined into the controller, LLVM's SLP
+/// vectoriser merged the surfaces' statements with each other and with the cascade's, then
+/// shuffled the comparison masks bit by bit (up to three times the instructions). On their own
+/// they are plain vector code.
+#[inline(always)]
+fn out_of_line<XY: Surface, Z: Surface>(
+    e: &Vector3<Lanes>,
+    rate: &Vector3<Lanes>,
+) -> Vector3<Lanes> {
+    on_widest(
+        #[inline(always)]
+        || {
+            let xy = XY::lanes::<{ 2 * LANE_COUNT }>([joined(e.x, e.y), joined(rate.x, rate.y)]);
+            let z = Z::lanes::<LANE_COUNT>([e.z.0, rate.z.0]);
+            Vector3::new(
+                AutoSimd(std::array::from_fn(|i| xy[i])),
+                AutoSimd(std::array::from_fn(|i| xy[LANE_COUNT + i])),
+                AutoSimd(z),
+            )
+        },
+    )
+}
+
 /// Two batches side by side, as one array of twice the lanes.
 #[inline(always)]
-fn joined([a, b]: [Lanes; 2]) -> [f64; 2 * LANE_COUNT] {
+fn joined(a: Lanes, b: Lanes) -> [f64; 2 * LANE_COUNT] {
     std::array::from_fn(|i| {
         if i < LANE_COUNT {
             a.0[i]
@@ -101,10 +117,6 @@ laws! {
     vertical: Vertical;
     tilt: Tilt;
     yaw: Yaw;
-    [
-        lateral_xy: Lateral;
-        tilt_xy: Tilt;
-    ]
 }
 
 /// The fuzzy cascade (`T = Lanes` flies a batch).

@@ -42,6 +42,7 @@ impl Gather for Environment<Lanes> {
 
 impl Environment {
     /// Still air, no external force.
+    #[inline]
     pub fn calm() -> Self {
         Environment::default()
     }
@@ -60,6 +61,12 @@ pub trait Disturbance {
     fn environment_lazy(&mut self, t: f64, state: &dyn Fn() -> State) -> Environment {
         self.environment(t, &state())
     }
+
+    /// The environment, if it never changes (depends on neither time nor state, and calling
+    /// [`Disturbance::environment`] changes nothing): a batch then gathers it into lanes once.
+    fn steady(&self) -> Option<Environment> {
+        None
+    }
 }
 
 impl<D: Disturbance + ?Sized> Disturbance for Box<D> {
@@ -68,6 +75,9 @@ impl<D: Disturbance + ?Sized> Disturbance for Box<D> {
     }
     fn environment_lazy(&mut self, t: f64, state: &dyn Fn() -> State) -> Environment {
         (**self).environment_lazy(t, state)
+    }
+    fn steady(&self) -> Option<Environment> {
+        (**self).steady()
     }
 }
 
@@ -82,6 +92,9 @@ impl Disturbance for NoWind {
     #[inline]
     fn environment_lazy(&mut self, _t: f64, _state: &dyn Fn() -> State) -> Environment {
         Environment::calm()
+    }
+    fn steady(&self) -> Option<Environment> {
+        Some(Environment::calm())
     }
 }
 
@@ -106,6 +119,12 @@ impl Disturbance for ConstantWind {
             external_force: Vector3::zeros(),
         }
     }
+    fn steady(&self) -> Option<Environment> {
+        Some(Environment {
+            wind: self.wind,
+            external_force: Vector3::zeros(),
+        })
+    }
 }
 
 /// A steady external force, N in the world frame (no wind).
@@ -128,5 +147,11 @@ impl Disturbance for ConstantForce {
             wind: Vector3::zeros(),
             external_force: self.force,
         }
+    }
+    fn steady(&self) -> Option<Environment> {
+        Some(Environment {
+            wind: Vector3::zeros(),
+            external_force: self.force,
+        })
     }
 }

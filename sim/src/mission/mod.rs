@@ -242,12 +242,7 @@ where
     D: Disturbance,
     S: Sensor,
 {
-    let mut fleet = run::Batch {
-        plans,
-        lines: crate::path::Lines::of(|i| plans[i]),
-        disturbances,
-        sensors,
-    };
+    let mut fleet = run::Batch::new(plans, disturbances, sensors);
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx512f") {

@@ -54,6 +54,29 @@ pub(super) struct Batch<'a, D, S> {
     pub lines: Lines<Lanes>,
     pub disturbances: &'a mut [D; LANE_COUNT],
     pub sensors: &'a mut [S; LANE_COUNT],
+    /// Every lane's environment, gathered once, when every disturbance is steady.
+    pub steady: Option<Environment<Lanes>>,
+    /// Whether every sensor is exact (asked once: it is a property of the sensor).
+    pub exact: bool,
+}
+
+impl<'a, D: Disturbance, S: Sensor> Batch<'a, D, S> {
+    /// The batch flying `plans` with its disturbances and sensors.
+    pub fn new(
+        plans: &'a [StraightLine; LANE_COUNT],
+        disturbances: &'a mut [D; LANE_COUNT],
+        sensors: &'a mut [S; LANE_COUNT],
+    ) -> Self {
+        let steady: Option<Vec<Environment>> = disturbances.iter().map(|d| d.steady()).collect();
+        Batch {
+            plans,
+            lines: Lines::of(|i| plans[i]),
+            steady: steady.map(|e| Environment::gather(&std::array::from_fn(|i| e[i]))),
+            exact: sensors.iter().all(|s| s.exact()),
+            disturbances,
+            sensors,
+        }
+    }
 }
 
 impl<D: Disturbance, S: Sensor> Fleet<Lanes> for Batch<'_, D, S> {
@@ -66,13 +89,16 @@ impl<D: Disturbance, S: Sensor> Fleet<Lanes> for Batch<'_, D, S> {
     }
     #[inline(always)]
     fn environment(&mut self, t: f64, state: &State<Lanes>) -> Environment<Lanes> {
+        if let Some(steady) = self.steady {
+            return steady;
+        }
         Environment::gather(&std::array::from_fn(|i| {
             self.disturbances[i].environment_lazy(t, &|| state.lane(i))
         }))
     }
     #[inline(always)]
     fn measure(&mut self, t: f64, state: &State<Lanes>) -> Measurement<Lanes> {
-        if self.sensors.iter().all(|s| s.exact()) {
+        if self.exact {
             return Measurement {
                 t,
                 position: state.position,
@@ -190,9 +216,23 @@ fn finite<T: Real>(s: &State<T>) -> T::SimdBool {
     ok(((a + b) + (c + d)) + r.w)
 }
 
-/// Lanes set in `mask`, as indices.
+/// Lanes set in `mask` (of the first `lanes`), as indices, visiting only the set bits: the
+/// loop asks four times a step, and the mask is almost always empty.
+#[inline(always)]
 fn lanes_of(mask: u64, lanes: usize) -> impl Iterator<Item = usize> {
-    (0..lanes).filter(move |i| mask >> i & 1 == 1)
+    let mut rest = if lanes >= 64 {
+        mask
+    } else {
+        mask & ((1 << lanes) - 1)
+    };
+    std::iter::from_fn(move || {
+        if rest == 0 {
+            return None;
+        }
+        let i = rest.trailing_zeros() as usize;
+        rest &= rest - 1;
+        Some(i)
+    })
 }
 
 /// Flies every lane of `fleet` from a hover at its plan's start. Always inlined, so that it is
