@@ -113,8 +113,8 @@ pub fn rk4_step_baseline(
 
 /// How the RK4 stages evaluate the derivative: inline, or (for lanes) as a call to a function
 /// compiled on its own for the step's instruction set. A whole inlined lane step is one basic
-/// block of ~9,000 scalar operations, beyond what LLVM's SLP vectoriser packs well (it left
-/// scalar and shuffled code); one evaluation per function is a quarter of that.
+/// block of thousands of scalar operations that LLVM's SLP vectoriser must pack into vectors;
+/// for AVX2 (two registers a value) it packs one evaluation per function better.
 trait Evaluate<T: Real>: Copy {
     fn derivative<const AERO: u8>(
         self,
@@ -230,12 +230,6 @@ macro_rules! lane_evaluator {
     };
 }
 
-lane_evaluator!(
-    Avx512Calls,
-    derivative_avx512,
-    derivative_at_avx512,
-    "avx512f"
-);
 lane_evaluator!(Avx2Calls, derivative_avx2, derivative_at_avx2, "avx2");
 
 /// The RK4 step for one flight (`f64`) or a batch ([`Lanes`]); step constants are computed in
@@ -426,7 +420,10 @@ pub fn rk4_step_lanes_at(
     Stepper::<Lanes>::new(vehicle).step_at(level, state, command, env, dt)
 }
 
-/// The lane step compiled with AVX-512F enabled.
+/// The lane step compiled with AVX-512F enabled, its four derivatives inlined: with the
+/// vehicle's constants read from the [`Stepper`] (LLVM cannot see their values, so it does not
+/// pack them rotor by rotor) that is 3-4 % faster than calls; with AVX2's two registers per
+/// value it is not, and the AVX2 step calls its derivatives.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 unsafe fn rk4_step_lanes_avx512(
@@ -436,7 +433,7 @@ unsafe fn rk4_step_lanes_avx512(
     env: &Environment<Lanes>,
     dt: f64,
 ) -> State<Lanes> {
-    rk4_step_generic(constants, state, command, env, dt, Avx512Calls)
+    rk4_step_generic(constants, state, command, env, dt, Inline)
 }
 
 /// The lane step compiled with AVX2 enabled (not FMA: Rust does not fuse anyway, and results
