@@ -3,7 +3,7 @@
 //! Physics (this half of the crate): [`State`], [`Vehicle`] presets (rotorpy's Hummingbird and
 //! Crazyflie, and the heavy `paper` vehicle), the pure [`derivative`] of rotorpy's multirotor
 //! model, fixed-step [`rk4_step`] (and [`rk4_step_lanes`] for eight flights at once in SIMD lanes,
-//! bit-identical per lane), seeded [`environment`] disturbances (constant wind, Dryden
+//! bit-identical per lane; a [`Stepper`] prepares a vehicle once for many steps), seeded [`environment`] disturbances (constant wind, Dryden
 //! turbulence, the paper's wind force), [`sensor`] models, and open-loop [`replay()`] of rotor
 //! commands for validation against rotorpy.
 #![warn(missing_docs)]
