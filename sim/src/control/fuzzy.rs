@@ -2,12 +2,10 @@
 //! into straight-line Rust by `fuzzy_controller!` (editing a rule file rebuilds the crate).
 
 use fuzzy_macros::fuzzy_controller;
-
-use super::{Cascade, CascadeLaws, CascadeSettings};
+use nalgebra::Vector3;
 use simba::simd::AutoSimd;
 
-use nalgebra::Vector3;
-
+use super::{Cascade, CascadeLaws, CascadeSettings};
 use crate::lanes::{on_widest, Lanes, Real, LANE_COUNT};
 use crate::Vehicle;
 
@@ -21,7 +19,7 @@ fuzzy_controller!(pub Yaw = "../rules/quad_attitude.fz" :: yaw, lanes);
 pub struct FuzzyLaws;
 
 /// A two-input, one-output surface: the macro's `eval_lanes` behind a trait, so that one
-/// out-of-line function per instruction set serves every surface.
+/// generic out-of-line function serves both loops' surfaces.
 trait Surface {
     fn lanes<const N: usize>(inputs: [[f64; N]; 2]) -> [f64; N];
 }
