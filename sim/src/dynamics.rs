@@ -205,8 +205,9 @@ pub(crate) struct StepConstants<T: Scalar> {
     /// symmetric about z, as every preset; then body y's direction is not needed).
     translational_extra: (T, T),
     axial: bool,
-    /// The rotor speed limits the command is clamped to.
+    /// The lowest rotor speed the command is clamped to.
     pub speed_min: T,
+    /// The highest rotor speed the command is clamped to.
     pub speed_max: T,
     /// One of the [`Aero`] kinds.
     pub aero: u8,

@@ -257,7 +257,9 @@ where
     run::fly_lanes(vehicle, &mut fleet, controller, config)
 }
 
-/// Defines the batch loop compiled for one instruction set.
+/// Defines the batch loop compiled for one instruction set. Not `lanes::on_widest`: through a
+/// closure the loop reached its fleet and controller by one more indirection and ran 3-5 %
+/// slower (`flight/fuzzy-batch8`).
 macro_rules! batch_loop_for {
     ($name:ident, $feature:literal) => {
         #[doc = concat!("The batch loop compiled for ", $feature, ".")]
