@@ -144,6 +144,8 @@ impl<T: Real> Lines<T> {
                 zero.select(resting, a.z),
             ),
             yaw: zero,
+            start: self.start,
+            goal: self.goal,
         }
     }
 }

@@ -66,7 +66,11 @@ struct Common {
     /// Output directory for JSON summaries and SVG plots.
     #[arg(short, long, default_value = "target/quadsim")]
     out: PathBuf,
-    /// Fly only the fuzzy cascade (no PID column).
+    /// Controllers to fly, comma separated, each a column: paper-fuzzy, paper-fuzzy+observer,
+    /// paper-fuzzy+observer+plan, fuzzy, pid (`all` for every one: the ablation).
+    #[arg(long, value_delimiter = ',', value_parser = controller_kinds, default_value = "paper-fuzzy,fuzzy,pid")]
+    controllers: Vec<Vec<ControllerKind>>,
+    /// Leave the PID column out.
     #[arg(long)]
     no_pid: bool,
     /// Controller rate, Hz.
@@ -126,12 +130,23 @@ enum NoiseMode {
     Mocap,
 }
 
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum ControllerArg {
-    /// The fuzzy cascade (rules/quad_*.fz).
-    Fuzzy,
-    /// The cascaded PID baseline.
-    Pid,
+/// One `--controllers` item: a controller's name, or `all`.
+fn controller_kinds(name: &str) -> Result<Vec<ControllerKind>, String> {
+    if name == "all" {
+        return Ok(ControllerKind::ALL.to_vec());
+    }
+    ControllerKind::by_name(name).map(|k| vec![k]).ok_or_else(|| {
+        let known: Vec<&str> = ControllerKind::ALL.iter().map(|k| k.name()).collect();
+        format!("unknown controller `{name}` (known: {}, all)", known.join(", "))
+    })
+}
+
+/// The `--controller` of `fly`: one controller's name.
+fn controller_kind(name: &str) -> Result<ControllerKind, String> {
+    match controller_kinds(name)?.as_slice() {
+        [one] => Ok(*one),
+        _ => Err("name one controller, not `all`".into()),
+    }
 }
 
 #[derive(Args)]
@@ -142,9 +157,9 @@ struct FlyArgs {
     /// Override the vehicle's mass, kg.
     #[arg(long)]
     mass: Option<f64>,
-    /// Controller.
-    #[arg(long, value_enum, default_value = "fuzzy")]
-    controller: ControllerArg,
+    /// Controller: paper-fuzzy, paper-fuzzy+observer, paper-fuzzy+observer+plan, fuzzy, pid.
+    #[arg(long, value_parser = controller_kind, default_value = "fuzzy")]
+    controller: ControllerKind,
     /// Wind mode.
     #[arg(long, value_enum, default_value = "none")]
     wind: WindMode,
@@ -244,12 +259,18 @@ fn main() -> ExitCode {
     }
 }
 
-fn controllers(common: &Common) -> Vec<ControllerKind> {
-    if common.no_pid {
-        vec![ControllerKind::Fuzzy]
-    } else {
-        vec![ControllerKind::Fuzzy, ControllerKind::Pid]
+/// The controllers to fly, in the order given, each once.
+fn controllers(common: &Common) -> Result<Vec<ControllerKind>, Failure> {
+    let mut kinds: Vec<ControllerKind> = Vec::new();
+    for kind in common.controllers.iter().flatten() {
+        if !kinds.contains(kind) && !(common.no_pid && *kind == ControllerKind::Pid) {
+            kinds.push(*kind);
+        }
     }
+    if kinds.is_empty() {
+        return Err("no controller left to fly (--controllers without --no-pid's pid)".into());
+    }
+    Ok(kinds)
 }
 
 fn mission_config(common: &Common) -> Result<MissionConfig, Failure> {
@@ -295,7 +316,7 @@ fn paper(args: &PaperArgs) -> Result<(), Failure> {
         Which::Noise => &[PaperTable::Noise],
         Which::Both => &[PaperTable::Wind, PaperTable::Noise],
     };
-    let kinds = controllers(&args.common);
+    let kinds = controllers(&args.common)?;
     let vehicle = Vehicle::paper();
     let built = AnyController::build_all(&kinds, &vehicle)?;
     println!(
@@ -356,7 +377,7 @@ fn study(args: &StudyArgs) -> Result<(), Failure> {
     let config = mission_config(&args.common)?;
     let vehicle = Vehicle::by_name(&args.vehicle)?;
     create_dir(&args.common.out)?;
-    let kinds = controllers(&args.common);
+    let kinds = controllers(&args.common)?;
     let built = AnyController::build_all(&kinds, &vehicle)?;
     let t0 = Instant::now();
     let result = in_pool(args.common.threads, || {
@@ -436,10 +457,7 @@ fn fly_one(args: &FlyArgs) -> Result<(), Failure> {
         NoiseMode::Paper => Box::new(PaperNoise::new(args.noise_percent, sensor_seed)?),
         NoiseMode::Mocap => Box::new(MotionCapture::lab(sensor_seed)),
     };
-    let kind = match args.controller {
-        ControllerArg::Fuzzy => ControllerKind::Fuzzy,
-        ControllerArg::Pid => ControllerKind::Pid,
-    };
+    let kind = args.controller;
     let mut controller = AnyController::new(kind, &vehicle)?;
     let flight = fly(
         &vehicle,

@@ -85,6 +85,16 @@ pub struct CascadeSettings {
     pub motor_tau: f64,
     /// Whether the estimated disturbance is cancelled (feed-forward). Default true.
     pub disturbance_feedforward: bool,
+    /// Whether the reference is the goal from the first instant (a step, the paper's
+    /// point-to-point flight) instead of the planned minimum-jerk line. Default false.
+    pub point_to_point: bool,
+    /// Whether the position loop works in the mission's line frame (along the line start-goal,
+    /// and two directions across it) instead of the world axes. Default false.
+    pub line_frame: bool,
+    /// The integral accumulates an axis's position error only while that error is within this
+    /// many metres (conditional integration: nothing winds up on a long approach). Default
+    /// infinity (always).
+    pub integral_zone: f64,
     /// The state estimator's gains.
     pub estimator: EstimatorSettings,
 }
@@ -99,6 +109,9 @@ impl Default for CascadeSettings {
             min_vertical: 2.0,
             motor_tau: 0.01,
             disturbance_feedforward: true,
+            point_to_point: false,
+            line_frame: false,
+            integral_zone: f64::INFINITY,
             estimator: EstimatorSettings::default(),
         }
     }
@@ -167,12 +180,28 @@ impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
         let ep = r.position - m.position;
         let ev = r.velocity - m.velocity;
         let s = &self.settings;
+        let frame = s.line_frame.then(|| LineFrame::of(&r.start, &r.goal));
+        let (ep, ev) = match &frame {
+            Some(f) => (f.to_line(&ep), f.to_line(&ev)),
+            None => (ep, ev),
+        };
         let limit = s.integral_limit / s.integral_gain.max(f64::MIN_POSITIVE);
         let bounded = |i: T| i.simd_max(T::all(-limit)).simd_min(T::all(limit));
-        let i = self.integral + ep * T::all(dt);
+        let step = if s.integral_zone.is_finite() {
+            let zone = T::all(s.integral_zone);
+            let inside = |e: T| e.select(e.simd_abs().simd_le(zone), T::zero());
+            Vector3::new(inside(ep.x), inside(ep.y), inside(ep.z))
+        } else {
+            ep
+        };
+        let i = self.integral + step * T::all(dt);
         self.integral = Vector3::new(bounded(i.x), bounded(i.y), bounded(i.z));
         let feedback = self.laws.position_loop(&ep, &ev);
-        let mut a = r.acceleration + feedback + self.integral * T::all(s.integral_gain);
+        let integral = self.integral * T::all(s.integral_gain);
+        let mut a = match &frame {
+            Some(f) => r.acceleration + f.to_world(&(feedback + integral)),
+            None => r.acceleration + feedback + integral,
+        };
         if s.disturbance_feedforward {
             a -= m.disturbance;
         }
@@ -244,6 +273,53 @@ fn attitude_from_thrust<T: Real>(a: &Vector3<T>, yaw: T) -> Quaternion<T> {
     quat_mul(heading.quaternion(), &tilt)
 }
 
+/// The mission's line frame: `along` from start to goal, `across` horizontal and square to it,
+/// `up` completing the right-handed set. A line of zero length, or a vertical one, takes the
+/// world axes (lane by lane).
+struct LineFrame<T: Real> {
+    along: Vector3<T>,
+    across: Vector3<T>,
+    up: Vector3<T>,
+}
+
+impl<T: Real> LineFrame<T> {
+    #[inline(always)]
+    fn of(start: &Vector3<T>, goal: &Vector3<T>) -> Self {
+        let d = goal - start;
+        let length = d.norm();
+        let degenerate = length.simd_le(T::all(1e-9));
+        let along = d / length.simd_max(T::all(1e-9));
+        let along = Vector3::new(
+            T::one().select(degenerate, along.x),
+            T::zero().select(degenerate, along.y),
+            T::zero().select(degenerate, along.z),
+        );
+        // z x along, horizontal; for a (nearly) vertical line, world y instead.
+        let horizontal = (along.x * along.x + along.y * along.y).simd_sqrt();
+        let vertical = horizontal.simd_le(T::all(1e-9));
+        let inverse = T::one() / horizontal.simd_max(T::all(1e-9));
+        let across = Vector3::new(
+            T::zero().select(vertical, -along.y * inverse),
+            T::one().select(vertical, along.x * inverse),
+            T::zero(),
+        );
+        let up = along.cross(&across);
+        LineFrame { along, across, up }
+    }
+
+    /// World components to (along, across, up).
+    #[inline(always)]
+    fn to_line(&self, v: &Vector3<T>) -> Vector3<T> {
+        Vector3::new(self.along.dot(v), self.across.dot(v), self.up.dot(v))
+    }
+
+    /// (along, across, up) components to world.
+    #[inline(always)]
+    fn to_world(&self, v: &Vector3<T>) -> Vector3<T> {
+        self.along * v.x + self.across * v.y + self.up * v.z
+    }
+}
+
 /// `m v`, written out: nalgebra's general product is not inlined into the batch loop, and
 /// would then miss its vector instructions.
 #[inline(always)]
@@ -302,6 +378,13 @@ impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
             .estimator
             .update(measurement, &self.commanded_accel, dt);
         let m = &m;
+        let goal_step;
+        let r = if self.settings.point_to_point {
+            goal_step = r.goal_step();
+            &goal_step
+        } else {
+            r
+        };
         let a = self.desired_acceleration(m, r, dt);
         let b3 = rotate(&m.attitude, &Vector3::z(), false);
         let thrust = (T::all(self.mass) * a.dot(&b3))

@@ -20,7 +20,8 @@ pub struct FuzzyLaws;
 
 /// A two-input, one-output surface: the macro's `eval_lanes` behind a trait, so that one
 /// generic out-of-line function serves both loops' surfaces.
-trait Surface {
+pub(super) trait Surface {
+    /// The surface at `N` points at once, `inputs[k][i]` the `k`-th input of point `i`.
     fn lanes<const N: usize>(inputs: [[f64; N]; 2]) -> [f64; N];
 }
 
@@ -80,7 +81,7 @@ macro_rules! laws {
 /// shuffled the comparison masks bit by bit (up to three times the instructions). On their own
 /// they are plain vector code.
 #[inline(always)]
-fn out_of_line<XY: Surface, Z: Surface>(
+pub(super) fn out_of_line<XY: Surface, Z: Surface>(
     e: &Vector3<Lanes>,
     rate: &Vector3<Lanes>,
 ) -> Vector3<Lanes> {

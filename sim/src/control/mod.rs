@@ -13,6 +13,7 @@ pub mod cascade;
 pub mod estimator;
 pub mod fuzzy;
 pub mod mixer;
+pub mod paper;
 pub mod pid;
 
 use nalgebra::{Scalar, Vector3};
@@ -24,6 +25,7 @@ pub use cascade::{Cascade, CascadeLaws, CascadeSettings};
 pub use estimator::{Estimate, Estimator, EstimatorSettings};
 pub use fuzzy::{FuzzyCascade, FuzzyLaws};
 pub use mixer::Mixer;
+pub use paper::{PaperFuzzyCascade, PaperLaws};
 pub use pid::{PidCascade, PidLaws};
 
 /// Where the vehicle should be at one instant: the planner's output, in the world frame.
@@ -38,6 +40,11 @@ pub struct Reference<T: Scalar = f64> {
     pub acceleration: Vector3<T>,
     /// Desired heading about world z, rad.
     pub yaw: T,
+    /// Start of the mission's straight line, m: with [`Reference::goal`] it lets a
+    /// point-to-point controller fly relative to the line rather than to the moving reference.
+    pub start: Vector3<T>,
+    /// Goal of the mission's straight line, m.
+    pub goal: Vector3<T>,
 }
 
 impl Gather for Reference<Lanes> {
@@ -49,6 +56,8 @@ impl Gather for Reference<Lanes> {
             velocity: Vector3::gather(&std::array::from_fn(|i| items[i].velocity)),
             acceleration: Vector3::gather(&std::array::from_fn(|i| items[i].acceleration)),
             yaw: Lanes::gather(&std::array::from_fn(|i| items[i].yaw)),
+            start: Vector3::gather(&std::array::from_fn(|i| items[i].start)),
+            goal: Vector3::gather(&std::array::from_fn(|i| items[i].goal)),
         }
     }
     #[inline]
@@ -58,18 +67,36 @@ impl Gather for Reference<Lanes> {
             velocity: self.velocity.lane(i),
             acceleration: self.acceleration.lane(i),
             yaw: self.yaw.lane(i),
+            start: self.start.lane(i),
+            goal: self.goal.lane(i),
         }
     }
 }
 
 impl Reference {
-    /// Hover at `position` with heading 0.
+    /// Hover at `position` with heading 0 (a line of zero length there).
     pub fn hover(position: Vector3<f64>) -> Self {
         Reference {
             position,
             velocity: Vector3::zeros(),
             acceleration: Vector3::zeros(),
             yaw: 0.0,
+            start: position,
+            goal: position,
+        }
+    }
+}
+
+impl<T: Real> Reference<T> {
+    /// The point-to-point reference: at rest at the goal from the first instant (a step), the
+    /// line's start and goal kept.
+    #[inline(always)]
+    pub fn goal_step(&self) -> Self {
+        Reference {
+            position: self.goal,
+            velocity: Vector3::zeros(),
+            acceleration: Vector3::zeros(),
+            ..*self
         }
     }
 }
@@ -93,6 +120,14 @@ pub trait Controller<T: Real = f64> {
 /// Which of the shipped controllers to fly (for the command line and the experiments).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ControllerKind {
+    /// The paper-faithful fuzzy controller of `rules/paper.fz`: Mamdani, exact centroid, point
+    /// to point, no disturbance observer ([`paper::paper_settings`]).
+    PaperFuzzy,
+    /// The same with the disturbance observer's estimate cancelled (an ablation step).
+    PaperFuzzyObserver,
+    /// The same with the observer and the planned minimum-jerk reference instead of the step
+    /// to the goal (an ablation step).
+    PaperFuzzyPlanned,
     /// The fuzzy cascade of `rules/quad_*.fz`.
     Fuzzy,
     /// The cascaded PID baseline.
@@ -100,11 +135,41 @@ pub enum ControllerKind {
 }
 
 impl ControllerKind {
+    /// Every kind, in the order the ablation reports them.
+    pub const ALL: [ControllerKind; 5] = [
+        ControllerKind::PaperFuzzy,
+        ControllerKind::PaperFuzzyObserver,
+        ControllerKind::PaperFuzzyPlanned,
+        ControllerKind::Fuzzy,
+        ControllerKind::Pid,
+    ];
+
+    /// What `quadsim paper` and `quadsim study` fly unless told otherwise.
+    pub const DEFAULT: [ControllerKind; 3] = [
+        ControllerKind::PaperFuzzy,
+        ControllerKind::Fuzzy,
+        ControllerKind::Pid,
+    ];
+
     /// The name used on the command line and in outputs.
     pub fn name(self) -> &'static str {
         match self {
+            ControllerKind::PaperFuzzy => "paper-fuzzy",
+            ControllerKind::PaperFuzzyObserver => "paper-fuzzy+observer",
+            ControllerKind::PaperFuzzyPlanned => "paper-fuzzy+observer+plan",
             ControllerKind::Fuzzy => "fuzzy",
             ControllerKind::Pid => "pid",
         }
+    }
+
+    /// The kind called `name` (one of [`ControllerKind::ALL`]'s names).
+    pub fn by_name(name: &str) -> Option<Self> {
+        ControllerKind::ALL.into_iter().find(|k| k.name() == name)
+    }
+}
+
+impl std::fmt::Display for ControllerKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }

@@ -14,8 +14,10 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
+use crate::control::paper::paper_settings;
 use crate::control::{
-    CascadeLaws, Controller, ControllerKind, FuzzyCascade, FuzzyLaws, PidCascade, Reference,
+    CascadeLaws, CascadeSettings, Controller, ControllerKind, FuzzyCascade, FuzzyLaws,
+    PaperFuzzyCascade, PaperLaws, PidCascade, Reference,
 };
 use crate::lanes::{Lanes, Real, LANE_COUNT};
 use crate::mission::{fly, fly_batch, Failure, Flight, Metrics, MissionConfig, MissionError};
@@ -96,6 +98,9 @@ impl MissionDraw {
 /// One of the shipped controllers, chosen at run time; `T = Lanes` flies a batch.
 #[derive(Debug, Clone)]
 pub enum AnyController<T: Real = f64> {
+    /// The paper-faithful fuzzy controller, or one of its ablation steps (which one is in
+    /// the kind).
+    PaperFuzzy(ControllerKind, PaperFuzzyCascade<T>),
     /// The fuzzy cascade.
     Fuzzy(FuzzyCascade<T>),
     /// The PID cascade.
@@ -105,10 +110,12 @@ pub enum AnyController<T: Real = f64> {
 impl<T: Real> AnyController<T>
 where
     FuzzyLaws: CascadeLaws<T>,
+    PaperLaws: CascadeLaws<T>,
 {
     /// Which kind it is.
     pub fn kind(&self) -> ControllerKind {
         match self {
+            AnyController::PaperFuzzy(kind, _) => *kind,
             AnyController::Fuzzy(_) => ControllerKind::Fuzzy,
             AnyController::Pid(_) => ControllerKind::Pid,
         }
@@ -127,7 +134,21 @@ where
 
     /// The controller `kind` for `vehicle`, with default settings.
     pub fn new(kind: ControllerKind, vehicle: &Vehicle) -> Result<Self, MissionError> {
+        let paper = |settings: CascadeSettings| {
+            PaperFuzzyCascade::new(vehicle, PaperLaws, settings)
+                .map(|c| AnyController::PaperFuzzy(kind, c))
+        };
         let built = match kind {
+            ControllerKind::PaperFuzzy => paper(paper_settings()),
+            ControllerKind::PaperFuzzyObserver => paper(CascadeSettings {
+                disturbance_feedforward: true,
+                ..paper_settings()
+            }),
+            ControllerKind::PaperFuzzyPlanned => paper(CascadeSettings {
+                disturbance_feedforward: true,
+                point_to_point: false,
+                ..paper_settings()
+            }),
             ControllerKind::Fuzzy => FuzzyCascade::fuzzy(vehicle).map(AnyController::Fuzzy),
             ControllerKind::Pid => PidCascade::pid(vehicle).map(AnyController::Pid),
         };
@@ -137,6 +158,10 @@ where
     /// The same controller (laws and settings) for a batch of flights in lanes.
     pub fn for_lanes(&self, vehicle: &Vehicle) -> Result<AnyController<Lanes>, MissionError> {
         let built = match self {
+            AnyController::PaperFuzzy(kind, c) => {
+                PaperFuzzyCascade::<Lanes>::new(vehicle, *c.laws(), *c.settings())
+                    .map(|c| AnyController::PaperFuzzy(*kind, c))
+            }
             AnyController::Fuzzy(c) => {
                 FuzzyCascade::<Lanes>::new(vehicle, *c.laws(), *c.settings())
                     .map(AnyController::Fuzzy)
@@ -152,9 +177,11 @@ where
 impl<T: Real> Controller<T> for AnyController<T>
 where
     FuzzyLaws: CascadeLaws<T>,
+    PaperLaws: CascadeLaws<T>,
 {
     fn reset(&mut self) {
         match self {
+            AnyController::PaperFuzzy(_, c) => c.reset(),
             AnyController::Fuzzy(c) => c.reset(),
             AnyController::Pid(c) => c.reset(),
         }
@@ -162,6 +189,7 @@ where
     #[inline(always)]
     fn command(&mut self, m: &Measurement<T>, r: &Reference<T>, dt: f64) -> RotorCommand<T> {
         match self {
+            AnyController::PaperFuzzy(_, c) => c.command(m, r, dt),
             AnyController::Fuzzy(c) => c.command(m, r, dt),
             AnyController::Pid(c) => c.command(m, r, dt),
         }

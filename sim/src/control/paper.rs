@@ -1,0 +1,139 @@
+//! The paper-faithful fuzzy controller: `rules/paper.fz`, four Mamdani rule bases with exact
+//! centroid (min/max, triangles only, the paper's 3/5 position and velocity sets, 3/5 angle
+//! and rate sets, 5 output sets), compiled by `fuzzy_controller!` and flown point to point.
+//!
+//! It flies the shared [`Cascade`] with [`PaperLaws`] and [`paper_settings`]: the reference is
+//! the goal from the first instant (a step), the position loop works in the mission's line
+//! frame (`approach` along the line, `cross` on the two directions across it), and the
+//! disturbance estimate is not cancelled. What it keeps from the cascade, and why:
+//! - an integral on the position error (8 (m/s^2)/(m s), twice the cascade's: nothing else
+//!   cancels the wind), but only within 0.5 m of the line and of the goal
+//!   (conditional integration): a sustained wind force needs one, or the vehicle hangs off the
+//!   line and never arrives within the 5 cm arrival radius; outside that zone nothing winds up
+//!   on the 10 m approach;
+//! - the state estimator (position, velocity, attitude filtering; its disturbance estimate is
+//!   unused): the paper's inputs are measured states, and a flight computer filters them;
+//! - the motor model's lead: the paper's model has no motor dynamics, the `paper` vehicle's
+//!   motors lag 40 ms, and the lead makes them answer in 10 ms as the rule bases assume;
+//! - the tilt and thrust limits, and the mixer from thrust and torques to the four rotors.
+
+use fuzzy_macros::fuzzy_controller;
+use nalgebra::Vector3;
+use simba::simd::AutoSimd;
+
+use super::fuzzy::{out_of_line, Surface};
+use super::{Cascade, CascadeLaws, CascadeSettings};
+use crate::lanes::{Lanes, LANE_COUNT};
+use crate::Vehicle;
+
+fuzzy_controller!(pub Approach = "../rules/paper.fz" :: approach, lanes);
+fuzzy_controller!(pub Cross = "../rules/paper.fz" :: cross, lanes);
+fuzzy_controller!(pub Attitude = "../rules/paper.fz" :: attitude, lanes);
+fuzzy_controller!(pub Heading = "../rules/paper.fz" :: heading, lanes);
+
+/// The paper's rule bases as [`CascadeLaws`] for a cascade in the line frame (see
+/// [`CascadeSettings::line_frame`]): the position loop's x is along the line (`approach`), its
+/// y and z across it (`cross`); no state of its own.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PaperLaws;
+
+macro_rules! surfaces {
+    ($($controller:ident),*) => {
+        $(
+            impl Surface for $controller {
+                #[inline(always)]
+                fn lanes<const N: usize>(inputs: [[f64; N]; 2]) -> [f64; N] {
+                    $controller::eval_lanes::<N>(inputs)[0]
+                }
+            }
+        )*
+    };
+}
+
+surfaces!(Approach, Cross, Attitude, Heading);
+
+impl CascadeLaws<f64> for PaperLaws {
+    #[inline(always)]
+    fn lateral(&self, e: f64, rate: f64) -> f64 {
+        Cross::lanes::<1>([[e], [rate]])[0]
+    }
+    #[inline(always)]
+    fn vertical(&self, e: f64, rate: f64) -> f64 {
+        Cross::lanes::<1>([[e], [rate]])[0]
+    }
+    #[inline(always)]
+    fn tilt(&self, e: f64, rate: f64) -> f64 {
+        Attitude::lanes::<1>([[e], [rate]])[0]
+    }
+    #[inline(always)]
+    fn yaw(&self, e: f64, rate: f64) -> f64 {
+        Heading::lanes::<1>([[e], [rate]])[0]
+    }
+    #[inline(always)]
+    fn position_loop(&self, p: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+        let [y, z] = Cross::lanes::<2>([[p.y, p.z], [v.y, v.z]]);
+        let [x] = Approach::lanes::<1>([[p.x], [v.x]]);
+        Vector3::new(x, y, z)
+    }
+    #[inline(always)]
+    fn attitude_loop(&self, a: &Vector3<f64>, r: &Vector3<f64>) -> Vector3<f64> {
+        let [x, y] = Attitude::lanes::<2>([[a.x, a.y], [r.x, r.y]]);
+        Vector3::new(x, y, self.yaw(a.z, r.z))
+    }
+}
+
+impl CascadeLaws<Lanes> for PaperLaws {
+    #[inline(always)]
+    fn lateral(&self, e: Lanes, rate: Lanes) -> Lanes {
+        AutoSimd(Cross::lanes::<LANE_COUNT>([e.0, rate.0]))
+    }
+    #[inline(always)]
+    fn vertical(&self, e: Lanes, rate: Lanes) -> Lanes {
+        AutoSimd(Cross::lanes::<LANE_COUNT>([e.0, rate.0]))
+    }
+    #[inline(always)]
+    fn tilt(&self, e: Lanes, rate: Lanes) -> Lanes {
+        AutoSimd(Attitude::lanes::<LANE_COUNT>([e.0, rate.0]))
+    }
+    #[inline(always)]
+    fn yaw(&self, e: Lanes, rate: Lanes) -> Lanes {
+        AutoSimd(Heading::lanes::<LANE_COUNT>([e.0, rate.0]))
+    }
+    #[inline(always)]
+    fn position_loop(&self, p: &Vector3<Lanes>, v: &Vector3<Lanes>) -> Vector3<Lanes> {
+        // Across (y, z) as one evaluation of twice the lanes, along (x) as one of the lanes:
+        // the shared out-of-line helper pairs its first two components.
+        let turned = |u: &Vector3<Lanes>| Vector3::new(u.y, u.z, u.x);
+        let out = out_of_line::<Cross, Approach>(&turned(p), &turned(v));
+        Vector3::new(out.z, out.x, out.y)
+    }
+    #[inline(always)]
+    fn attitude_loop(&self, a: &Vector3<Lanes>, r: &Vector3<Lanes>) -> Vector3<Lanes> {
+        out_of_line::<Attitude, Heading>(a, r)
+    }
+}
+
+/// The cascade settings of the paper-faithful controller (see the module documentation).
+pub fn paper_settings() -> CascadeSettings {
+    CascadeSettings {
+        disturbance_feedforward: false,
+        point_to_point: true,
+        line_frame: true,
+        integral_gain: 8.0,
+        integral_zone: 0.5,
+        ..CascadeSettings::default()
+    }
+}
+
+/// The paper-faithful fuzzy controller (`T = Lanes` flies a batch).
+pub type PaperFuzzyCascade<T = f64> = Cascade<PaperLaws, T>;
+
+impl<T: crate::lanes::Real> PaperFuzzyCascade<T>
+where
+    PaperLaws: CascadeLaws<T>,
+{
+    /// The paper-faithful controller for `vehicle`; `None` if it cannot be mixed.
+    pub fn paper_fuzzy(vehicle: &Vehicle) -> Option<Self> {
+        Cascade::new(vehicle, PaperLaws, paper_settings())
+    }
+}
