@@ -4,7 +4,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use nalgebra::Vector3;
-use sim::control::{ControllerKind, FuzzyCascade, PidCascade};
+use sim::control::{ControllerKind, FuzzyCascade, PaperFuzzyCascade, PidCascade};
 use sim::environment::NoWind;
 use sim::experiment::AnyController;
 use sim::lanes::{Lanes, LANE_COUNT};
@@ -31,7 +31,11 @@ fn flights(c: &mut Criterion) {
     // One element = one simulated millisecond of one flight, so criterion's rate reads as kHz
     // of simulated time: 20 Melem/s is 20,000x real time.
     group.throughput(Throughput::Elements(simulated_ms));
-    for kind in [ControllerKind::Fuzzy, ControllerKind::Pid] {
+    for kind in [
+        ControllerKind::PaperFuzzy,
+        ControllerKind::Fuzzy,
+        ControllerKind::Pid,
+    ] {
         let mut controller = AnyController::new(kind, &vehicle).expect("paper vehicle mixes");
         group.bench_function(kind.name(), |b| {
             b.iter(|| {
@@ -56,6 +60,20 @@ fn flights(c: &mut Criterion) {
                 &vehicle,
                 &plans,
                 &mut fuzzy,
+                &mut [NoWind; LANE_COUNT],
+                &mut [Perfect; LANE_COUNT],
+                &config,
+            )
+            .expect("valid config")
+        })
+    });
+    let mut paper = PaperFuzzyCascade::<Lanes>::paper_fuzzy(&vehicle).expect("paper vehicle mixes");
+    group.bench_function("paper-fuzzy-batch8", |b| {
+        b.iter(|| {
+            fly_batch(
+                &vehicle,
+                &plans,
+                &mut paper,
                 &mut [NoWind; LANE_COUNT],
                 &mut [Perfect; LANE_COUNT],
                 &config,

@@ -2,7 +2,7 @@
 //! whatever the other lanes do (other plans and durations, disturbances, sensors, failures).
 
 use nalgebra::Vector3;
-use sim::control::{Controller, FuzzyCascade, PidCascade};
+use sim::control::{Controller, FuzzyCascade, PaperFuzzyCascade, PidCascade};
 use sim::environment::{
     ConstantForce, ConstantWind, Dryden, NoWind, PaperForce, PaperForceProfile,
 };
@@ -160,4 +160,31 @@ fn pid_batch_equals_single_flights_on_the_paper_vehicle() {
         &config,
     );
     assert_same(&single, &batch);
+}
+
+#[test]
+fn paper_fuzzy_batch_equals_single_flights() {
+    // The Mamdani rule bases through eval_lanes of 1 and of 16 lanes, the line frame, the step
+    // reference and the conditional integral: lanes bit-identical to single flights.
+    let vehicle = Vehicle::paper();
+    let config = MissionConfig {
+        record_every: Some(0.05),
+        ..MissionConfig::default()
+    };
+    let single = alone(
+        &vehicle,
+        &mut PaperFuzzyCascade::paper_fuzzy(&vehicle).unwrap(),
+        &config,
+    );
+    let batch = together(
+        &vehicle,
+        &mut PaperFuzzyCascade::<Lanes>::paper_fuzzy(&vehicle).unwrap(),
+        &config,
+    );
+    assert_same(&single, &batch);
+    assert!(
+        single[0].metrics.path_length > 1.0,
+        "{:?}",
+        single[0].metrics
+    );
 }

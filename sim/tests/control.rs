@@ -3,12 +3,15 @@
 
 use nalgebra::{UnitQuaternion, Vector3, Vector4};
 use sim::control::fuzzy::{Lateral, LateralInput, Tilt, TiltInput};
+use sim::control::paper::paper_settings;
 use sim::control::{
-    Cascade, CascadeSettings, Controller, FuzzyCascade, FuzzyLaws, Mixer, PidCascade, Reference,
+    Cascade, CascadeLaws, CascadeSettings, Controller, FuzzyCascade, FuzzyLaws, Mixer, PaperLaws,
+    PidCascade, Reference,
 };
-use sim::environment::{ConstantForce, ConstantWind, NoWind};
+use sim::environment::{ConstantForce, ConstantWind, NoWind, PaperForce, PaperForceProfile};
 use sim::mission::{fly, Flight, MissionConfig};
 use sim::path::StraightLine;
+use sim::sensor::PaperNoise;
 use sim::sensor::Perfect;
 use sim::{derivative, Disturbance, Environment, Measurement, State, Vehicle};
 
@@ -303,4 +306,100 @@ fn reset_forgets_the_integral() {
     c.reset();
     assert_eq!(c.command(&m, &here, 0.002), fresh);
     let _ = UnitQuaternion::<f64>::identity();
+}
+
+/// Every call of the paper-faithful laws in a flight, with the surface's index in
+/// `rules/paper.fz` (0 approach, 1 cross, 2 attitude, 3 heading), its inputs and its output.
+#[derive(Debug, Clone, Default)]
+struct Recording(std::rc::Rc<std::cell::RefCell<Vec<(usize, f64, f64, f64)>>>);
+
+impl Recording {
+    fn keep(&self, surface: usize, a: f64, b: f64, out: f64) -> f64 {
+        self.0.borrow_mut().push((surface, a, b, out));
+        out
+    }
+}
+
+impl CascadeLaws<f64> for Recording {
+    fn lateral(&self, e: f64, r: f64) -> f64 {
+        self.keep(1, e, r, PaperLaws.lateral(e, r))
+    }
+    fn vertical(&self, e: f64, r: f64) -> f64 {
+        self.keep(1, e, r, PaperLaws.vertical(e, r))
+    }
+    fn tilt(&self, e: f64, r: f64) -> f64 {
+        self.keep(2, e, r, PaperLaws.tilt(e, r))
+    }
+    fn yaw(&self, e: f64, r: f64) -> f64 {
+        self.keep(3, e, r, PaperLaws.yaw(e, r))
+    }
+    fn position_loop(&self, p: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+        let out = PaperLaws.position_loop(p, v);
+        self.keep(0, p.x, v.x, out.x);
+        self.keep(1, p.y, v.y, out.y);
+        self.keep(1, p.z, v.z, out.z);
+        out
+    }
+    fn attitude_loop(&self, a: &Vector3<f64>, r: &Vector3<f64>) -> Vector3<f64> {
+        let out = PaperLaws.attitude_loop(a, r);
+        self.keep(2, a.x, r.x, out.x);
+        self.keep(2, a.y, r.y, out.y);
+        self.keep(3, a.z, r.z, out.z);
+        out
+    }
+}
+
+#[test]
+fn paper_fuzzy_in_flight_is_the_reference_engine() {
+    // One gusty, noisy mission of the paper protocol flown with the generated Mamdani code;
+    // every surface output of every control step against the engine on the same file.
+    let text = include_str!("../../rules/paper.fz");
+    let ir = fcl_lang::compile(&fcl_lang::SourceFile::new("rules/paper.fz", text))
+        .expect("rules/paper.fz compiles");
+    let names: Vec<&str> = ir.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(names, ["approach", "cross", "attitude", "heading"]);
+    let vehicle = Vehicle::paper();
+    let recording = Recording::default();
+    let mut controller =
+        Cascade::new(&vehicle, recording.clone(), paper_settings()).expect("paper mixes");
+    let plan = StraightLine::minimum_jerk(
+        Vector3::new(0.0, 0.0, 15.0),
+        Vector3::new(6.0, -7.0, 18.0),
+        2.0,
+        2.0,
+    );
+    let mut wind = PaperForce::new(40.0, PaperForceProfile::default(), 7).unwrap();
+    let mut noise = PaperNoise::new(3.0, 8).unwrap();
+    let flight = fly(
+        &vehicle,
+        &plan,
+        &mut controller,
+        &mut wind,
+        &mut noise,
+        &MissionConfig::default(),
+    )
+    .unwrap();
+    assert!(flight.failure.is_none(), "{:?}", flight.failure);
+    let calls = recording.0.borrow();
+    let steps = ((plan.duration + 3.0) * 500.0) as usize;
+    assert!(calls.len() >= 6 * steps, "{} calls", calls.len());
+    let mut worst = [0.0f64; 4];
+    let mut saturated = [0usize; 4];
+    for &(k, a, b, out) in calls.iter() {
+        let engine = fcl_lang::Engine::new(&ir[k]).eval(&[a, b]).unwrap()[0];
+        let range = &ir[k].outputs[0].variable.range;
+        let width = range.hi - range.lo;
+        worst[k] = worst[k].max((out - engine).abs() / width);
+        let first = &ir[k].inputs[0].range;
+        saturated[k] += usize::from(a.abs() >= first.hi);
+    }
+    for (k, w) in worst.iter().enumerate() {
+        assert!(*w <= 1e-12, "{}: {w:e} x range", names[k]);
+    }
+    // The flight reaches the far sets: along the line it starts 10 m out.
+    assert!(
+        saturated[0] > 100,
+        "approach far sets used {} times",
+        saturated[0]
+    );
 }

@@ -13,6 +13,7 @@ use sim::environment::{ConstantWind, Dryden, NoWind, PaperForce, PaperForceProfi
 use sim::experiment::paper::{fly_paper_run, run_paper_table, PaperTable};
 use sim::experiment::report::{paper_table_text, plot_paper_table, plot_study, study_text};
 use sim::experiment::study::{run_study, STUDY_WINDS};
+use sim::experiment::surfaces::plot_paper_surfaces;
 use sim::experiment::{AnyController, ExperimentError};
 use sim::mission::{fly, MissionConfig};
 use sim::path::StraightLine;
@@ -135,10 +136,15 @@ fn controller_kinds(name: &str) -> Result<Vec<ControllerKind>, String> {
     if name == "all" {
         return Ok(ControllerKind::ALL.to_vec());
     }
-    ControllerKind::by_name(name).map(|k| vec![k]).ok_or_else(|| {
-        let known: Vec<&str> = ControllerKind::ALL.iter().map(|k| k.name()).collect();
-        format!("unknown controller `{name}` (known: {}, all)", known.join(", "))
-    })
+    ControllerKind::by_name(name)
+        .map(|k| vec![k])
+        .ok_or_else(|| {
+            let known: Vec<&str> = ControllerKind::ALL.iter().map(|k| k.name()).collect();
+            format!(
+                "unknown controller `{name}` (known: {}, all)",
+                known.join(", ")
+            )
+        })
 }
 
 /// The `--controller` of `fly`: one controller's name.
@@ -361,6 +367,14 @@ fn paper(args: &PaperArgs) -> Result<(), Failure> {
         println!(
             "wrote {stem}.csv, {stem}-path.svg, {stem}-series.svg ({} of the last row, run 0)",
             first.kind().name()
+        );
+    }
+    if kinds.contains(&ControllerKind::PaperFuzzy) {
+        let svg = args.common.out.join("paper-surfaces.svg");
+        plot_paper_surfaces(&svg)?;
+        println!(
+            "wrote {} (the rule bases beside their PID planes)",
+            svg.display()
         );
     }
     println!("\ntotal {:.2} s", started.elapsed().as_secs_f64());

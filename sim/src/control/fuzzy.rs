@@ -20,7 +20,7 @@ pub struct FuzzyLaws;
 
 /// A two-input, one-output surface: the macro's `eval_lanes` behind a trait, so that one
 /// generic out-of-line function serves both loops' surfaces.
-pub(super) trait Surface {
+pub trait Surface {
     /// The surface at `N` points at once, `inputs[k][i]` the `k`-th input of point `i`.
     fn lanes<const N: usize>(inputs: [[f64; N]; 2]) -> [f64; N];
 }

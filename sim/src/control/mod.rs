@@ -23,7 +23,7 @@ use crate::{Measurement, RotorCommand};
 
 pub use cascade::{Cascade, CascadeLaws, CascadeSettings};
 pub use estimator::{Estimate, Estimator, EstimatorSettings};
-pub use fuzzy::{FuzzyCascade, FuzzyLaws};
+pub use fuzzy::{FuzzyCascade, FuzzyLaws, Surface};
 pub use mixer::Mixer;
 pub use paper::{PaperFuzzyCascade, PaperLaws};
 pub use pid::{PidCascade, PidLaws};

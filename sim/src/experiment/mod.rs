@@ -8,6 +8,7 @@
 pub mod paper;
 pub mod report;
 pub mod study;
+pub mod surfaces;
 
 use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};

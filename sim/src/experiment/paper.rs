@@ -136,6 +136,8 @@ pub struct PaperRow {
     pub wind_speed: Option<f64>,
     /// Our results per controller, in the order of [`PaperResult::controllers`].
     pub ours: Vec<RowStats>,
+    /// The same results under each controller's name.
+    pub by_controller: std::collections::BTreeMap<&'static str, RowStats>,
 }
 
 /// A reproduced table.
@@ -227,17 +229,23 @@ pub fn run_paper_table(
         table.index(),
         |row, rng: &mut ChaCha8Rng| paper_run_setup(table, row, rng),
     )?;
+    let names: Vec<&'static str> = controllers.iter().map(|c| c.kind().name()).collect();
     let rows = settings
         .iter()
         .zip(results)
-        .map(|(&(setting, paper), per_controller)| PaperRow {
-            setting,
-            paper,
-            wind_speed: (table == PaperTable::Wind).then(|| vehicle.wind_speed_for_force(setting)),
-            ours: per_controller
+        .map(|(&(setting, paper), per_controller)| {
+            let ours: Vec<RowStats> = per_controller
                 .iter()
                 .map(|runs| RowStats::of(runs))
-                .collect(),
+                .collect();
+            PaperRow {
+                setting,
+                paper,
+                wind_speed: (table == PaperTable::Wind)
+                    .then(|| vehicle.wind_speed_for_force(setting)),
+                by_controller: names.iter().copied().zip(ours.iter().copied()).collect(),
+                ours,
+            }
         })
         .collect();
     Ok(PaperResult {
@@ -245,7 +253,7 @@ pub fn run_paper_table(
         vehicle: vehicle.name.clone(),
         runs,
         seed,
-        controllers: controllers.iter().map(|c| c.kind().name()).collect(),
+        controllers: names,
         draw,
         rows,
     })

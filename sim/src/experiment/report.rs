@@ -11,7 +11,13 @@ use super::RowStats;
 use crate::plot::{plot_comparison, Curve, OutputError};
 
 const PAPER_COLOR: RGBColor = RGBColor(0, 0, 0);
-const CONTROLLER_COLORS: [RGBColor; 2] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40)];
+const CONTROLLER_COLORS: [RGBColor; 5] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+];
 
 fn fmt_opt(v: f64, width: usize, decimals: usize) -> String {
     if v.is_finite() {
