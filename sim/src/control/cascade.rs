@@ -71,6 +71,9 @@ pub trait CascadeLaws<T = f64> {
 pub struct CascadeSettings {
     /// Integral gain on the position error, (m/s^2) per (m s). Default 4.
     pub integral_gain: f64,
+    /// Integral gain along the line when the position loop works in the line frame (see
+    /// [`CascadeSettings::line_frame`]; across it, and in world axes, `integral_gain`). Default 4.
+    pub along_integral_gain: f64,
     /// Largest acceleration the integral may contribute per axis, m/s^2. Default 15.
     pub integral_limit: f64,
     /// Largest tilt of the thrust vector from vertical, rad. Default 1.25 (72 degrees).
@@ -95,6 +98,12 @@ pub struct CascadeSettings {
     /// many metres (conditional integration: nothing winds up on a long approach). Default
     /// infinity (always).
     pub integral_zone: f64,
+    /// ... and only while the axis's velocity error is within this many m/s (no winding up
+    /// while the vehicle is still on its way). Default infinity (always).
+    pub integral_speed: f64,
+    /// Largest change of the desired acceleration per second on each world axis, m/s^3 (a
+    /// slew limit: a step reference would otherwise ask for a tilt step). Default infinity.
+    pub max_jerk: f64,
     /// The state estimator's gains.
     pub estimator: EstimatorSettings,
 }
@@ -103,6 +112,7 @@ impl Default for CascadeSettings {
     fn default() -> Self {
         CascadeSettings {
             integral_gain: 4.0,
+            along_integral_gain: 4.0,
             integral_limit: 15.0,
             max_tilt: 1.25,
             thrust_margin: 0.9,
@@ -112,6 +122,8 @@ impl Default for CascadeSettings {
             point_to_point: false,
             line_frame: false,
             integral_zone: f64::INFINITY,
+            integral_speed: f64::INFINITY,
+            max_jerk: f64::INFINITY,
             estimator: EstimatorSettings::default(),
         }
     }
@@ -135,6 +147,8 @@ pub struct Cascade<L, T: Real = f64> {
     integral: Vector3<T>,
     rotor_model: Vector4<T>,
     commanded_accel: Vector3<T>,
+    /// The last desired acceleration (gravity included), for the slew limit.
+    desired_accel: Vector3<T>,
     /// tan(settings.max_tilt), computed once.
     tan_max_tilt: f64,
     /// (control period, motor decay, target decay) over that period, cached.
@@ -159,6 +173,7 @@ impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
             integral: Vector3::zeros(),
             rotor_model: Vector4::repeat(T::all(vehicle.hover_rotor_speed())),
             commanded_accel: Vector3::zeros(),
+            desired_accel: Vector3::new(T::zero(), T::zero(), T::all(GRAVITY)),
             decays: (0.0, 1.0, 1.0),
             tan_max_tilt: settings.max_tilt.tan(),
         })
@@ -185,19 +200,36 @@ impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
             Some(f) => (f.to_line(&ep), f.to_line(&ev)),
             None => (ep, ev),
         };
-        let limit = s.integral_limit / s.integral_gain.max(f64::MIN_POSITIVE);
-        let bounded = |i: T| i.simd_max(T::all(-limit)).simd_min(T::all(limit));
-        let step = if s.integral_zone.is_finite() {
-            let zone = T::all(s.integral_zone);
-            let inside = |e: T| e.select(e.simd_abs().simd_le(zone), T::zero());
-            Vector3::new(inside(ep.x), inside(ep.y), inside(ep.z))
+        let gains = match frame {
+            Some(_) => Vector3::new(s.along_integral_gain, s.integral_gain, s.integral_gain),
+            None => Vector3::repeat(s.integral_gain),
+        };
+        let limits = gains.map(|k| s.integral_limit / k.max(f64::MIN_POSITIVE));
+        let bounded = |i: T, limit: f64| i.simd_max(T::all(-limit)).simd_min(T::all(limit));
+        let step = if s.integral_zone.is_finite() || s.integral_speed.is_finite() {
+            let (zone, speed) = (T::all(s.integral_zone), T::all(s.integral_speed));
+            let inside = |e: T, v: T| {
+                e.select(
+                    e.simd_abs().simd_le(zone) & v.simd_abs().simd_le(speed),
+                    T::zero(),
+                )
+            };
+            Vector3::new(inside(ep.x, ev.x), inside(ep.y, ev.y), inside(ep.z, ev.z))
         } else {
             ep
         };
         let i = self.integral + step * T::all(dt);
-        self.integral = Vector3::new(bounded(i.x), bounded(i.y), bounded(i.z));
+        self.integral = Vector3::new(
+            bounded(i.x, limits.x),
+            bounded(i.y, limits.y),
+            bounded(i.z, limits.z),
+        );
         let feedback = self.laws.position_loop(&ep, &ev);
-        let integral = self.integral * T::all(s.integral_gain);
+        let integral = Vector3::new(
+            self.integral.x * T::all(gains.x),
+            self.integral.y * T::all(gains.y),
+            self.integral.z * T::all(gains.z),
+        );
         let mut a = match &frame {
             Some(f) => r.acceleration + f.to_world(&(feedback + integral)),
             None => r.acceleration + feedback + integral,
@@ -220,6 +252,13 @@ impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
             .select(horizontal_squared.simd_gt(allowed_squared), T::one());
         a.x *= scale;
         a.y *= scale;
+        if s.max_jerk.is_finite() {
+            let step = T::all(s.max_jerk * dt);
+            let slew = |new: T, old: T| old + (new - old).simd_max(-step).simd_min(step);
+            let last = self.desired_accel;
+            a = Vector3::new(slew(a.x, last.x), slew(a.y, last.y), slew(a.z, last.z));
+            self.desired_accel = a;
+        }
         a
     }
 
@@ -349,6 +388,7 @@ impl<L: CascadeLaws<T>, T: Real> Controller<T> for Cascade<L, T> {
         self.estimator.reset();
         self.rotor_model = Vector4::repeat(T::all(self.hover_speed));
         self.commanded_accel = Vector3::zeros();
+        self.desired_accel = Vector3::new(T::zero(), T::zero(), T::all(GRAVITY));
     }
 
     #[inline(always)]

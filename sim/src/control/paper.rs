@@ -6,11 +6,17 @@
 //! the goal from the first instant (a step), the position loop works in the mission's line
 //! frame (`approach` along the line, `cross` on the two directions across it), and the
 //! disturbance estimate is not cancelled. What it keeps from the cascade, and why:
-//! - an integral on the position error (8 (m/s^2)/(m s), twice the cascade's: nothing else
-//!   cancels the wind), but only within 0.5 m of the line and of the goal
-//!   (conditional integration): a sustained wind force needs one, or the vehicle hangs off the
-//!   line and never arrives within the 5 cm arrival radius; outside that zone nothing winds up
-//!   on the 10 m approach;
+//! - an integral on the position error, across the line 40 (m/s^2)/(m s) and along it 15,
+//!   accumulated only where an axis's error is within 0.5 m and its speed within 1 m/s
+//!   (conditional integration): nothing else cancels a sustained wind (without it the vehicle
+//!   hangs off the goal and never arrives within the 5 cm arrival radius), and nothing winds up
+//!   on the 10 m approach (an integral there overshot the goal by 13 cm at 10 N);
+//! - a slew limit of 40 m/s^3 on the desired acceleration: the step to the goal would ask for
+//!   a step of tilt, which the 40 ms motors cannot follow (the attitude loop overshot past 60
+//!   degrees and some flights tipped over);
+//! - at least 5 m/s^2 of upward acceleration asked for (the cascade: 2): on a steep descent the
+//!   approach may ask to fall at up to 1 g, and at low collective thrust the tilt limit lets a
+//!   small lateral demand tilt the vehicle by 60 degrees;
 //! - the state estimator (position, velocity, attitude filtering; its disturbance estimate is
 //!   unused): the paper's inputs are measured states, and a flight computer filters them;
 //! - the motor model's lead: the paper's model has no motor dynamics, the `paper` vehicle's
@@ -119,8 +125,12 @@ pub fn paper_settings() -> CascadeSettings {
         disturbance_feedforward: false,
         point_to_point: true,
         line_frame: true,
-        integral_gain: 8.0,
+        integral_gain: 40.0,
+        along_integral_gain: 15.0,
         integral_zone: 0.5,
+        integral_speed: 1.0,
+        max_jerk: 40.0,
+        min_vertical: 5.0,
         ..CascadeSettings::default()
     }
 }
