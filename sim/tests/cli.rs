@@ -196,3 +196,80 @@ fn paper_prints_the_table_beside_the_paper() {
     );
     assert!(dir.join("paper-wind.json").exists() && dir.join("paper-wind.svg").exists());
 }
+
+#[test]
+fn paper_flies_the_controllers_asked_for_and_refuses_unknown_ones() {
+    let dir = scratch("paper-controllers");
+    let out = quadsim(&[
+        "paper",
+        "wind",
+        "--runs",
+        "1",
+        "--controllers",
+        "paper-fuzzy,pid",
+        "-o",
+        dir.to_str().unwrap(),
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("paper-fuzzy m")
+            && stdout.contains("pid m")
+            && !stdout.contains(" fuzzy m"),
+        "{stdout}"
+    );
+    assert!(dir.join("paper-surfaces.svg").exists());
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("paper-wind.json")).unwrap())
+            .unwrap();
+    assert_eq!(
+        json["controllers"],
+        serde_json::json!(["paper-fuzzy", "pid"])
+    );
+    assert!(json["rows"][0]["by_controller"]["paper-fuzzy"]["paper_error"].is_number());
+
+    let bad = quadsim(&["paper", "--controllers", "fuzzy,mamdani"]);
+    let stderr = String::from_utf8_lossy(&bad.stderr);
+    assert_eq!(bad.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("unknown controller `mamdani`") && stderr.contains("paper-fuzzy"),
+        "{stderr}"
+    );
+    let none = quadsim(&["paper", "--controllers", "pid", "--no-pid"]);
+    assert_eq!(none.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&none.stderr).contains("no controller left"));
+}
+
+#[test]
+fn fly_takes_the_paper_controller() {
+    let dir = scratch("fly-paper-fuzzy");
+    let out = quadsim(&[
+        "fly",
+        "--vehicle",
+        "paper",
+        "--controller",
+        "paper-fuzzy",
+        "--wind",
+        "paper",
+        "--force",
+        "10",
+        "--from",
+        "0,0,15",
+        "--to",
+        "8,6,15",
+        "-o",
+        dir.to_str().unwrap(),
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.starts_with("paper-fuzzy on `paper`"), "{stdout}");
+    assert!(stdout.contains("no failure"), "{stdout}");
+}

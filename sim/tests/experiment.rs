@@ -131,3 +131,40 @@ fn a_recorded_rerun_matches_the_table() {
     assert!((plan.length() - 10.0).abs() < 1e-9);
     assert!(!flight.trajectory.is_empty());
 }
+
+#[test]
+fn a_table_lists_every_controller_by_name_and_the_surfaces_plot() {
+    let vehicle = Vehicle::paper();
+    let kinds = ControllerKind::ALL;
+    let controllers = AnyController::build_all(&kinds, &vehicle).unwrap();
+    let table = run_paper_table(
+        PaperTable::Wind,
+        &controllers,
+        1,
+        3,
+        &MissionConfig::default(),
+    )
+    .unwrap();
+    let json = serde_json::to_value(&table).unwrap();
+    for row in json["rows"].as_array().unwrap() {
+        let by_name = row["by_controller"].as_object().unwrap();
+        let names: Vec<&str> = kinds.iter().map(|k| k.name()).collect();
+        assert_eq!(by_name.len(), names.len());
+        for name in names {
+            assert!(by_name[name]["paper_error"].is_number(), "{name}: {row}");
+        }
+    }
+    // Each kind round-trips through its command-line name.
+    for kind in kinds {
+        assert_eq!(ControllerKind::by_name(kind.name()), Some(kind));
+    }
+    let dir = std::env::temp_dir().join(format!("sim-surfaces-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let svg = dir.join("paper-surfaces.svg");
+    sim::experiment::surfaces::plot_paper_surfaces(&svg).unwrap();
+    let text = std::fs::read_to_string(&svg).unwrap();
+    for panel in ["approach", "cross", "attitude", "heading"] {
+        assert!(text.contains(panel), "{panel} missing");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -45,7 +45,7 @@ pub fn plot_paper_surfaces(path: &Path) -> Result<(), OutputError> {
             name: "approach (along the line)",
             first: ("ep (m)", 1.5),
             second: ("ev (m/s)", 1.0),
-            output: ("accel (m/s^2)", 14.0),
+            output: ("accel (m/s^2)", 22.0),
             eval: surface::<Approach>,
         },
         Panel {
