@@ -98,6 +98,9 @@ pub struct CascadeSettings {
     /// many metres (conditional integration: nothing winds up on a long approach). Default
     /// infinity (always).
     pub integral_zone: f64,
+    /// In the line frame, the same zone along the line (across it, `integral_zone`). Default
+    /// infinity.
+    pub along_integral_zone: f64,
     /// ... and only while the axis's velocity error is within this many m/s (no winding up
     /// while the vehicle is still on its way). Default infinity (always).
     pub integral_speed: f64,
@@ -122,6 +125,7 @@ impl Default for CascadeSettings {
             point_to_point: false,
             line_frame: false,
             integral_zone: f64::INFINITY,
+            along_integral_zone: f64::INFINITY,
             integral_speed: f64::INFINITY,
             max_jerk: f64::INFINITY,
             estimator: EstimatorSettings::default(),
@@ -206,15 +210,25 @@ impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
         };
         let limits = gains.map(|k| s.integral_limit / k.max(f64::MIN_POSITIVE));
         let bounded = |i: T, limit: f64| i.simd_max(T::all(-limit)).simd_min(T::all(limit));
-        let step = if s.integral_zone.is_finite() || s.integral_speed.is_finite() {
-            let (zone, speed) = (T::all(s.integral_zone), T::all(s.integral_speed));
-            let inside = |e: T, v: T| {
+        let along_zone = if frame.is_some() {
+            s.along_integral_zone
+        } else {
+            s.integral_zone
+        };
+        let gated = s.integral_zone.is_finite() || along_zone.is_finite();
+        let step = if gated || s.integral_speed.is_finite() {
+            let speed = T::all(s.integral_speed);
+            let inside = |e: T, v: T, zone: f64| {
                 e.select(
-                    e.simd_abs().simd_le(zone) & v.simd_abs().simd_le(speed),
+                    e.simd_abs().simd_le(T::all(zone)) & v.simd_abs().simd_le(speed),
                     T::zero(),
                 )
             };
-            Vector3::new(inside(ep.x, ev.x), inside(ep.y, ev.y), inside(ep.z, ev.z))
+            Vector3::new(
+                inside(ep.x, ev.x, along_zone),
+                inside(ep.y, ev.y, s.integral_zone),
+                inside(ep.z, ev.z, s.integral_zone),
+            )
         } else {
             ep
         };

@@ -7,10 +7,12 @@
 //! frame (`approach` along the line, `cross` on the two directions across it), and the
 //! disturbance estimate is not cancelled. What it keeps from the cascade, and why:
 //! - an integral on the position error, across the line 40 (m/s^2)/(m s) and along it 15,
-//!   accumulated only where an axis's error is within 0.5 m and its speed within 1 m/s
-//!   (conditional integration): nothing else cancels a sustained wind (without it the vehicle
-//!   hangs off the goal and never arrives within the 5 cm arrival radius), and nothing winds up
-//!   on the 10 m approach (an integral there overshot the goal by 13 cm at 10 N);
+//!   accumulated only where an axis's error is within 0.5 m (along the line: 3 m) and its
+//!   velocity within 1.3 m/s (conditional integration): nothing else cancels a sustained wind
+//!   (without it the vehicle hangs off the goal and never arrives within the 5 cm arrival
+//!   radius; the 3 m along the line bring it back when a tailwind has blown it past the goal),
+//!   and nothing winds up at the approach's cruise (an integral there overshot the goal by
+//!   13 cm at 10 N);
 //! - a slew limit of 40 m/s^3 on the desired acceleration: the step to the goal would ask for
 //!   a step of tilt, which the 40 ms motors cannot follow (the attitude loop overshot past 60
 //!   degrees and some flights tipped over);
@@ -128,7 +130,8 @@ pub fn paper_settings() -> CascadeSettings {
         integral_gain: 40.0,
         along_integral_gain: 15.0,
         integral_zone: 0.5,
-        integral_speed: 1.0,
+        along_integral_zone: 3.0,
+        integral_speed: 1.3,
         max_jerk: 40.0,
         min_vertical: 5.0,
         ..CascadeSettings::default()
