@@ -311,7 +311,10 @@ fn reset_forgets_the_integral() {
 /// Every call of the paper-faithful laws in a flight, with the surface's index in
 /// `rules/paper.fz` (0 approach, 1 cross, 2 attitude, 3 heading), its inputs and its output.
 #[derive(Debug, Clone, Default)]
-struct Recording(std::rc::Rc<std::cell::RefCell<Vec<(usize, f64, f64, f64)>>>);
+struct Recording(std::rc::Rc<std::cell::RefCell<Vec<Call>>>);
+
+/// One surface evaluation: (surface, first input, second input, output).
+type Call = (usize, f64, f64, f64);
 
 impl Recording {
     fn keep(&self, surface: usize, a: f64, b: f64, out: f64) -> f64 {

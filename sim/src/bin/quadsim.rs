@@ -269,9 +269,11 @@ fn main() -> ExitCode {
 fn controllers(common: &Common) -> Result<Vec<ControllerKind>, Failure> {
     let mut kinds: Vec<ControllerKind> = Vec::new();
     for kind in common.controllers.iter().flatten() {
-        if !kinds.contains(kind) && !(common.no_pid && *kind == ControllerKind::Pid) {
-            kinds.push(*kind);
+        let dropped = common.no_pid && *kind == ControllerKind::Pid;
+        if dropped || kinds.contains(kind) {
+            continue;
         }
+        kinds.push(*kind);
     }
     if kinds.is_empty() {
         return Err("no controller left to fly (--controllers without --no-pid's pid)".into());
