@@ -22,6 +22,7 @@ pub mod replay;
 pub mod sensor;
 pub mod state;
 pub mod vehicle;
+pub mod view;
 
 pub use dynamics::{body_wrench, derivative, RotorCommand};
 pub use environment::{Disturbance, Environment};

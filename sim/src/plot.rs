@@ -291,15 +291,24 @@ pub fn plot_comparison(
     root.present().map_err(plot_error(path))
 }
 
-/// Writes a flight's recorded samples as CSV: time, true state (the columns of
-/// [`crate::replay::TRAJECTORY_HEADER`], quaternion scalar last), reference position, command.
+/// The flight CSV header: time, true state (the columns of [`crate::replay::TRAJECTORY_HEADER`],
+/// quaternion scalar last), reference position, rotor command (rad/s), wind (m/s, world) and
+/// external force (N, world) over the step from `t`.
+pub const FLIGHT_HEADER: [&str; 31] = [
+    "t", "x", "y", "z", "vx", "vy", "vz", "qx", "qy", "qz", "qw", "wx", "wy", "wz", "w1", "w2",
+    "w3", "w4", "x_ref", "y_ref", "z_ref", "cmd1", "cmd2", "cmd3", "cmd4", "wind_x", "wind_y",
+    "wind_z", "fx", "fy", "fz",
+];
+
+/// Writes a flight's recorded samples as CSV with the columns of [`FLIGHT_HEADER`].
 pub fn write_flight_csv(path: &Path, flight: &Flight) -> Result<(), OutputError> {
     let file = std::fs::File::create(path).map_err(io_error(path))?;
     let mut out = std::io::BufWriter::new(file);
     let mut write = || -> std::io::Result<()> {
         writeln!(
             out,
-            "t,x,y,z,vx,vy,vz,qx,qy,qz,qw,wx,wy,wz,w1,w2,w3,w4,x_ref,y_ref,z_ref,cmd1,cmd2,cmd3,cmd4"
+            "{}",
+            FLIGHT_HEADER.join(",")
         )?;
         for s in &flight.trajectory {
             let st = &s.state;
@@ -312,6 +321,8 @@ pub fn write_flight_csv(path: &Path, flight: &Flight) -> Result<(), OutputError>
             row.extend(st.rotor_speeds.iter());
             row.extend(s.reference.position.iter());
             row.extend(s.command.iter());
+            row.extend(s.environment.wind.iter());
+            row.extend(s.environment.external_force.iter());
             let text: Vec<String> = row.iter().map(|v| format!("{v}")).collect();
             writeln!(out, "{}", text.join(","))?;
         }

@@ -12,12 +12,13 @@ use sim::control::ControllerKind;
 use sim::environment::{ConstantWind, Dryden, NoWind, PaperForce, PaperForceProfile};
 use sim::experiment::paper::{fly_paper_run, run_paper_table, PaperTable};
 use sim::experiment::report::{paper_table_text, plot_paper_table, plot_study, study_text};
-use sim::experiment::study::{run_study, STUDY_WINDS};
+use sim::experiment::study::{fly_study_run, run_study, STUDY_WINDS};
 use sim::experiment::{AnyController, ExperimentError};
 use sim::mission::{fly, MissionConfig};
 use sim::path::StraightLine;
 use sim::plot::{plot_path, plot_time_series, write_flight_csv, write_json};
 use sim::replay::{replay_in, TRAJECTORY_HEADER};
+use sim::view::{read_track, write_page, Track};
 use sim::sensor::{MotionCapture, PaperNoise, Perfect};
 use sim::{Disturbance, DragModel, Environment, Sensor, State, Vehicle};
 
@@ -43,6 +44,9 @@ enum Command {
     Fly(FlyArgs),
     /// Fly a CSV of rotor-speed commands open loop (t,w1,w2,w3,w4) and write the trajectory.
     Replay(ReplayArgs),
+    /// Turn recorded flights (flight CSVs or rotorpy-format trajectory CSVs) into one
+    /// self-contained 3-D replay page.
+    View(ViewArgs),
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -224,6 +228,28 @@ struct ReplayArgs {
     no_aero: bool,
 }
 
+#[derive(Args)]
+struct ViewArgs {
+    /// Flight CSVs (`quadsim fly`'s flight.csv) or trajectory CSVs (t,x,y,z,...,qw,...,w4);
+    /// several share one scene, each in its own colour.
+    #[arg(required = true)]
+    flights: Vec<PathBuf>,
+    /// Page to write. Default: the first CSV's path with the extension .html.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Vehicle drawn (arms, rotors): hummingbird, crazyflie or paper. Default: the `vehicle`
+    /// of a summary.json beside the CSV (as `quadsim fly` writes), else hummingbird.
+    #[arg(long)]
+    vehicle: Option<String>,
+    /// Names shown for the flights, comma separated. Default: each file's stem (its folder's
+    /// name for a file called flight.csv).
+    #[arg(long, value_delimiter = ',')]
+    names: Vec<String>,
+    /// Page title. Default: the flights' names.
+    #[arg(long)]
+    title: Option<String>,
+}
+
 /// Any error the command line reports.
 type Failure = Box<dyn std::error::Error>;
 
@@ -234,6 +260,7 @@ fn main() -> ExitCode {
         Command::Study(args) => study(&args),
         Command::Fly(args) => fly_one(&args),
         Command::Replay(args) => replay(&args),
+        Command::View(args) => view(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -326,20 +353,40 @@ fn paper(args: &PaperArgs) -> Result<(), Failure> {
             record_every: Some(0.01),
             ..config
         };
-        let mut first = built[0].clone();
         let row = result.rows.len() - 1;
-        let (plan, flight) = fly_paper_run(table, &mut first, row, 0, args.common.seed, &recorded)?;
         let stem = format!("paper-{}-row{}-run0", table.name(), row + 1);
-        write_flight_csv(&args.common.out.join(format!("{stem}.csv")), &flight)?;
-        plot_path(
-            &args.common.out.join(format!("{stem}-path.svg")),
-            &flight,
-            &plan,
-        )?;
-        plot_time_series(&args.common.out.join(format!("{stem}-series.svg")), &flight)?;
+        let mut tracks = Vec::new();
+        for (k, controller) in built.iter().enumerate() {
+            let mut controller = controller.clone();
+            let (plan, flight) =
+                fly_paper_run(table, &mut controller, row, 0, args.common.seed, &recorded)?;
+            if k == 0 {
+                write_flight_csv(&args.common.out.join(format!("{stem}.csv")), &flight)?;
+                plot_path(
+                    &args.common.out.join(format!("{stem}-path.svg")),
+                    &flight,
+                    &plan,
+                )?;
+                plot_time_series(&args.common.out.join(format!("{stem}-series.svg")), &flight)?;
+            }
+            tracks.push(Track::from_flight(
+                controller.kind().name(),
+                &vehicle,
+                &flight,
+                &plan,
+            ));
+        }
+        let title = format!(
+            "quadsim paper: table {}, row {}, run 0 ({})",
+            table.name(),
+            row + 1,
+            tracks.iter().map(|t| t.name.as_str()).collect::<Vec<_>>().join(" and ")
+        );
+        write_page(&args.common.out.join(format!("{stem}.html")), &tracks, &title)?;
         println!(
-            "wrote {stem}.csv, {stem}-path.svg, {stem}-series.svg ({} of the last row, run 0)",
-            first.kind().name()
+            "wrote {stem}.csv, {stem}-path.svg, {stem}-series.svg ({} of the last row, run 0) and {stem}.html ({})",
+            built[0].kind().name(),
+            tracks.iter().map(|t| t.name.as_str()).collect::<Vec<_>>().join(" and ")
         );
     }
     println!("\ntotal {:.2} s", started.elapsed().as_secs_f64());
@@ -380,6 +427,41 @@ fn study(args: &StudyArgs) -> Result<(), Failure> {
     let svg = args.common.out.join("study.svg");
     plot_study(&svg, &result)?;
     println!("wrote {} and {}", json.display(), svg.display());
+    // One mission of the windiest row, run 0, flown by each controller and recorded for a look.
+    let recorded = MissionConfig {
+        record_every: Some(0.01),
+        ..config
+    };
+    let row = args.winds.len() - 1;
+    let stem = format!("study-wind{}-run0", args.winds[row]);
+    let mut tracks = Vec::new();
+    for controller in &built {
+        let mut controller = controller.clone();
+        let name = controller.kind().name();
+        let (plan, flight) = fly_study_run(
+            &vehicle,
+            &mut controller,
+            &args.winds,
+            row,
+            0,
+            args.common.seed,
+            &recorded,
+        )?;
+        write_flight_csv(&args.common.out.join(format!("{stem}-{name}.csv")), &flight)?;
+        tracks.push(Track::from_flight(name, &vehicle, &flight, &plan));
+    }
+    let names: Vec<&str> = tracks.iter().map(|t| t.name.as_str()).collect();
+    let title = format!(
+        "quadsim study: {} at {} m/s mean wind, run 0 ({})",
+        vehicle.name,
+        args.winds[row],
+        names.join(" and ")
+    );
+    write_page(&args.common.out.join(format!("{stem}.html")), &tracks, &title)?;
+    println!(
+        "wrote {stem}-{{{}}}.csv and {stem}.html (run 0 of the last wind speed)",
+        names.join(",")
+    );
     Ok(())
 }
 
@@ -487,8 +569,14 @@ fn fly_one(args: &FlyArgs) -> Result<(), Failure> {
     write_json(&args.out.join("summary.json"), &summary)?;
     plot_path(&args.out.join("path.svg"), &flight, &plan)?;
     plot_time_series(&args.out.join("series.svg"), &flight)?;
+    let track = Track::from_flight(kind.name(), &vehicle, &flight, &plan);
+    write_page(
+        &args.out.join("flight.html"),
+        &[track],
+        &format!("quadsim fly: {} on {}", kind.name(), vehicle.name),
+    )?;
     println!(
-        "wrote flight.csv, summary.json, path.svg, series.svg in {}",
+        "wrote flight.csv, summary.json, path.svg, series.svg, flight.html in {}",
         args.out.display()
     );
     Ok(())
@@ -584,6 +672,77 @@ fn replay(args: &ReplayArgs) -> Result<(), Failure> {
         "{} samples written to {}",
         trajectory.len(),
         args.output.display()
+    );
+    Ok(())
+}
+
+/// The name a flight CSV is shown under: its stem, or its folder's name for `flight.csv`.
+fn flight_name(path: &Path) -> String {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| path.display().to_string());
+    if stem == "flight" {
+        if let Some(dir) = path
+            .parent()
+            .and_then(Path::file_name)
+            .map(|d| d.to_string_lossy().into_owned())
+        {
+            return dir;
+        }
+    }
+    stem
+}
+
+/// The vehicle named in a summary.json beside `csv` (as `quadsim fly` writes), if any.
+fn summary_vehicle(csv: &Path) -> Option<String> {
+    let text = std::fs::read_to_string(csv.with_file_name("summary.json")).ok()?;
+    let json: serde_json::Value = serde_json::from_str(&text).ok()?;
+    json.get("vehicle")?.as_str().map(str::to_string)
+}
+
+fn view(args: &ViewArgs) -> Result<(), Failure> {
+    if !args.names.is_empty() && args.names.len() != args.flights.len() {
+        return Err(format!(
+            "--names has {} names for {} flights",
+            args.names.len(),
+            args.flights.len()
+        )
+        .into());
+    }
+    let mut tracks = Vec::new();
+    for (k, path) in args.flights.iter().enumerate() {
+        let vehicle_name = match &args.vehicle {
+            Some(v) => v.clone(),
+            None => summary_vehicle(path).unwrap_or_else(|| "hummingbird".into()),
+        };
+        let vehicle = Vehicle::by_name(&vehicle_name)?;
+        let name = args
+            .names
+            .get(k)
+            .cloned()
+            .unwrap_or_else(|| flight_name(path));
+        tracks.push(read_track(path, &name, &vehicle)?);
+    }
+    let output = args
+        .output
+        .clone()
+        .unwrap_or_else(|| args.flights[0].with_extension("html"));
+    let title = args.title.clone().unwrap_or_else(|| {
+        tracks
+            .iter()
+            .map(|t| t.name.as_str())
+            .collect::<Vec<_>>()
+            .join(" vs ")
+    });
+    write_page(&output, &tracks, &title)?;
+    let samples: usize = tracks.iter().map(Track::len).sum();
+    println!(
+        "{} flight{}, {samples} samples: wrote {} ({:.0} kB)",
+        tracks.len(),
+        if tracks.len() == 1 { "" } else { "s" },
+        output.display(),
+        std::fs::metadata(&output).map_or(0.0, |m| m.len() as f64 / 1e3)
     );
     Ok(())
 }

@@ -11,11 +11,17 @@ use nalgebra::Vector3;
 use rand::{Rng, RngCore};
 use rand_chacha::ChaCha8Rng;
 
-use super::{run_rows, AnyController, ExperimentError, MissionDraw, RowStats, RunSetup};
+use super::{
+    fly_run, run_rows, AnyController, ExperimentError, MissionDraw, RowStats, RunJob, RunSetup,
+};
 use crate::environment::Dryden;
-use crate::mission::MissionConfig;
+use crate::mission::{Flight, MissionConfig};
+use crate::path::StraightLine;
 use crate::sensor::MotionCapture;
-use crate::Vehicle;
+use crate::{SimError, Vehicle};
+
+/// The study's table index in the run seeds (the paper's tables are 1 and 2).
+const STUDY_TABLE: u64 = 3;
 
 /// Start-goal distance, m.
 pub const STUDY_DISTANCE: f64 = 5.0;
@@ -61,6 +67,45 @@ pub struct StudyResult {
     pub rows: Vec<StudyRow>,
 }
 
+/// A run's disturbance and sensor at mean wind `wind` (m/s), from the run's random stream.
+fn study_run_setup(
+    wind: f64,
+    draw: &MissionDraw,
+    rng: &mut ChaCha8Rng,
+) -> Result<RunSetup<Dryden, MotionCapture>, SimError> {
+    let heading: f64 = rng.random_range(0.0..std::f64::consts::TAU);
+    let mean = Vector3::new(heading.cos(), heading.sin(), 0.0) * wind;
+    let (d_seed, s_seed) = (rng.next_u64(), rng.next_u64());
+    let altitude = 0.5 * (draw.min_height + draw.max_height);
+    Ok(RunSetup {
+        disturbance: Dryden::new(mean, altitude, d_seed)?,
+        sensor: MotionCapture::lab(s_seed),
+    })
+}
+
+/// Flies (and records every `record_every` s, as `config` says) run `run` at wind index `row`
+/// of `winds` exactly as [`run_study`] flies it: for looking at one flight of the study.
+#[allow(clippy::too_many_arguments)]
+pub fn fly_study_run(
+    vehicle: &Vehicle,
+    controller: &mut AnyController,
+    winds: &[f64],
+    row: usize,
+    run: usize,
+    seed: u64,
+    config: &MissionConfig,
+) -> Result<(StraightLine, Flight), ExperimentError> {
+    let draw = study_draw();
+    let job = RunJob {
+        seed,
+        table: STUDY_TABLE,
+        row,
+        run,
+    };
+    let setup = |row: usize, rng: &mut ChaCha8Rng| study_run_setup(winds[row], &draw, rng);
+    fly_run(vehicle, &draw, config, controller, job, &setup)
+}
+
 /// Runs the study with `runs` runs per wind speed for each controller on `vehicle`.
 pub fn run_study(
     vehicle: &Vehicle,
@@ -80,17 +125,8 @@ pub fn run_study(
         winds.len(),
         runs,
         seed,
-        3,
-        |row, rng: &mut ChaCha8Rng| {
-            let heading: f64 = rng.random_range(0.0..std::f64::consts::TAU);
-            let mean = Vector3::new(heading.cos(), heading.sin(), 0.0) * winds[row];
-            let (d_seed, s_seed) = (rng.next_u64(), rng.next_u64());
-            let altitude = 0.5 * (draw.min_height + draw.max_height);
-            Ok(RunSetup {
-                disturbance: Dryden::new(mean, altitude, d_seed)?,
-                sensor: MotionCapture::lab(s_seed),
-            })
-        },
+        STUDY_TABLE,
+        |row, rng: &mut ChaCha8Rng| study_run_setup(winds[row], &draw, rng),
     )?;
     Ok(StudyResult {
         vehicle: vehicle.name.clone(),

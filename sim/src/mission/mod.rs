@@ -23,7 +23,7 @@ use nalgebra::Vector4;
 use crate::control::{Controller, Reference};
 use crate::lanes::{Lanes, LANE_COUNT};
 use crate::path::StraightLine;
-use crate::{Disturbance, Sensor, State, Vehicle};
+use crate::{Disturbance, Environment, Sensor, State, Vehicle};
 
 /// Timing and arrival settings of a flight.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -154,6 +154,9 @@ pub struct Sample {
     pub reference: Reference,
     /// Rotor command being held, rad/s.
     pub command: Vector4<f64>,
+    /// Wind and external force acting over the step from `t` (for the last sample, over the
+    /// step that ended at `t`).
+    pub environment: Environment,
 }
 
 /// The result of a flight.

@@ -292,14 +292,14 @@ where
             let measurement = fleet.measure(t, &state);
             command = controller.command(&measurement, &fleet.reference(t), control_dt);
         }
+        let env = fleet.environment(t, &state);
         if let Some(every) = record_every {
             if step % every == 0 {
                 for i in lanes_of(active.bitmask(), N) {
-                    trajectories[i].push(sample(&state, &command, &plans[i], t, i));
+                    trajectories[i].push(sample(&state, &command, &env, &plans[i], t, i));
                 }
             }
         }
-        let env = fleet.environment(t, &state);
         let next = T::step(&stepper, &state, &command, &env, dt);
         step += 1;
         t = step as f64 * dt;
@@ -354,7 +354,8 @@ where
         for i in lanes_of(was_active & !active.bitmask(), N) {
             ended_at[i] = step;
             if record_every.is_some() {
-                trajectories[i].push(sample(&state, &command, &plans[i], t, i));
+                // The environment of the step just flown: the next one is never asked for.
+                trajectories[i].push(sample(&state, &command, &env, &plans[i], t, i));
             }
         }
         if active.none() {
@@ -364,8 +365,11 @@ where
 
     if record_every.is_some() {
         // Lanes that never left the loop (a plan of zero steps) end where they started.
-        for i in lanes_of(active.bitmask(), N) {
-            trajectories[i].push(sample(&state, &command, &plans[i], t, i));
+        if active.any() {
+            let env = fleet.environment(t, &state);
+            for i in lanes_of(active.bitmask(), N) {
+                trajectories[i].push(sample(&state, &command, &env, &plans[i], t, i));
+            }
         }
     }
     let flights = std::array::from_fn(|i| {
@@ -412,6 +416,7 @@ where
 fn sample<T: Real>(
     state: &State<T>,
     command: &RotorCommand<T>,
+    env: &Environment<T>,
     plan: &StraightLine,
     t: f64,
     i: usize,
@@ -421,5 +426,9 @@ fn sample<T: Real>(
         state: state_lane(state, i),
         reference: plan.reference(t),
         command: command.0.map(|x| x.extract(i)),
+        environment: Environment {
+            wind: env.wind.map(|x| x.extract(i)),
+            external_force: env.external_force.map(|x| x.extract(i)),
+        },
     }
 }
