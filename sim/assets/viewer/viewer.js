@@ -102,8 +102,9 @@
       for (let i = 0; i < f.n; i++) box.expandByPoint(new THREE.Vector3(f.c.x[i], f.c.y[i], f.c.z[i]));
       if (f.plan) { box.expandByPoint(new THREE.Vector3(...f.plan.start)); box.expandByPoint(new THREE.Vector3(...f.plan.goal)); }
     }
-    box.expandByPoint(new THREE.Vector3(box.min.x, box.min.y, 0)); // the ground is in view
+    // The camera looks at the middle of the flights; the scale includes the ground below them.
     const centre = box.getCenter(new THREE.Vector3());
+    box.expandByPoint(new THREE.Vector3(box.min.x, box.min.y, 0));
     const size = Math.max(1, box.getSize(new THREE.Vector3()).length());
 
     // Ground grid at z = 0 with metre marks: a step of 1, 2, 5, 10 ... m, about 10-25 lines.
@@ -130,10 +131,10 @@
     }
     const half = (cells / 2) * step;
     for (let k = -cells / 2; k <= cells / 2; k += 2) {
-      const lx = label((gx + k * step).toFixed(0) + ' m', step * 0.35);
+      const lx = label((gx + k * step).toFixed(0) + ' m', step * 0.28);
       lx.position.set(gx + k * step, gy - half - step * 0.4, 0);
       scene.add(lx);
-      const ly = label((gy + k * step).toFixed(0) + ' m', step * 0.35);
+      const ly = label((gy + k * step).toFixed(0) + ' m', step * 0.28);
       ly.position.set(gx - half - step * 0.7, gy + k * step, 0);
       scene.add(ly);
     }
@@ -234,7 +235,7 @@
 
     // ---- camera and a small orbit control (z up) ---------------------------------------------
     const camera = new THREE.PerspectiveCamera(45, 1, size * 0.001, size * 50);
-    const view = { target: centre.clone(), radius: size * 1.1, theta: -Math.PI / 2 - 0.6, phi: 1.05, mode: 'orbit' };
+    const view = { target: centre.clone(), radius: size * 1.5, theta: -Math.PI / 2 - 0.6, phi: 1.05, mode: 'orbit' };
     function placeCamera() {
       const s = Math.sin(view.phi);
       camera.position.set(
@@ -246,10 +247,10 @@
     }
     function setView(mode) {
       view.mode = mode;
-      if (mode === 'top') { view.target.copy(centre); view.theta = -Math.PI / 2; view.phi = 0.0001; view.radius = size * 1.2; }
-      if (mode === 'side') { view.target.copy(centre); view.theta = -Math.PI / 2; view.phi = Math.PI / 2 - 0.0001; view.radius = size * 1.2; }
+      if (mode === 'top') { view.target.copy(centre); view.theta = -Math.PI / 2; view.phi = 0.0001; view.radius = size * 1.6; }
+      if (mode === 'side') { view.target.copy(centre); view.theta = -Math.PI / 2; view.phi = Math.PI / 2 - 0.0001; view.radius = size * 1.6; }
       if (mode === 'follow') view.radius = Math.max(flights[0].arm * 12, 0.5);
-      if (mode === 'orbit') { view.target.copy(centre); view.radius = size * 1.1; view.theta = -Math.PI / 2 - 0.6; view.phi = 1.05; }
+      if (mode === 'orbit') { view.target.copy(centre); view.radius = size * 1.5; view.theta = -Math.PI / 2 - 0.6; view.phi = 1.05; }
       document.querySelectorAll('[data-view]').forEach((b) => b.classList.toggle('on', b.dataset.view === mode));
       placeCamera();
     }
@@ -308,7 +309,7 @@
       const pushes = [...new Set(flights.filter((f) => f.push).map((f) => f.push.what))];
       if (pushes.length) html += '<div>arrow: ' + pushes.map((w) => w + (w === 'wind' ? ' (cyan, to scale of its largest)' : ' (orange, to scale of its largest)')).join('; ') + '</div>';
       const lo = Math.min(...flights.map((f) => f.speedRange[0])), hi = Math.max(...flights.map((f) => f.speedRange[1]));
-      html += '<div>rotor discs: ' + lo.toFixed(0) + ' rad/s</div><div class="bar" style="background:linear-gradient(to right,#3050d0,#e0e0e0,#d03020)"></div><div class="ends"><span>' +
+      html += '<div>rotor disc colour: speed</div><div class="bar" style="background:linear-gradient(to right,#3050d0,#e0e0e0,#d03020)"></div><div class="ends"><span>' +
         lo.toFixed(0) + '</span><span>' + hi.toFixed(0) + ' rad/s</span></div>';
       legend.innerHTML = html;
     }
