@@ -305,11 +305,7 @@ pub fn write_flight_csv(path: &Path, flight: &Flight) -> Result<(), OutputError>
     let file = std::fs::File::create(path).map_err(io_error(path))?;
     let mut out = std::io::BufWriter::new(file);
     let mut write = || -> std::io::Result<()> {
-        writeln!(
-            out,
-            "{}",
-            FLIGHT_HEADER.join(",")
-        )?;
+        writeln!(out, "{}", FLIGHT_HEADER.join(","))?;
         for s in &flight.trajectory {
             let st = &s.state;
             let q = st.attitude.quaternion();

@@ -159,9 +159,48 @@ fn fly_writes_csv_json_and_plots() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(stdout.contains("no failure"), "{stdout}");
-    for file in ["flight.csv", "summary.json", "path.svg", "series.svg"] {
+    for file in [
+        "flight.csv",
+        "summary.json",
+        "path.svg",
+        "series.svg",
+        "flight.html",
+    ] {
         let len = std::fs::metadata(dir.join(file)).unwrap().len();
         assert!(len > 500, "{file}: {len} bytes");
+    }
+    let csv = std::fs::read_to_string(dir.join("flight.csv")).unwrap();
+    assert_eq!(
+        csv.lines().next().unwrap(),
+        sim::plot::FLIGHT_HEADER.join(",")
+    );
+    // The paper's force is recorded: some row has a non-zero fx.
+    assert!(csv.lines().skip(1).any(|l| l
+        .split(',')
+        .nth(28)
+        .is_some_and(|f| f.parse::<f64>().unwrap() != 0.0)));
+    // The page of a flight read back from its CSV holds the same samples as the one fly wrote.
+    let page = dir.join("again.html");
+    let out = quadsim(&[
+        "view",
+        dir.join("flight.csv").to_str().unwrap(),
+        "-o",
+        page.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rows = csv.lines().count() - 1;
+    for html in [page, dir.join("flight.html")] {
+        let text = std::fs::read_to_string(&html).unwrap();
+        assert!(
+            text.contains(&format!("\"samples\":{rows}")),
+            "{}",
+            html.display()
+        );
+        assert!(text.contains("\"vehicle\":{\"name\":\"paper\""));
     }
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
@@ -195,4 +234,181 @@ fn paper_prints_the_table_beside_the_paper() {
         "{stdout}"
     );
     assert!(dir.join("paper-wind.json").exists() && dir.join("paper-wind.svg").exists());
+    assert!(dir.join("paper-wind-row10-run0.html").exists());
+}
+
+/// A flight CSV of `rows` samples 10 ms apart (a hover drifting along x), as `quadsim fly`
+/// writes them.
+fn synthetic_flight(rows: usize) -> String {
+    let mut text = sim::plot::FLIGHT_HEADER.join(",") + "\n";
+    for i in 0..rows {
+        let t = i as f64 * 0.01;
+        let x = 0.5 * t + 0.01 * (3.0 * t).sin();
+        let row = [
+            t,
+            x,
+            0.02 * t.sin(),
+            5.0,
+            0.5,
+            0.0,
+            0.0,
+            0.01,
+            0.0,
+            0.0,
+            1.0,
+            0.0,
+            0.0,
+            0.0,
+            470.0,
+            471.0,
+            472.0,
+            473.0,
+            0.5 * t,
+            0.0,
+            5.0,
+            470.0,
+            471.0,
+            472.0,
+            473.0,
+            1.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ];
+        let cells: Vec<String> = row.iter().map(|v| format!("{v}")).collect();
+        text += &(cells.join(",") + "\n");
+    }
+    text
+}
+
+#[test]
+fn view_writes_one_self_contained_page() {
+    let dir = scratch("view");
+    let csv = dir.join("twelve.csv");
+    std::fs::write(&csv, synthetic_flight(1201)).unwrap();
+    let traj = dir.join("rotorpy.csv");
+    let trajectory: String = synthetic_flight(300)
+        .lines()
+        .map(|l| l.split(',').take(18).collect::<Vec<_>>().join(",") + "\n")
+        .collect();
+    std::fs::write(&traj, trajectory).unwrap();
+    let page = dir.join("both.html");
+    let out = quadsim(&[
+        "view",
+        csv.to_str().unwrap(),
+        traj.to_str().unwrap(),
+        "--names",
+        "ours,theirs",
+        "-o",
+        page.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let html = std::fs::read_to_string(&page).unwrap();
+    // Everything is in the file: three.js, the script, the samples of both flights.
+    assert!(html.contains("Copyright 2010-2024 Three.js Authors"));
+    assert!(html.contains(&format!("three.js {}", sim::view::html::THREE_VERSION)));
+    assert!(html.contains("window.__replay"));
+    assert!(html.contains("\"name\":\"ours\"") && html.contains("\"samples\":1201"));
+    assert!(html.contains("\"name\":\"theirs\"") && html.contains("\"samples\":300"));
+    assert!(html.contains("\"plan\":null"), "the trajectory has no plan");
+    // Nothing is fetched: no external src, href, import or url().
+    let lower = html.to_lowercase();
+    for fetch in [
+        "src=\"http",
+        "href=\"http",
+        "src='http",
+        "href='http",
+        "import(\"http",
+        "url(http",
+        "<link",
+    ] {
+        assert!(!lower.contains(fetch), "the page fetches: {fetch}");
+    }
+    // A 12 s flight at 100 Hz, three.js included, stays under 2 MB.
+    let one = dir.join("one.html");
+    let out = quadsim(&["view", csv.to_str().unwrap(), "-o", one.to_str().unwrap()]);
+    assert!(out.status.success());
+    let size = std::fs::metadata(&one).unwrap().len();
+    assert!(size < 2_000_000, "{size} bytes");
+    // The default output sits beside the CSV.
+    let out = quadsim(&["view", csv.to_str().unwrap()]);
+    assert!(out.status.success());
+    assert!(dir.join("twelve.html").exists());
+}
+
+#[test]
+fn view_rejects_bad_csvs_with_file_line_and_column() {
+    let dir = scratch("view-bad");
+    let good = synthetic_flight(5);
+    let mut lines: Vec<String> = good.lines().map(str::to_string).collect();
+    let header = lines[0].clone();
+    let missing = header.replace(",qw,", ",q_w,");
+    let mut non_numeric = lines.clone();
+    non_numeric[3] = non_numeric[3].replacen(",5,", ",five,", 1);
+    let mut backwards = lines.clone();
+    backwards.swap(2, 4);
+    lines[0] = missing;
+    let cases = [
+        (
+            "empty.csv",
+            String::new(),
+            "empty.csv:1:1: the file is empty",
+        ),
+        ("missing.csv", lines.join("\n"), "missing.csv:1:"),
+        ("cell.csv", non_numeric.join("\n"), "cell.csv:4:"),
+        (
+            "backwards.csv",
+            backwards.join("\n"),
+            "backwards.csv:4:1: time 0.02 s goes backwards",
+        ),
+    ];
+    for (name, text, needle) in cases {
+        let csv = dir.join(name);
+        std::fs::write(&csv, text).unwrap();
+        let page = dir.join(format!("{name}.html"));
+        let out = quadsim(&["view", csv.to_str().unwrap(), "-o", page.to_str().unwrap()]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{name}: one line, got {stderr}");
+        assert!(
+            stderr.contains(needle),
+            "{name}: `{needle}` not in {stderr}"
+        );
+        assert!(!page.exists(), "{name}: a page was written");
+    }
+    // The missing column and the bad cell are named.
+    let out = quadsim(&[
+        "view",
+        dir.join("missing.csv").to_str().unwrap(),
+        "-o",
+        dir.join("m.html").to_str().unwrap(),
+    ]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("lacks column `qw`"));
+    let out = quadsim(&[
+        "view",
+        dir.join("cell.csv").to_str().unwrap(),
+        "-o",
+        dir.join("c.html").to_str().unwrap(),
+    ]);
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("column `z` is `five`, not a finite number")
+    );
+    // A bad file among good ones writes nothing either.
+    let page = dir.join("mixed.html");
+    std::fs::write(dir.join("good.csv"), good).unwrap();
+    let out = quadsim(&[
+        "view",
+        dir.join("good.csv").to_str().unwrap(),
+        dir.join("cell.csv").to_str().unwrap(),
+        "-o",
+        page.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(!page.exists());
 }

@@ -85,9 +85,20 @@
     const t1 = Math.max(...flights.map((f) => f.t[f.n - 1]));
     const crossMax = Math.max(1e-6, ...flights.filter((f) => f.c.cross_track).map((f) => seriesRange([f.c.cross_track])[1]));
 
+    function softwareRenderer() {
+      const gl = document.createElement('canvas').getContext('webgl2');
+      const info = gl && gl.getExtension('WEBGL_debug_renderer_info');
+      const name = info ? String(gl.getParameter(info.UNMASKED_RENDERER_WEBGL)) : '';
+      if (gl) { const lose = gl.getExtension('WEBGL_lose_context'); if (lose) lose.loseContext(); }
+      return /swiftshader|llvmpipe|software/i.test(name);
+    }
+
     // ---- scene ------------------------------------------------------------------------------
     const holder = $('scene');
-    const renderer = new THREE.WebGLRenderer({ antialias: true });
+    // A software renderer (SwiftShader, as in headless Chromium) spends most of a frame on
+    // multisampling; there the page draws without it.
+    const software = softwareRenderer();
+    const renderer = new THREE.WebGLRenderer({ antialias: !software });
     renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
     holder.appendChild(renderer.domElement);
     const scene = new THREE.Scene();
@@ -533,7 +544,7 @@
       const mean = a.reduce((x, y) => x + y, 0) / a.length;
       return { n: a.length, mean, median: s[s.length >> 1], p95: s[Math.floor(s.length * 0.95)], max: s[s.length - 1] };
     }
-    let last = null, fpsShown = 0;
+    let last = null, fpsShown = 0, panelFrame = 0;
     function frame(now) {
       requestAnimationFrame(frame);
       if (playing) {
@@ -554,7 +565,9 @@
       const states = pose();
       if (view.mode === 'follow') { view.target.copy(flights[0].vehicleGroup.position); placeCamera(); }
       dirty = false;
-      updatePanel(states);
+      // The panel (text and plots) follows at most every third frame while playing: it is
+      // a fifth of a frame's cost in a software renderer, and 20 Hz reads as live.
+      if (!playing || ++panelFrame % 3 === 0) updatePanel(states);
       renderer.render(scene, camera);
       R.state = states;
       R.flights.forEach((f, k) => { f.position = states[k].position; f.sample = states[k].i; });
@@ -567,7 +580,7 @@
     }
 
     Object.assign(R, {
-      start: t0, end: t1, three: THREE.REVISION,
+      start: t0, end: t1, three: THREE.REVISION, antialias: !software,
       flights: flights.map((f) => ({
         name: f.name, samples: f.n, plan: f.plan,
         first: [f.c.x[0], f.c.y[0], f.c.z[0]], last: [f.c.x[f.n - 1], f.c.y[f.n - 1], f.c.z[f.n - 1]],

@@ -18,8 +18,8 @@ use sim::mission::{fly, MissionConfig};
 use sim::path::StraightLine;
 use sim::plot::{plot_path, plot_time_series, write_flight_csv, write_json};
 use sim::replay::{replay_in, TRAJECTORY_HEADER};
-use sim::view::{read_track, write_page, Track};
 use sim::sensor::{MotionCapture, PaperNoise, Perfect};
+use sim::view::{read_track, write_page, Track};
 use sim::{Disturbance, DragModel, Environment, Sensor, State, Vehicle};
 
 #[derive(Parser)]
@@ -380,9 +380,17 @@ fn paper(args: &PaperArgs) -> Result<(), Failure> {
             "quadsim paper: table {}, row {}, run 0 ({})",
             table.name(),
             row + 1,
-            tracks.iter().map(|t| t.name.as_str()).collect::<Vec<_>>().join(" and ")
+            tracks
+                .iter()
+                .map(|t| t.name.as_str())
+                .collect::<Vec<_>>()
+                .join(" and ")
         );
-        write_page(&args.common.out.join(format!("{stem}.html")), &tracks, &title)?;
+        write_page(
+            &args.common.out.join(format!("{stem}.html")),
+            &tracks,
+            &title,
+        )?;
         println!(
             "wrote {stem}.csv, {stem}-path.svg, {stem}-series.svg ({} of the last row, run 0) and {stem}.html ({})",
             built[0].kind().name(),
@@ -457,7 +465,11 @@ fn study(args: &StudyArgs) -> Result<(), Failure> {
         args.winds[row],
         names.join(" and ")
     );
-    write_page(&args.common.out.join(format!("{stem}.html")), &tracks, &title)?;
+    write_page(
+        &args.common.out.join(format!("{stem}.html")),
+        &tracks,
+        &title,
+    )?;
     println!(
         "wrote {stem}-{{{}}}.csv and {stem}.html (run 0 of the last wind speed)",
         names.join(",")

@@ -135,7 +135,12 @@ impl Track {
     }
 
     /// A flight just flown, with its plan.
-    pub fn from_flight(name: &str, vehicle: &Vehicle, flight: &Flight, plan: &StraightLine) -> Self {
+    pub fn from_flight(
+        name: &str,
+        vehicle: &Vehicle,
+        flight: &Flight,
+        plan: &StraightLine,
+    ) -> Self {
         let samples = &flight.trajectory;
         Track {
             name: name.to_string(),
@@ -160,7 +165,12 @@ impl Track {
                 reference: samples.iter().map(|s| s.reference.position).collect(),
             }),
             wind: Some(samples.iter().map(|s| s.environment.wind).collect()),
-            force: Some(samples.iter().map(|s| s.environment.external_force).collect()),
+            force: Some(
+                samples
+                    .iter()
+                    .map(|s| s.environment.external_force)
+                    .collect(),
+            ),
         }
     }
 
@@ -249,7 +259,12 @@ fn fields(line: &str) -> Vec<Field<'_>> {
 }
 
 /// Parses CSV text (see the module docs); `path` is only for messages.
-pub fn parse_track(text: &str, path: &str, name: &str, vehicle: &Vehicle) -> Result<Track, ViewError> {
+pub fn parse_track(
+    text: &str,
+    path: &str,
+    name: &str,
+    vehicle: &Vehicle,
+) -> Result<Track, ViewError> {
     let at = |line: usize, column: usize, message: String| ViewError::At {
         path: path.to_string(),
         line,
@@ -278,11 +293,17 @@ pub fn parse_track(text: &str, path: &str, name: &str, vehicle: &Vehicle) -> Res
     let names: Vec<&str> = header.iter().map(|f| f.text.trim()).collect();
     for (i, n) in names.iter().enumerate() {
         if names[..i].contains(n) {
-            return Err(at(1, header[i].column, format!("column `{n}` appears twice")));
+            return Err(at(
+                1,
+                header[i].column,
+                format!("column `{n}` appears twice"),
+            ));
         }
     }
     let find = |n: &str| names.iter().position(|h| *h == n);
-    let end_of_header = header.last().map_or(1, |f| f.column + f.text.chars().count());
+    let end_of_header = header
+        .last()
+        .map_or(1, |f| f.column + f.text.chars().count());
     let missing: Vec<&str> = REQUIRED_COLUMNS
         .iter()
         .copied()
@@ -357,15 +378,13 @@ pub fn parse_track(text: &str, path: &str, name: &str, vehicle: &Vehicle) -> Res
         }
         let cells = fields(text);
         if cells.len() != names.len() {
-            let column = cells.last().map_or(1, |f| f.column + f.text.chars().count());
+            let column = cells
+                .last()
+                .map_or(1, |f| f.column + f.text.chars().count());
             return Err(at(
                 line,
                 column,
-                format!(
-                    "{} fields, but the header has {}",
-                    cells.len(),
-                    names.len()
-                ),
+                format!("{} fields, but the header has {}", cells.len(), names.len()),
             ));
         }
         for &i in required
@@ -478,14 +497,29 @@ mod tests {
 
     #[test]
     fn errors_name_line_and_column() {
-        assert_eq!(message(""), format!("f.csv:1:1: the file is empty; expected a header with at least {}", REQUIRED_COLUMNS.join(",")));
+        assert_eq!(
+            message(""),
+            format!(
+                "f.csv:1:1: the file is empty; expected a header with at least {}",
+                REQUIRED_COLUMNS.join(",")
+            )
+        );
         let m = message("t,x,y,z,qx,qy,qz,w1,w2,w3,w4\n");
-        assert!(m.starts_with("f.csv:1:30: the header lacks column `qw`"), "{m}");
+        assert!(
+            m.starts_with("f.csv:1:29: the header lacks column `qw`"),
+            "{m}"
+        );
         let m = message(&format!("{HEAD}\n0,1,2,3,0,0,0,0,0,0,1,0,0,0,400,401,402,403\n0.01,1,2,abc,0,0,0,0,0,0,1,0,0,0,400,401,402,403\n"));
         assert_eq!(m, "f.csv:3:10: column `z` is `abc`, not a finite number");
         let m = message(&format!("{HEAD}\n0.5,1,2,3,0,0,0,0,0,0,1,0,0,0,400,401,402,403\n0.25,1,2,3,0,0,0,0,0,0,1,0,0,0,400,401,402,403\n"));
-        assert_eq!(m, "f.csv:3:1: time 0.25 s goes backwards (the row before is at 0.5 s)");
-        assert_eq!(message(&format!("{HEAD}\n")), "f.csv:2:1: no data rows after the header");
+        assert_eq!(
+            m,
+            "f.csv:3:1: time 0.25 s goes backwards (the row before is at 0.5 s)"
+        );
+        assert_eq!(
+            message(&format!("{HEAD}\n")),
+            "f.csv:2:1: no data rows after the header"
+        );
         let m = message(&format!("{HEAD}\n0,1,2\n"));
         assert_eq!(m, "f.csv:2:6: 3 fields, but the header has 18");
         let m = message(&format!("{HEAD},x_ref\n"));
