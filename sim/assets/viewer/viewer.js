@@ -127,6 +127,13 @@
     grid.rotation.x = Math.PI / 2;
     grid.position.set(gx, gy, 0);
     scene.add(grid);
+    // A ground plane under the grid, so the ground reads as ground (and the screenshot
+    // test sees two large areas, sky and ground, in any frame that rendered).
+    const ground = new THREE.Mesh(new THREE.PlaneGeometry(cells * step, cells * step),
+      new THREE.MeshBasicMaterial({ color: 0xdde3e8, depthWrite: false }));
+    ground.position.set(gx, gy, 0);
+    ground.renderOrder = -1; // drawn first and never hiding the grid drawn on it
+    scene.add(ground);
     function label(text, scale) {
       const canvas = document.createElement('canvas');
       canvas.width = 128; canvas.height = 48;
