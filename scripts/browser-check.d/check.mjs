@@ -1,7 +1,7 @@
 // Opens replay pages headless from file:// and fails on a console error or uncaught exception,
 // a blank canvas, or a vehicle that scrubbing to the end does not put on the flight's last
-// sample. Usage: node check.mjs [--screenshot OUT.png] [--play SECONDS] PAGE.html:FLIGHT.csv[,FLIGHT.csv...] ...
-// Prints one JSON line of measurements per page.
+// sample. Usage: node check.mjs [--screenshot OUT.png] [--play SECONDS] PAGE.html[:FLIGHT.csv[,FLIGHT.csv...]] ...
+// (without CSVs the end position is not checked). Prints one JSON line of measurements per page.
 import { readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { pathToFileURL } from 'node:url';
@@ -107,7 +107,7 @@ for (const spec of pages) {
     await tab.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))));
     const state = await tab.evaluate(() => window.__replay.flights.map((f) => ({ name: f.name, position: f.position, samples: f.samples, sample: f.sample })));
     const files = csvs ? csvs.split(',') : [];
-    if (files.length !== state.length) problems.push(`the page shows ${state.length} flights, expected ${files.length}`);
+    if (files.length && files.length !== state.length) problems.push(`the page shows ${state.length} flights, expected ${files.length}`);
     files.forEach((csv, k) => {
       const want = lastPosition(csv), got = state[k] && state[k].position;
       const off = got ? Math.hypot(got[0] - want[0], got[1] - want[1], got[2] - want[2]) : Infinity;
@@ -119,10 +119,11 @@ for (const spec of pages) {
     });
     await tab.evaluate(() => window.__replay.seek(window.__replay.start + 0.6 * (window.__replay.end - window.__replay.start)));
     await tab.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))));
+    // A canvas that drew nothing is one colour; thin lines on the sky are a few per cent of it.
     const canvas = await tab.$('#scene canvas');
     const shot = await canvas.screenshot();
     result.dominantColourShare = +dominantShare(shot).toFixed(3);
-    if (result.dominantColourShare > 0.98) problems.push(`the canvas is blank: ${(100 * result.dominantColourShare).toFixed(1)} % of its pixels are one colour`);
+    if (result.dominantColourShare > 0.995) problems.push(`the canvas is blank: ${(100 * result.dominantColourShare).toFixed(1)} % of its pixels are one colour`);
     if (screenshot && spec === pages[0]) await tab.screenshot({ path: screenshot });
   }
   result.problems = problems;

@@ -51,6 +51,16 @@
     return lo <= hi ? [lo, hi] : [0, 1];
   }
 
+  // The [lo, hi] quantiles of the values (from at most 20000 of them), so that a few outliers
+  // do not wash out a colour scale.
+  function percentileRange(arrays, lo, hi) {
+    const all = [];
+    for (const a of arrays) { const step = Math.max(1, Math.floor(a.length / 5000)); for (let i = 0; i < a.length; i += step) all.push(a[i]); }
+    all.sort((x, y) => x - y);
+    if (!all.length) return [0, 1];
+    return [all[Math.floor(lo * (all.length - 1))], all[Math.ceil(hi * (all.length - 1))]];
+  }
+
   // Index of the last sample at or before time t (0 before the first).
   function sampleAt(ts, t) {
     let lo = 0, hi = ts.length - 1;
@@ -78,7 +88,7 @@
       return {
         name: f.name, source: f.source, vehicle: f.vehicle, plan: f.plan, n: t.length, t, c, speeds,
         push: force || wind, colour: new THREE.Color(PALETTE[k % PALETTE.length]), css: PALETTE[k % PALETTE.length],
-        speedRange: seriesRange(speeds),
+        speedRange: percentileRange(speeds, 0.02, 0.98),
       };
     });
     const t0 = Math.min(...flights.map((f) => f.t[0]));
@@ -115,6 +125,7 @@
     }
     // The camera looks at the middle of the flights; the scale includes the ground below them.
     const centre = box.getCenter(new THREE.Vector3());
+    const flightSize = Math.max(0.5, box.getSize(new THREE.Vector3()).length());
     box.expandByPoint(new THREE.Vector3(box.min.x, box.min.y, 0));
     const size = Math.max(1, box.getSize(new THREE.Vector3()).length());
 
@@ -253,7 +264,7 @@
 
     // ---- camera and a small orbit control (z up) ---------------------------------------------
     const camera = new THREE.PerspectiveCamera(45, 1, size * 0.001, size * 50);
-    const view = { target: centre.clone(), radius: size * 1.5, theta: -Math.PI / 2 - 0.6, phi: 1.05, mode: 'orbit' };
+    const view = { target: centre.clone(), radius: flightSize * 1.6, theta: -Math.PI / 2 - 0.6, phi: 1.05, mode: 'orbit' };
     function placeCamera() {
       const s = Math.sin(view.phi);
       camera.position.set(
@@ -268,7 +279,7 @@
       if (mode === 'top') { view.target.copy(centre); view.theta = -Math.PI / 2; view.phi = 0.0001; view.radius = size * 1.6; }
       if (mode === 'side') { view.target.copy(centre); view.theta = -Math.PI / 2; view.phi = Math.PI / 2 - 0.0001; view.radius = size * 1.6; }
       if (mode === 'follow') view.radius = Math.max(flights[0].arm * 12, 0.5);
-      if (mode === 'orbit') { view.target.copy(centre); view.radius = size * 1.5; view.theta = -Math.PI / 2 - 0.6; view.phi = 1.05; }
+      if (mode === 'orbit') { view.target.copy(centre); view.radius = flightSize * 1.6; view.theta = -Math.PI / 2 - 0.6; view.phi = 1.05; }
       document.querySelectorAll('[data-view]').forEach((b) => b.classList.toggle('on', b.dataset.view === mode));
       placeCamera();
     }
@@ -327,7 +338,7 @@
       const pushes = [...new Set(flights.filter((f) => f.push).map((f) => f.push.what))];
       if (pushes.length) html += '<div>arrow: ' + pushes.map((w) => w + (w === 'wind' ? ' (cyan, to scale of its largest)' : ' (orange, to scale of its largest)')).join('; ') + '</div>';
       const lo = Math.min(...flights.map((f) => f.speedRange[0])), hi = Math.max(...flights.map((f) => f.speedRange[1]));
-      html += '<div>rotor disc colour: speed</div><div class="bar" style="background:linear-gradient(to right,#3050d0,#e0e0e0,#d03020)"></div><div class="ends"><span>' +
+      html += '<div>rotor disc colour: speed (2nd to 98th percentile)</div><div class="bar" style="background:linear-gradient(to right,#3050d0,#e0e0e0,#d03020)"></div><div class="ends"><span>' +
         lo.toFixed(0) + '</span><span>' + hi.toFixed(0) + ' rad/s</span></div>';
       legend.innerHTML = html;
     }
@@ -444,7 +455,7 @@
         const [lo, hi] = f.speedRange;
         const w = f.speeds.map(lerp);
         w.forEach((s, r) => {
-          const v = hi > lo ? (s - lo) / (hi - lo) : 0.5;
+          const v = hi > lo ? Math.min(Math.max((s - lo) / (hi - lo), 0), 1) : 0.5;
           const m = f.discs[r].material.color;
           if (v < 0.5) m.copy(lowColour).lerp(midColour, v * 2); else m.copy(midColour).lerp(highColour, (v - 0.5) * 2);
         });
