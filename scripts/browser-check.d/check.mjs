@@ -97,6 +97,23 @@ for (const spec of pages) {
     result.fps = stats.interval && +(1000 / stats.interval.mean).toFixed(1);
     result.intervalMs = stats.interval && { median: +stats.interval.median.toFixed(2), p95: +stats.interval.p95.toFixed(2), max: +stats.interval.max.toFixed(2) };
     result.workMs = stats.work && { mean: +stats.work.mean.toFixed(2), p95: +stats.work.p95.toFixed(2) };
+    // Every control once, so that a handler that throws fails the check.
+    for (const v of ['follow', 'top', 'side', 'orbit']) await tab.click(`[data-view=${v}]`);
+    for (const key of ['f', 't', 's', 'o', 'ArrowRight', 'Shift+ArrowRight', 'ArrowLeft', 'ArrowUp', 'ArrowDown', 'Home', 'Space', 'Space', 'End']) await tab.keyboard.press(key);
+    await tab.selectOption('#speed', '8');
+    await tab.selectOption('#colour', 'flight');
+    await tab.click('#play');
+    const box = await (await tab.$('#scene canvas')).boundingBox();
+    await tab.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    await tab.mouse.down();
+    await tab.mouse.move(box.x + box.width / 2 + 60, box.y + box.height / 2 + 30, { steps: 5 });
+    await tab.mouse.up();
+    await tab.mouse.down({ button: 'right' });
+    await tab.mouse.move(box.x + box.width / 2 - 40, box.y + box.height / 2, { steps: 5 });
+    await tab.mouse.up({ button: 'right' });
+    await tab.mouse.wheel(0, -300);
+    await tab.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))));
+    await tab.evaluate(() => { window.__replay.setView('orbit'); window.__replay.setSpeed(1); });
     // Scrub to the end as a user would: the slider, then its input event.
     await tab.evaluate(() => {
       window.__replay.pause();

@@ -211,7 +211,7 @@
         });
         g.attributes.color.needsUpdate = true;
       };
-      f.pathColours(flights.length > 1 ? 'flight' : 'cross');
+      f.pathColours(flights.length > 1 || !flights.some((g) => g.plan) ? 'flight' : 'cross');
       scene.add(new THREE.Line(g, new THREE.LineBasicMaterial({ vertexColors: true, transparent: true, opacity: 0.28 })));
       f.flown = new THREE.Line(g, new THREE.LineBasicMaterial({ vertexColors: true }));
       scene.add(f.flown);
@@ -280,8 +280,12 @@
       if (mode === 'side') { view.target.copy(centre); view.theta = -Math.PI / 2; view.phi = Math.PI / 2 - 0.0001; view.radius = size * 1.6; }
       if (mode === 'follow') view.radius = Math.max(flights[0].arm * 12, 0.5);
       if (mode === 'orbit') { view.target.copy(centre); view.radius = flightSize * 1.6; view.theta = -Math.PI / 2 - 0.6; view.phi = 1.05; }
-      document.querySelectorAll('[data-view]').forEach((b) => b.classList.toggle('on', b.dataset.view === mode));
+      markView(mode);
       placeCamera();
+    }
+    function markView(mode) {
+      view.mode = mode;
+      document.querySelectorAll('[data-view]').forEach((b) => b.classList.toggle('on', b.dataset.view === mode));
     }
     const canvas = renderer.domElement;
     let drag = null;
@@ -296,7 +300,7 @@
       const dx = e.clientX - drag.x, dy = e.clientY - drag.y;
       drag.x = e.clientX; drag.y = e.clientY;
       if (drag.pan) {
-        if (view.mode === 'follow') setView('orbit');
+        if (view.mode === 'follow') markView('orbit'); // keep the camera where it is
         const k = (view.radius * 2 * Math.tan((camera.fov * Math.PI) / 360)) / canvas.clientHeight;
         const right = new THREE.Vector3().setFromMatrixColumn(camera.matrix, 0);
         const upv = new THREE.Vector3().setFromMatrixColumn(camera.matrix, 1);
@@ -343,7 +347,7 @@
       legend.innerHTML = html;
     }
     const colourSelect = $('colour');
-    colourSelect.value = flights.length > 1 ? 'flight' : 'cross';
+    colourSelect.value = flights.length > 1 || !hasPlan ? 'flight' : 'cross';
     if (!hasPlan) colourSelect.querySelector('[value=cross]').disabled = true;
     colourSelect.addEventListener('change', () => { for (const f of flights) f.pathColours(colourSelect.value); drawLegend(colourSelect.value); dirty = true; });
     drawLegend(colourSelect.value);
@@ -519,10 +523,11 @@
       speedSelect.value = String(s);
       $('rate').textContent = s + 'x';
     }
-    $('play').addEventListener('click', () => setPlaying(!playing));
+    // Buttons give up the focus after a click, so that space and the arrows stay the page's keys.
+    $('play').addEventListener('click', (e) => { setPlaying(!playing); e.currentTarget.blur(); });
     slider.addEventListener('input', () => seek(slider.value));
     speedSelect.addEventListener('change', () => setSpeed(Number(speedSelect.value)));
-    document.querySelectorAll('[data-view]').forEach((b) => b.addEventListener('click', () => setView(b.dataset.view)));
+    document.querySelectorAll('[data-view]').forEach((b) => b.addEventListener('click', () => { setView(b.dataset.view); b.blur(); }));
     window.addEventListener('keydown', (e) => {
       if (e.target && e.target.tagName === 'SELECT') return;
       const k = e.key;
