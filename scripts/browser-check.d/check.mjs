@@ -89,9 +89,13 @@ for (const spec of pages) {
   if (opened.error) problems.push('page error: ' + opened.error);
   const result = { page, launchMs: Math.round(launchMs), openWallMs: Math.round(openWallMs), ...opened };
   if (!opened.error) {
-    // Play at 1x for a while: the page measures its own frame intervals and work.
-    await tab.evaluate(() => { window.__replay.resetFrames(); window.__replay.seek(window.__replay.start); window.__replay.play(); });
+    // Play at 1x for a while: the page measures its own frame intervals and work. The first
+    // 1.5 s are a warm-up in which the page may lower its resolution (dynamic resolution).
+    await tab.evaluate(() => { window.__replay.seek(window.__replay.start); window.__replay.play(); });
+    await tab.waitForTimeout(1500);
+    await tab.evaluate(() => window.__replay.resetFrames());
     await tab.waitForTimeout(play * 1000);
+    result.renderScale = await tab.evaluate(() => window.__replay.renderScale);
     const stats = await tab.evaluate(() => window.__replay.frameStats());
     result.frames = stats.interval && stats.interval.n;
     result.fps = stats.interval && +(1000 / stats.interval.mean).toFixed(1);

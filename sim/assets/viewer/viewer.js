@@ -109,7 +109,9 @@
     // multisampling; there the page draws without it.
     const software = softwareRenderer();
     const renderer = new THREE.WebGLRenderer({ antialias: !software });
-    renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    const devicePixels = Math.min(window.devicePixelRatio || 1, 2);
+    let renderScale = 1; // the fraction of the device's pixels drawn; lowered when frames are late
+    renderer.setPixelRatio(devicePixels);
     holder.appendChild(renderer.domElement);
     const scene = new THREE.Scene();
     scene.background = new THREE.Color(0xeef2f6);
@@ -568,12 +570,29 @@
       return { n: a.length, mean, median: s[s.length >> 1], p95: s[Math.floor(s.length * 0.95)], max: s[s.length - 1] };
     }
     let last = null, fpsShown = 0, panelFrame = 0;
+    // Dynamic resolution: a software renderer (or a busy machine) spends its frame filling
+    // pixels, so when 30 frames in a row average over 18.5 ms the scene is drawn with a quarter
+    // fewer pixels per side, down to half; never back up in a session, so it cannot oscillate.
+    const recent = [];
+    function adapt(dt) {
+      recent.push(dt);
+      if (recent.length < 30) return;
+      const mean = recent.reduce((x, y) => x + y, 0) / recent.length;
+      recent.length = 0;
+      if (mean > 18.5 && renderScale > 0.5) {
+        renderScale = Math.max(0.5, renderScale - 0.25);
+        renderer.setPixelRatio(devicePixels * renderScale);
+        renderer.setSize(holder.clientWidth, holder.clientHeight, false);
+        R.renderScale = renderScale;
+      }
+    }
     function frame(now) {
       requestAnimationFrame(frame);
       if (playing) {
         if (last !== null) {
           const dt = now - last;
           keep(frames.intervals, dt);
+          adapt(dt);
           R.t += (dt / 1000) * speed;
           if (R.t >= t1) { R.t = t1; setPlaying(false); }
         }
@@ -596,14 +615,15 @@
       R.flights.forEach((f, k) => { f.position = states[k].position; f.sample = states[k].i; });
       if (playing) keep(frames.work, performance.now() - w0);
       if (playing && now - fpsShown > 500 && frames.intervals.length > 10) {
-        const recent = frames.intervals.slice(-30);
-        $('fps').textContent = (1000 / (recent.reduce((x, y) => x + y, 0) / recent.length)).toFixed(0) + ' fps';
+        const last30 = frames.intervals.slice(-30);
+        $('fps').textContent = (1000 / (last30.reduce((x, y) => x + y, 0) / last30.length)).toFixed(0) + ' fps' +
+          (renderScale < 1 ? ' at ' + Math.round(renderScale * 100) + ' % res' : '');
         fpsShown = now;
       }
     }
 
     Object.assign(R, {
-      start: t0, end: t1, three: THREE.REVISION, antialias: !software,
+      start: t0, end: t1, three: THREE.REVISION, antialias: !software, renderScale,
       flights: flights.map((f) => ({
         name: f.name, samples: f.n, plan: f.plan,
         first: [f.c.x[0], f.c.y[0], f.c.z[0]], last: [f.c.x[f.n - 1], f.c.y[f.n - 1], f.c.z[f.n - 1]],
