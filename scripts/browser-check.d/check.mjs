@@ -89,6 +89,12 @@ for (const spec of pages) {
   if (opened.error) problems.push('page error: ' + opened.error);
   const result = { page, launchMs: Math.round(launchMs), openWallMs: Math.round(openWallMs), ...opened };
   if (!opened.error) {
+    // The picture for the docs: 60 % of the way, before playing lowers the resolution.
+    if (screenshot && spec === pages[0]) {
+      await tab.evaluate(() => window.__replay.seek(window.__replay.start + 0.6 * (window.__replay.end - window.__replay.start)));
+      await tab.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))));
+      await tab.screenshot({ path: screenshot });
+    }
     // Play at 1x for a while: the page measures its own frame intervals and work. The first
     // 1.5 s are a warm-up in which the page may lower its resolution (dynamic resolution).
     await tab.evaluate(() => { window.__replay.seek(window.__replay.start); window.__replay.play(); });
@@ -145,7 +151,6 @@ for (const spec of pages) {
     const shot = await canvas.screenshot();
     result.dominantColourShare = +dominantShare(shot).toFixed(3);
     if (result.dominantColourShare > 0.995) problems.push(`the canvas is blank: ${(100 * result.dominantColourShare).toFixed(1)} % of its pixels are one colour`);
-    if (screenshot && spec === pages[0]) await tab.screenshot({ path: screenshot });
   }
   result.problems = problems;
   console.log(JSON.stringify(result));
