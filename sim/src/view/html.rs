@@ -196,6 +196,74 @@ mod tests {
         assert_eq!(base64(&[0xff, 0xfe, 0xfd, 0x00]), "//79AA==");
     }
 
+    /// Standard base64 back to bytes (the test's own, to check the writer).
+    fn unbase64(text: &str) -> Vec<u8> {
+        let value = |c: u8| match c {
+            b'A'..=b'Z' => c - b'A',
+            b'a'..=b'z' => c - b'a' + 26,
+            b'0'..=b'9' => c - b'0' + 52,
+            b'+' => 62,
+            _ => 63,
+        };
+        let digits: Vec<u8> = text.bytes().filter(|&c| c != b'=').map(value).collect();
+        let mut out = Vec::new();
+        for chunk in digits.chunks(4) {
+            let n = chunk
+                .iter()
+                .enumerate()
+                .fold(0u32, |n, (k, &d)| n | u32::from(d) << (18 - 6 * k));
+            out.extend(n.to_be_bytes()[1..chunk.len()].iter());
+        }
+        out
+    }
+
+    #[test]
+    fn the_page_holds_every_sample() {
+        let vehicle = crate::Vehicle::hummingbird();
+        let text: String = std::iter::once(
+            "t,x,y,z,qx,qy,qz,qw,w1,w2,w3,w4,x_ref,y_ref,z_ref,fx,fy,fz\n".to_string(),
+        )
+        .chain((0..1000).map(|i| {
+            let t = i as f64 * 0.001;
+            format!(
+                "{t},{},{},5,0,0,0,1,400,401,402,403,{t},0,5,{},0,0\n",
+                t + 1e-3,
+                -t,
+                2.0 * t
+            )
+        }))
+        .collect();
+        let track = super::super::parse_track(&text, "f.csv", "f", &vehicle).unwrap();
+        let html = page(&[track], "t").unwrap();
+        let start = html.find(r#"id="flight-data">"#).unwrap() + 17;
+        let end = start + html[start..].find("</script>").unwrap();
+        let data: Value = serde_json::from_str(&html[start..end]).unwrap();
+        let flight = &data["flights"][0];
+        assert_eq!(flight["samples"], 1000);
+        let column = |name: &str| -> Vec<f32> {
+            unbase64(flight["columns"][name].as_str().unwrap())
+                .chunks(4)
+                .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+                .collect()
+        };
+        let times: Vec<f64> = unbase64(flight["t"].as_str().unwrap())
+            .chunks(8)
+            .map(|b| f64::from_le_bytes(b.try_into().unwrap()))
+            .collect();
+        assert_eq!(times.len(), 1000);
+        assert_eq!(times[999], 0.999);
+        let x = column("x");
+        assert_eq!(x.len(), 1000);
+        assert_eq!(x[999], (0.999f64 + 1e-3) as f32);
+        assert_eq!(column("fx")[500], 1.0);
+        assert_eq!(column("cross_track")[10], 0.01f32);
+        assert!(
+            flight["columns"].get("wind_x").is_none(),
+            "no wind recorded"
+        );
+        assert_eq!(flight["plan"]["goal"], json!([0.999, 0.0, 5.0]));
+    }
+
     #[test]
     fn placeholders_are_filled_once() {
         let parts = [("a", "{{b}}".to_string()), ("b", "x".to_string())];
