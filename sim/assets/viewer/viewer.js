@@ -105,8 +105,8 @@
 
     // ---- scene ------------------------------------------------------------------------------
     const holder = $('scene');
-    // A software renderer (SwiftShader, as in headless Chromium) spends most of a frame on
-    // multisampling; there the page draws without it.
+    // Multisampling is dear on a software renderer (SwiftShader, as in headless Chromium: it
+    // cost about a sixth of the frame rate there), so there the page draws without it.
     const software = softwareRenderer();
     const renderer = new THREE.WebGLRenderer({ antialias: !software });
     const devicePixels = Math.min(window.devicePixelRatio || 1, 2);
