@@ -155,6 +155,8 @@ pub struct Cascade<L, T: Real = f64> {
     desired_accel: Vector3<T>,
     /// tan(settings.max_tilt), computed once.
     tan_max_tilt: f64,
+    /// The integral's gain and the bound on its state per position-loop axis, computed once.
+    integral_gains: (Vector3<f64>, Vector3<f64>),
     /// (control period, motor decay, target decay) over that period, cached.
     decays: (f64, f64, f64),
 }
@@ -180,6 +182,7 @@ impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
             desired_accel: Vector3::new(T::zero(), T::zero(), T::all(GRAVITY)),
             decays: (0.0, 1.0, 1.0),
             tan_max_tilt: settings.max_tilt.tan(),
+            integral_gains: integral_gains(&settings),
         })
     }
 
@@ -204,11 +207,7 @@ impl<L: CascadeLaws<T>, T: Real> Cascade<L, T> {
             Some(f) => (f.to_line(&ep), f.to_line(&ev)),
             None => (ep, ev),
         };
-        let gains = match frame {
-            Some(_) => Vector3::new(s.along_integral_gain, s.integral_gain, s.integral_gain),
-            None => Vector3::repeat(s.integral_gain),
-        };
-        let limits = gains.map(|k| s.integral_limit / k.max(f64::MIN_POSITIVE));
+        let (gains, limits) = self.integral_gains;
         let bounded = |i: T, limit: f64| i.simd_max(T::all(-limit)).simd_min(T::all(limit));
         let along_zone = if frame.is_some() {
             s.along_integral_zone
@@ -324,6 +323,18 @@ fn attitude_from_thrust<T: Real>(a: &Vector3<T>, yaw: T) -> Quaternion<T> {
     // (-local.y, local.x, 0).
     let tilt = Quaternion::new(a.norm() + local.z, -local.y, local.x, T::zero());
     quat_mul(heading.quaternion(), &tilt)
+}
+
+/// Each position-loop axis's integral gain (along the line first in the line frame) and the
+/// bound on its integral state that keeps its contribution within `integral_limit`.
+fn integral_gains(s: &CascadeSettings) -> (Vector3<f64>, Vector3<f64>) {
+    let gains = if s.line_frame {
+        Vector3::new(s.along_integral_gain, s.integral_gain, s.integral_gain)
+    } else {
+        Vector3::repeat(s.integral_gain)
+    };
+    let limits = gains.map(|k| s.integral_limit / k.max(f64::MIN_POSITIVE));
+    (gains, limits)
 }
 
 /// The mission's line frame: `along` from start to goal, `across` horizontal and square to it,
