@@ -15,6 +15,7 @@ pub mod error;
 pub mod experiment;
 pub mod integrate;
 pub mod lanes;
+pub mod limits;
 pub mod mission;
 pub mod path;
 pub mod plot;

@@ -4,7 +4,14 @@
 //! Command CSV: a header `t,w1,w2,w3,w4`, then one row per command: time (s, strictly
 //! increasing) and four rotor speeds (rad/s). Each row is held (zero-order hold) from its time
 //! until the next row's; the flight starts at the first row's time and ends at the last row's,
-//! so the last row only marks the end. Trajectory CSV: `t,x,y,z,vx,vy,vz,qx,qy,qz,qw,wx,wy,wz,
+//! so the last row only marks the end. Physics steps lie on the grid `t0 + k dt`; a row whose
+//! time falls between two grid points splits that step there, and an end off the grid ends
+//! with a short step, so every switch happens at its own time (on-grid sequences fly exactly
+//! the whole steps). The initial rotor speeds are clipped to the vehicle's range, as the motors
+//! would. Refused before flying: a step longer than the motor time constant, more than
+//! [`limits::MAX_STEPS`] steps or [`limits::MAX_SAMPLES`] samples, wind beyond
+//! [`limits::MAX_WIND_SPEED`]; a state that turns non-finite is an error, never a file of NaNs.
+//! Trajectory CSV: `t,x,y,z,vx,vy,vz,qx,qy,qz,qw,wx,wy,wz,
 //! w1,w2,w3,w4` (quaternion scalar last, as rotorpy and scipy write it).
 
 use std::io::Write;
@@ -16,6 +23,7 @@ use crate::dynamics::RotorCommand;
 use crate::environment::Environment;
 use crate::error::{validate_time_step, SimError};
 use crate::integrate::Stepper;
+use crate::limits;
 use crate::state::State;
 use crate::vehicle::Vehicle;
 
@@ -27,12 +35,6 @@ pub const TRAJECTORY_HEADER: [&str; 18] = [
     "t", "x", "y", "z", "vx", "vy", "vz", "qx", "qy", "qz", "qw", "wx", "wy", "wz", "w1", "w2",
     "w3", "w4",
 ];
-
-/// Longest replay, in physics steps (10^6 s at 1 ms; minutes of computing).
-pub const MAX_STEPS: u64 = 1_000_000_000;
-
-/// Most states a replay keeps (about 1.5 GB).
-pub const MAX_SAMPLES: u64 = 10_000_000;
 
 /// The command CSV header.
 pub const COMMAND_HEADER: [&str; 5] = ["t", "w1", "w2", "w3", "w4"];
@@ -77,49 +79,83 @@ pub fn replay_in(
     }
     let every = every as u64;
     validate_commands(commands)?;
+    limits::step_for(dt, vehicle.motor_time_constant, &vehicle.name)
+        .map_err(|e| SimError::setting("time step dt", e.to_string()))?;
     if !initial.is_finite() {
         return Err(SimError::setting(
             "initial state",
             "it has a non-finite component".to_string(),
         ));
     }
+    let wind = env.wind.norm();
+    if !(wind <= limits::MAX_WIND_SPEED && env.external_force.norm() <= limits::MAX_FORCE) {
+        return Err(SimError::setting(
+            "environment",
+            format!(
+                "wind {} m/s and external force {} N; at most {} m/s and {} N",
+                limits::show(wind),
+                limits::show(env.external_force.norm()),
+                limits::MAX_WIND_SPEED,
+                limits::MAX_FORCE
+            ),
+        ));
+    }
     let start = commands[0].0;
     let end = commands[commands.len() - 1].0;
+    limits::work(
+        "its duration",
+        end - start,
+        dt,
+        ("sample interval", Some(sample_every)),
+    )
+    .map_err(|e| SimError::setting("command sequence", e.to_string()))?;
     // A tolerance keeps float times such as 0.3 = 300 x 0.001 on the grid.
-    let steps = ((end - start) / dt - 1e-9).ceil().max(0.0);
-    if steps > MAX_STEPS as f64 {
-        return Err(SimError::setting(
-            "command sequence",
-            format!(
-                "it spans {} s, {steps:.3e} steps of {dt} s; at most {MAX_STEPS:.0e} are allowed",
-                end - start
-            ),
-        ));
-    }
-    let steps = steps as u64;
-    let samples = steps / every + 2;
-    if samples > MAX_SAMPLES {
-        return Err(SimError::setting(
-            "sample interval",
-            format!(
-                "{sample_every} s would keep {samples} states; at most {MAX_SAMPLES:.0e} are allowed (sample less often)"
-            ),
-        ));
-    }
-    let mut out = Vec::with_capacity(samples as usize);
+    let on_grid = 1e-9 * dt;
+    let steps = ((end - start) / dt - 1e-9).ceil().max(0.0) as u64;
+    let mut out = Vec::with_capacity((steps / every + 2) as usize);
     let mut state = *initial;
-    let mut current = 0;
+    // The motors cannot spin outside their range, whatever the state says (rotorpy clips too).
+    state.rotor_speeds = RotorCommand(state.rotor_speeds).clamped(vehicle);
     let stepper = Stepper::<f64>::new(vehicle);
     out.push((start, state));
+    // `current` is the command row in force; a row's time that falls between two grid points
+    // splits that step there, so every switch, and the end, happens at its own time.
+    let mut current = 0;
     for k in 0..steps {
         let t = start + k as f64 * dt;
-        while current + 1 < commands.len() && commands[current + 1].0 <= t + 1e-9 * dt {
-            current += 1;
+        let grid = start + (k + 1) as f64 * dt;
+        let stop = if end < grid - on_grid { end } else { grid };
+        let mut at = t;
+        loop {
+            while current + 1 < commands.len() && commands[current + 1].0 <= at + on_grid {
+                current += 1;
+            }
+            let switch = commands.get(current + 1).map_or(f64::INFINITY, |c| c.0);
+            let to = if switch < stop - on_grid {
+                switch
+            } else {
+                stop
+            };
+            // A whole step keeps `dt` itself, so on-grid sequences fly the same bits as before.
+            let h = if at == t && to == grid { dt } else { to - at };
+            state = stepper.step(&state, &RotorCommand(commands[current].1), env, h);
+            at = to;
+            if to == stop {
+                break;
+            }
         }
-        state = stepper.step(&state, &RotorCommand(commands[current].1), env, dt);
+        if !state.is_finite() {
+            return Err(SimError::setting(
+                "command sequence",
+                format!(
+                    "the state diverged (non-finite) at t = {} s; a smaller step dt may help",
+                    limits::show(at)
+                ),
+            ));
+        }
         let done = k + 1;
         if done % every == 0 || done == steps {
-            out.push((start + done as f64 * dt, state));
+            out.push((at, state));
         }
     }
     Ok(out)
@@ -195,9 +231,9 @@ pub fn parse_command_csv(
                 return Err(error(
                     line,
                     format!(
-                        "the header must be `{}`, found `{}`",
+                        "the header must be `{}`, found {}",
                         COMMAND_HEADER.join(","),
-                        names.join(",")
+                        limits::quote(&names.join(","))
                     ),
                 ));
             }
@@ -215,15 +251,20 @@ pub fn parse_command_csv(
             let value: f64 = field.parse().map_err(|_| {
                 error(
                     line,
-                    format!("column `{}` is `{field}`, not a number", COMMAND_HEADER[i]),
+                    format!(
+                        "column `{}` is {}, not a number",
+                        COMMAND_HEADER[i],
+                        limits::quote(field)
+                    ),
                 )
             })?;
             if !value.is_finite() {
                 return Err(error(
                     line,
                     format!(
-                        "column `{}` is `{field}`; it must be finite",
-                        COMMAND_HEADER[i]
+                        "column `{}` is {}; it must be finite",
+                        COMMAND_HEADER[i],
+                        limits::quote(field)
                     ),
                 ));
             }
@@ -267,6 +308,19 @@ pub fn write_trajectory_csv(path: &Path, trajectory: &[(f64, State)]) -> Result<
         path: path.to_path_buf(),
         source,
     };
+    // A file of NaNs would pass for a result; refuse it before anything is written.
+    if let Some((t, _)) = trajectory
+        .iter()
+        .find(|(t, s)| !(t.is_finite() && s.is_finite()))
+    {
+        return Err(SimError::setting(
+            "trajectory",
+            format!(
+                "it is not finite at t = {} s; nothing was written",
+                limits::show(*t)
+            ),
+        ));
+    }
     let file = std::fs::File::create(path).map_err(io)?;
     let mut out = std::io::BufWriter::new(file);
     write_trajectory(&mut out, trajectory).map_err(io)?;

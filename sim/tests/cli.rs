@@ -46,7 +46,7 @@ fn bad_arguments_are_clear_errors() {
     );
     fails_with(
         &["fly", "--control-rate", "5000", "-o", o],
-        "controller rate",
+        "--control-rate is 5000 Hz",
     );
     fails_with(&["fly", "--from", "1,2", "-o", o], "--from");
     fails_with(&["fly", "--wind", "hurricane", "-o", o], "hurricane");
@@ -450,7 +450,7 @@ fn paper_flies_the_controllers_asked_for_and_refuses_unknown_ones() {
 
     let bad = quadsim(&["paper", "--controllers", "fuzzy,mamdani"]);
     let stderr = String::from_utf8_lossy(&bad.stderr);
-    assert_eq!(bad.status.code(), Some(2), "{stderr}");
+    assert_eq!(bad.status.code(), Some(64), "a usage error: {stderr}");
     assert!(
         stderr.contains("unknown controller `mamdani`") && stderr.contains("paper-fuzzy"),
         "{stderr}"
@@ -488,4 +488,222 @@ fn fly_takes_the_paper_controller() {
     );
     assert!(stdout.starts_with("paper-fuzzy on `paper`"), "{stdout}");
     assert!(stdout.contains("no failure"), "{stdout}");
+}
+
+/// A refusal: exit 2, one line on stderr naming the flag, the value and the limit, nothing on
+/// stdout (the run never started).
+fn refused(args: &[&str], line: &str) {
+    let out = quadsim(args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+    assert_eq!(stderr.trim_end(), format!("error: {line}"), "{args:?}");
+    assert!(out.stdout.is_empty(), "{args:?} printed before refusing");
+}
+
+#[test]
+fn work_without_end_and_values_beyond_the_arithmetic_are_refused_before_flying() {
+    let dir = scratch("limits");
+    let o = dir.to_str().unwrap();
+    refused(
+        &["fly", "--hold", "1e308", "-o", o],
+        "--hold is 1e308 s; it must be between 0 s and 86400 s",
+    );
+    refused(
+        &["fly", "--dt", "1e-300", "-o", o],
+        "--dt is 1e-300 s; it must be a finite number of at least 1e-6 s",
+    );
+    refused(
+        &["fly", "--dt", "-1", "-o", o],
+        "--dt is -1 s; it must be a finite number of at least 1e-6 s",
+    );
+    refused(
+        &["fly", "--dt", "0.02", "-o", o],
+        "--dt is 0.02 s; it must be at most 0.005 s, the motor time constant of `hummingbird` (its fastest dynamics)",
+    );
+    refused(
+        &["fly", "--from", "1e308,0,5", "-o", o],
+        "--from is 1e308 m; it must be between -10000 m and 10000 m",
+    );
+    let out = quadsim(&["fly", "--max-speed", "1e-300", "-o", o]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.starts_with("error: the flight (its planned duration plus --hold) is ")
+            && stderr
+                .trim_end()
+                .ends_with("it must be between 0 s and 86400 s"),
+        "{stderr}"
+    );
+    refused(
+        &["fly", "--control-rate", "1e-9", "-o", o],
+        "--control-rate is 1e-9 Hz; it must be between 1 Hz and 1000 Hz",
+    );
+    let out = quadsim(&["fly", "--dt", "0.0011", "-o", o]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("--control-rate is 500 Hz") && stderr.contains("divided by a whole number"),
+        "{stderr}"
+    );
+    for (flag, value, line) in [
+        (
+            "--wind-speed",
+            "nan",
+            "--wind-speed is NaN m/s; it must be between 0 m/s and 100 m/s",
+        ),
+        (
+            "--wind-speed",
+            "1e308",
+            "--wind-speed is 1e308 m/s; it must be between 0 m/s and 100 m/s",
+        ),
+        (
+            "--wind-heading",
+            "nan",
+            "--wind-heading is NaN degrees; it must be between -360 degrees and 360 degrees",
+        ),
+    ] {
+        refused(&["fly", "--wind", "constant", flag, value, "-o", o], line);
+    }
+    refused(
+        &["fly", "--wind", "paper", "--force", "1e308", "-o", o],
+        "--force is 1e308 N; it must be between 0 N and 10000 N",
+    );
+    refused(
+        &["paper", "--threads", "0", "-o", o],
+        "--threads is 0; it must be between 1 and 1024",
+    );
+    refused(
+        &["paper", "--runs", "1000000000", "-o", o],
+        "--runs is 1e9; it must be between 1 and 1000000",
+    );
+    refused(
+        &["study", "--winds", "1e308", "-o", o],
+        "--winds is 1e308 m/s; it must be between 0 m/s and 100 m/s",
+    );
+}
+
+#[test]
+fn usage_errors_exit_64_and_help_exits_0() {
+    for args in [
+        &["fly", "--bogus"][..],
+        &["paper", "sideways"],
+        &["fly", "--controller", "x"],
+        &[],
+    ] {
+        let out = quadsim(args);
+        assert_eq!(out.status.code(), Some(64), "{args:?}");
+        assert!(!out.stderr.is_empty());
+    }
+    let help = quadsim(&["--help"]);
+    assert_eq!(help.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&help.stdout).contains("Exit codes"));
+}
+
+#[test]
+fn a_closed_pipe_loses_no_file_and_a_full_disk_is_an_error() {
+    use std::process::Stdio;
+    let dir = scratch("pipes");
+    let flight = [
+        "fly", "--hold", "0.2", "--to", "1,0,5", "--from", "0,0,5", "-o",
+    ];
+    // Closed at once: every file is still written, and the exit is clean.
+    let closed = dir.join("closed");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_quadsim"))
+        .args(flight)
+        .arg(&closed)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    for file in ["flight.csv", "summary.json", "flight.html"] {
+        assert!(closed.join(file).exists(), "{file} lost");
+    }
+    if let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") {
+        let out = Command::new(env!("CARGO_BIN_EXE_quadsim"))
+            .args(flight)
+            .arg(dir.join("full"))
+            .stdout(full)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(74), "{stderr}");
+        assert!(
+            stderr.contains("cannot write to standard output"),
+            "{stderr}"
+        );
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
+}
+
+#[test]
+fn replay_refuses_a_disagreeing_initial_state_and_clips_its_rotor_speeds() {
+    let dir = scratch("replay-limits");
+    let commands = dir.join("c.csv");
+    std::fs::write(
+        &commands,
+        "t,w1,w2,w3,w4\n0,470,470,470,470\n0.5004,475,465,475,465\n1.0007,470,470,470,470\n",
+    )
+    .unwrap();
+    let trajectory = dir.join("t.csv");
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "replay",
+            commands.to_str().unwrap(),
+            "-o",
+            trajectory.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        quadsim(&args)
+    };
+    let out = run(&[]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&trajectory).unwrap();
+    assert!(
+        text.lines().last().unwrap().starts_with("1.0007,"),
+        "the end is exact"
+    );
+    let header = text.lines().next().unwrap();
+    let state = |row: &str| {
+        let path = dir.join(format!("s{}.csv", row.len()));
+        std::fs::write(&path, format!("{header}\n{row}\n")).unwrap();
+        path
+    };
+    // At t = 0.5 s, but the commands start at 0.
+    let late = state("0.5,0,0,0,0,0,0,0,0,0,1,0,0,0,470,470,470,470");
+    let out = run(&["--initial-state", late.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("the two must agree"));
+    // A huge quaternion is a direction; rotor speeds beyond the motors are clipped, with a warning.
+    let odd = state("0,0,0,1,0,0,0,1e308,0,0,1e308,0,0,0,1e6,470,470,470");
+    let out = run(&["--initial-state", odd.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.contains("clipped"), "{stderr}");
+    let text = std::fs::read_to_string(&trajectory).unwrap();
+    assert!(!text.contains("NaN") && !text.contains("inf"), "{text}");
+    let out = run(&["--wind=1e308,0,0"]);
+    assert_eq!(
+        String::from_utf8_lossy(&out.stderr).trim_end(),
+        "error: --wind is 1e308 m/s; it must be between -100 m/s and 100 m/s"
+    );
+    let multiline = dir.join("m.csv");
+    std::fs::write(
+        &multiline,
+        "t,w1,w2,w3,w4\n0,\"47\n0\",470,470,470\n1,470,470,470,470\n",
+    )
+    .unwrap();
+    let out = quadsim(&[
+        "replay",
+        multiline.to_str().unwrap(),
+        "-o",
+        trajectory.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
 }

@@ -161,7 +161,7 @@ fn bad_configurations_are_errors() {
             ..MissionConfig::default()
         })
         .unwrap_err();
-        assert!(matches!(e, MissionError::BadStep(_)));
+        assert!(matches!(e, MissionError::Setting(_)));
         assert!(e.to_string().contains("dt"));
     }
     let e = run(MissionConfig {
@@ -169,7 +169,8 @@ fn bad_configurations_are_errors() {
         ..MissionConfig::default()
     })
     .unwrap_err();
-    assert!(matches!(e, MissionError::BadControlRate { .. }), "{e}");
+    assert!(matches!(e, MissionError::Setting(_)), "{e}");
+    assert!(e.to_string().contains("control_rate"), "{e}");
     let e = run(MissionConfig {
         hold_time: -1.0,
         ..MissionConfig::default()

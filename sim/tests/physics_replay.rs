@@ -83,6 +83,63 @@ fn replay_holds_each_command_until_the_next() {
 }
 
 #[test]
+fn a_switch_between_grid_points_happens_at_its_own_time() {
+    let v = Vehicle::hummingbird();
+    let s0 = State::hover_at(&v, Vector3::new(0.0, 0.0, 1.0));
+    let a = Vector4::new(480.0, 470.0, 480.0, 470.0);
+    let b = Vector4::new(460.0, 465.0, 470.0, 475.0);
+    // 0.3004 s and 0.5007 s are off the 1 ms grid; on a 0.1 ms grid they are on it.
+    let commands = [(0.0, a), (0.3004, b), (0.5007, b)];
+    let coarse = replay(&v, &s0, &commands, 1e-3, 0.1).unwrap();
+    let fine = replay(&v, &s0, &commands, 1e-4, 0.1).unwrap();
+    let (end, last) = *coarse.last().unwrap();
+    assert_eq!(end, 0.5007, "the flight ends at the last row's time");
+    let truth = fine.last().unwrap().1;
+    let error = (last.position - truth.position).norm();
+    // The switch moved to the next grid point (0.301 s), as the replay once did.
+    let moved = [(0.0, a), (0.301, b), (0.5007, b)];
+    let late = replay(&v, &s0, &moved, 1e-4, 0.1)
+        .unwrap()
+        .last()
+        .unwrap()
+        .1;
+    let shift = (late.position - truth.position).norm();
+    assert!(error < 1e-9, "split steps are off by {error} m");
+    assert!(shift > 1e3 * error, "moving the switch costs {shift} m");
+}
+
+#[test]
+fn initial_rotor_speeds_are_clipped_to_the_motors_range() {
+    let v = Vehicle::hummingbird();
+    let mut s0 = State::hover_at(&v, Vector3::zeros());
+    s0.rotor_speeds = Vector4::new(1e6, 470.0, 470.0, -5.0);
+    let c = [(0.0, Vector4::repeat(469.0)), (0.1, Vector4::repeat(469.0))];
+    let out = replay(&v, &s0, &c, 1e-3, 0.01).unwrap();
+    assert_eq!(
+        out[0].1.rotor_speeds,
+        Vector4::new(v.rotor_speed_max, 470.0, 470.0, v.rotor_speed_min)
+    );
+    assert!(out.iter().all(|(t, s)| t.is_finite() && s.is_finite()));
+}
+
+#[test]
+fn a_trajectory_that_is_not_finite_is_never_written() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("nan-trajectory");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("t.csv");
+    let _ = std::fs::remove_file(&path);
+    let v = Vehicle::hummingbird();
+    let mut bad = State::hover_at(&v, Vector3::zeros());
+    bad.velocity.x = f64::NAN;
+    let good = State::hover_at(&v, Vector3::zeros());
+    let err = sim::write_trajectory_csv(&path, &[(0.0, good), (0.5, bad)])
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("not finite at t = 0.5 s"), "{err}");
+    assert!(!path.exists());
+}
+
+#[test]
 fn replay_rejects_bad_settings() {
     let v = Vehicle::hummingbird();
     let s0 = State::hover_at(&v, Vector3::zeros());
@@ -99,10 +156,20 @@ fn replay_rejects_bad_settings() {
     let err = replay(&v, &s0, &forever, 1e-3, 1.0)
         .unwrap_err()
         .to_string();
-    assert!(err.contains("at most 1e9 are allowed"), "{err}");
-    let long = [(0.0, Vector4::repeat(469.0)), (1e5, Vector4::repeat(469.0))];
+    assert!(err.contains("between 0 s and 86400 s"), "{err}");
+    let long = [(0.0, Vector4::repeat(469.0)), (5e4, Vector4::repeat(469.0))];
     let err = replay(&v, &s0, &long, 1e-3, 1e-3).unwrap_err().to_string();
-    assert!(err.contains("sample less often"), "{err}");
+    assert!(err.contains("at most 10000000 samples"), "{err}");
+    let err = replay(&v, &s0, &c, 0.02, 0.02).unwrap_err().to_string();
+    assert!(err.contains("motor time constant"), "{err}");
+    let gale = Environment {
+        wind: Vector3::new(1e308, 0.0, 0.0),
+        external_force: Vector3::zeros(),
+    };
+    let err = replay_in(&v, &s0, &c, &gale, 1e-3, 0.01)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("at most 100 m/s"), "{err}");
     let bad = Vehicle {
         mass: 0.0,
         ..Vehicle::hummingbird()

@@ -22,6 +22,7 @@ use nalgebra::Vector4;
 
 use crate::control::{Controller, Reference};
 use crate::lanes::{Lanes, LANE_COUNT};
+use crate::limits::{self, OutOfRange};
 use crate::path::StraightLine;
 use crate::{Disturbance, Environment, Sensor, State, Vehicle};
 
@@ -63,25 +64,9 @@ impl Default for MissionConfig {
 /// A configuration that cannot be flown.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MissionError {
-    /// The physics step is not a positive finite number.
-    #[error("the physics step dt must be a positive number of seconds, got {0}")]
-    BadStep(f64),
-    /// The controller rate is not positive, or faster than the physics.
-    #[error("the controller rate must be positive and at most the physics rate {physics} Hz, got {rate} Hz")]
-    BadControlRate {
-        /// The requested controller rate, Hz.
-        rate: f64,
-        /// The physics rate 1/dt, Hz.
-        physics: f64,
-    },
-    /// A time or distance setting is negative or not finite.
-    #[error("{name} must be a non-negative finite number, got {value}")]
-    BadSetting {
-        /// The setting's name.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-    },
+    /// A setting is outside its range (see [`crate::limits`]): names it, the value and the limit.
+    #[error("{0}")]
+    Setting(#[from] OutOfRange),
     /// The controller could not be built for the vehicle.
     #[error("the controller cannot be built for vehicle `{0}` (singular rotor allocation)")]
     NoController(String),
@@ -173,30 +158,48 @@ pub struct Flight {
 impl MissionConfig {
     /// Checks the settings; returns the number of physics steps per control update.
     pub fn validate(&self) -> Result<usize, MissionError> {
-        if !(self.dt.is_finite() && self.dt > 0.0) {
-            return Err(MissionError::BadStep(self.dt));
-        }
-        let physics = 1.0 / self.dt;
-        if !(self.control_rate.is_finite() && self.control_rate > 0.0)
-            || self.control_rate > physics * (1.0 + 1e-9)
-        {
-            return Err(MissionError::BadControlRate {
-                rate: self.control_rate,
-                physics,
-            });
-        }
-        for (name, value) in [
-            ("hold_time", self.hold_time),
-            ("arrival_radius", self.arrival_radius),
-            ("arrival_speed", self.arrival_speed),
-            ("settle_band", self.settle_band),
-            ("record_every", self.record_every.unwrap_or(0.0)),
+        limits::within("dt", self.dt, limits::MIN_STEP, f64::MAX, "s")?;
+        let per_control = limits::steps_per_control(self.control_rate, self.dt)?;
+        limits::within(
+            "hold_time",
+            self.hold_time,
+            0.0,
+            limits::MAX_FLIGHT_TIME,
+            "s",
+        )?;
+        for (name, value, unit) in [
+            ("arrival_radius", self.arrival_radius, "m"),
+            ("arrival_speed", self.arrival_speed, "m/s"),
+            ("settle_band", self.settle_band, "m"),
         ] {
-            if !(value.is_finite() && value >= 0.0) {
-                return Err(MissionError::BadSetting { name, value });
-            }
+            limits::within(name, value, 0.0, f64::MAX, unit)?;
         }
-        Ok(((physics / self.control_rate).round() as usize).max(1))
+        if let Some(every) = self.record_every {
+            limits::within("record_every", every, 0.0, limits::MAX_FLIGHT_TIME, "s")?;
+        }
+        Ok(per_control)
+    }
+
+    /// [`validate`](Self::validate), and checks the step against the vehicle's fastest
+    /// dynamics, the plan's ends against [`limits::MAX_DISTANCE`] and the flight's work
+    /// (plan plus hold) against [`limits::MAX_FLIGHT_TIME`], steps and samples.
+    pub fn validate_flight(
+        &self,
+        vehicle: &Vehicle,
+        plan: &StraightLine,
+    ) -> Result<usize, MissionError> {
+        let per_control = self.validate()?;
+        limits::step_for(self.dt, vehicle.motor_time_constant, &vehicle.name)?;
+        limits::position("start", plan.start.into())?;
+        limits::position("goal", plan.goal.into())?;
+        let duration = plan.duration + self.hold_time;
+        limits::work(
+            "flight_time",
+            duration,
+            self.dt,
+            ("record_every", self.record_every),
+        )?;
+        Ok(per_control)
     }
 }
 

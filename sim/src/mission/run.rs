@@ -250,10 +250,13 @@ where
     F: Fleet<T>,
 {
     debug_assert_eq!(N, T::LANES);
-    let per_control = config.validate()?;
+    let plans: [StraightLine; N] = std::array::from_fn(|i| *fleet.plan(i));
+    let mut per_control = config.validate()?;
+    for plan in &plans {
+        per_control = config.validate_flight(vehicle, plan)?;
+    }
     let dt = config.dt;
     let control_dt = per_control as f64 * dt;
-    let plans: [StraightLine; N] = std::array::from_fn(|i| *fleet.plan(i));
     let steps: [usize; N] =
         std::array::from_fn(|i| ((plans[i].duration + config.hold_time) / dt).round() as usize);
     let last_step: T = from_lanes(|i| steps[i] as f64);

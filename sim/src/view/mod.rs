@@ -405,9 +405,9 @@ pub fn parse_track(
                         line,
                         cell.column,
                         format!(
-                            "column `{}` is `{}`, not a finite number",
+                            "column `{}` is {}, not a finite number",
                             names[i],
-                            cell.text.trim()
+                            crate::limits::quote(cell.text.trim())
                         ),
                     )
                 })?;
