@@ -29,9 +29,10 @@ pub enum SimError {
         /// What is wrong and what would be accepted.
         message: String,
     },
-    /// A command CSV file is malformed; `line` is 1-based as an editor shows it.
+    /// A CSV file (rotor commands, an initial state) is malformed; `line` is 1-based as an
+    /// editor shows it.
     #[error("{}:{line}: {message}", path.display())]
-    CommandCsv {
+    Csv {
         /// The file being read.
         path: PathBuf,
         /// 1-based line number of the offending line.

@@ -17,7 +17,7 @@
 use std::io::Write;
 use std::path::Path;
 
-use nalgebra::Vector4;
+use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector4};
 
 use crate::dynamics::RotorCommand;
 use crate::environment::Environment;
@@ -206,7 +206,7 @@ pub fn parse_command_csv(
     reader: impl std::io::Read,
     path: &Path,
 ) -> Result<Vec<(f64, Vector4<f64>)>, SimError> {
-    let error = |line: u64, message: String| SimError::CommandCsv {
+    let error = |line: u64, message: String| SimError::Csv {
         path: path.to_path_buf(),
         line,
         message,
@@ -300,6 +300,114 @@ pub fn parse_command_csv(
         ));
     }
     Ok(rows)
+}
+
+/// Largest speed of an initial state, m/s, and body rate, rad/s: beyond any vehicle here,
+/// well inside the arithmetic.
+pub const MAX_INITIAL_SPEED: f64 = 1_000.0;
+
+/// The first data row of a trajectory CSV file (header [`TRAJECTORY_HEADER`]): its time and
+/// state, every value finite and bounded, the quaternion normalised.
+pub fn read_state_csv(path: &Path) -> Result<(f64, State), SimError> {
+    let file = std::fs::File::open(path).map_err(|source| SimError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse_state_csv(std::io::BufReader::new(file), path)
+}
+
+/// Parses the first data row of trajectory CSV text from `reader`; `path` names it in errors.
+pub fn parse_state_csv(reader: impl std::io::Read, path: &Path) -> Result<(f64, State), SimError> {
+    let fail = |line: u64, message: String| SimError::Csv {
+        path: path.to_path_buf(),
+        line,
+        message,
+    };
+    let unreadable = |e: csv::Error| {
+        let line = e.position().map_or(1, |p| p.line());
+        fail(line, format!("cannot read the line: {e}"))
+    };
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(reader);
+    let header: Vec<String> = reader
+        .headers()
+        .map_err(unreadable)?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    if header != TRAJECTORY_HEADER {
+        return Err(fail(
+            1,
+            format!(
+                "expected the header {}, found {}",
+                TRAJECTORY_HEADER.join(","),
+                limits::quote(&header.join(","))
+            ),
+        ));
+    }
+    let record = reader
+        .records()
+        .next()
+        .ok_or_else(|| fail(2, "no data row after the header".into()))?
+        .map_err(unreadable)?;
+    let line = record.position().map_or(2, |p| p.line());
+    if record.len() != 18 {
+        return Err(fail(
+            line,
+            format!("expected 18 columns, found {}", record.len()),
+        ));
+    }
+    let mut v = [0.0; 18];
+    for (i, (field, slot)) in record.iter().zip(v.iter_mut()).enumerate() {
+        *slot = field
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| {
+                fail(
+                    line,
+                    format!(
+                        "column `{}` is {}, not a finite number",
+                        TRAJECTORY_HEADER[i],
+                        limits::quote(field)
+                    ),
+                )
+            })?;
+    }
+    for (columns, limit, unit) in [
+        (1..4, limits::MAX_DISTANCE, "m"),
+        (4..7, MAX_INITIAL_SPEED, "m/s"),
+        (11..14, MAX_INITIAL_SPEED, "rad/s"),
+    ] {
+        if let Some(i) = columns.into_iter().find(|&i| v[i].abs() > limit) {
+            return Err(fail(
+                line,
+                format!(
+                    "column `{}` is {} {unit}; at most {limit} {unit} in magnitude",
+                    TRAJECTORY_HEADER[i],
+                    limits::show(v[i])
+                ),
+            ));
+        }
+    }
+    // Scaled by its largest component first, so that no square overflows (1e308 is a
+    // legitimate, if odd, way to write a direction).
+    let largest = v[7..11].iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    if largest == 0.0 {
+        return Err(fail(line, "the quaternion is zero".into()));
+    }
+    let q = Quaternion::new(v[10], v[7], v[8], v[9]) / largest;
+    Ok((
+        v[0],
+        State {
+            position: Vector3::new(v[1], v[2], v[3]),
+            velocity: Vector3::new(v[4], v[5], v[6]),
+            attitude: UnitQuaternion::from_quaternion(q),
+            body_rates: Vector3::new(v[11], v[12], v[13]),
+            rotor_speeds: Vector4::new(v[14], v[15], v[16], v[17]),
+        },
+    ))
 }
 
 /// Writes a trajectory as CSV (header [`TRAJECTORY_HEADER`]) to `path`.

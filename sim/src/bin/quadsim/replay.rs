@@ -1,11 +1,11 @@
 //! `quadsim replay`: rotor-speed commands flown open loop, the validation path against rotorpy.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::Args;
 use nalgebra::Vector3;
 
-use sim::replay::{replay_in, TRAJECTORY_HEADER};
+use sim::replay::replay_in;
 use sim::{DragModel, Environment, RotorCommand, State, Vehicle};
 
 use crate::fly::vector;
@@ -39,87 +39,6 @@ pub struct ReplayArgs {
     /// Fly without aerodynamics (rotorpy's aero=False): drag model None.
     #[arg(long)]
     no_aero: bool,
-}
-
-/// Largest speed of an initial state, m/s, and body rate, rad/s: beyond any vehicle here,
-/// well inside the arithmetic.
-const MAX_INITIAL_SPEED: f64 = 1_000.0;
-
-/// The first data row of a trajectory CSV (header [`TRAJECTORY_HEADER`]): its time and state.
-fn read_initial_state(path: &Path) -> Result<(f64, State), Failure> {
-    let name = path.display();
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_path(path)
-        .map_err(|e| format!("{name}: {e}"))?;
-    let header: Vec<String> = reader
-        .headers()
-        .map_err(|e| format!("{name}: {e}"))?
-        .iter()
-        .map(str::to_string)
-        .collect();
-    if header != TRAJECTORY_HEADER {
-        return Err(format!(
-            "{name}:1: expected the header {}, found {}",
-            TRAJECTORY_HEADER.join(","),
-            limits::quote(&header.join(","))
-        )
-        .into());
-    }
-    let record = reader
-        .records()
-        .next()
-        .ok_or_else(|| format!("{name}: no data row after the header"))?
-        .map_err(|e| format!("{name}: {e}"))?;
-    let line = record.position().map_or(2, |p| p.line());
-    if record.len() != 18 {
-        return Err(format!("{name}:{line}: expected 18 columns, found {}", record.len()).into());
-    }
-    let mut v = [0.0; 18];
-    for (i, (field, slot)) in record.iter().zip(v.iter_mut()).enumerate() {
-        *slot = field
-            .parse::<f64>()
-            .ok()
-            .filter(|x| x.is_finite())
-            .ok_or_else(|| {
-                format!(
-                    "{name}:{line}: column `{}` is {}, not a finite number",
-                    TRAJECTORY_HEADER[i],
-                    limits::quote(field)
-                )
-            })?;
-    }
-    let bounded = |columns: std::ops::Range<usize>, limit: f64, unit: &str| match columns
-        .clone()
-        .find(|&i| v[i].abs() > limit)
-    {
-        Some(i) => Err(format!(
-            "{name}:{line}: column `{}` is {} {unit}; at most {limit} {unit} in magnitude",
-            TRAJECTORY_HEADER[i],
-            limits::show(v[i])
-        )),
-        None => Ok(()),
-    };
-    bounded(1..4, limits::MAX_DISTANCE, "m")?;
-    bounded(4..7, MAX_INITIAL_SPEED, "m/s")?;
-    bounded(11..14, MAX_INITIAL_SPEED, "rad/s")?;
-    // Scaled by its largest component first, so that no square overflows (1e308 is a
-    // legitimate, if odd, way to write a direction).
-    let largest = v[7..11].iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-    if largest == 0.0 {
-        return Err(format!("{name}:{line}: the quaternion is zero").into());
-    }
-    let q = nalgebra::Quaternion::new(v[10], v[7], v[8], v[9]) / largest;
-    Ok((
-        v[0],
-        State {
-            position: Vector3::new(v[1], v[2], v[3]),
-            velocity: Vector3::new(v[4], v[5], v[6]),
-            attitude: nalgebra::UnitQuaternion::from_quaternion(q),
-            body_rates: Vector3::new(v[11], v[12], v[13]),
-            rotor_speeds: nalgebra::Vector4::new(v[14], v[15], v[16], v[17]),
-        },
-    ))
 }
 
 /// Replays the command file; every flag and the initial state are checked before flying.
@@ -159,7 +78,7 @@ pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
     };
     let mut initial = match &args.initial_state {
         Some(path) => {
-            let (t, state) = read_initial_state(path)?;
+            let (t, state) = sim::replay::read_state_csv(path)?;
             // The state is where the flight starts: at the first command's time.
             if (t - first.0).abs() > 1e-9 * args.dt {
                 return Err(format!(
@@ -179,9 +98,10 @@ pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
             s
         }
     };
+    // Clipped as the motors would; said only once the replay is known to run.
     let clipped = RotorCommand(initial.rotor_speeds).clamped(&vehicle);
-    if clipped != initial.rotor_speeds {
-        errln!(
+    let warning = (clipped != initial.rotor_speeds).then(|| {
+        format!(
             "warning: initial rotor speeds {} rad/s clipped to `{}`'s range [{}, {}] rad/s",
             initial
                 .rotor_speeds
@@ -192,9 +112,9 @@ pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
             vehicle.name,
             vehicle.rotor_speed_min,
             vehicle.rotor_speed_max
-        );
-        initial.rotor_speeds = clipped;
-    }
+        )
+    });
+    initial.rotor_speeds = clipped;
     let env = Environment {
         wind,
         external_force: Vector3::zeros(),
@@ -207,6 +127,9 @@ pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
         args.dt,
         args.sample_every,
     )?;
+    if let Some(warning) = warning {
+        errln!("{warning}");
+    }
     sim::write_trajectory_csv(&args.output, &trajectory)?;
     outln!(
         "{} samples written to {}",
