@@ -1,16 +1,18 @@
 //! Flight throughput: simulated seconds per wall second with a cascade and 1 kHz physics, one
-//! core, for one flight at a time and for a batch of 8 in SIMD lanes.
+//! core, for one flight at a time and for a batch of 8 in SIMD lanes; in still air with perfect
+//! sensors, and under the tables' protocol (`-wind-table`: the paper's force; `-noise-table`:
+//! its force and percentage sensor noise), where the disturbance and the sensors cost too.
 //! `cargo bench -p sim --bench flight -- --warm-up-time 1 --measurement-time 3`
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use nalgebra::Vector3;
 use sim::control::{ControllerKind, FuzzyCascade, PaperFuzzyCascade, PidCascade};
-use sim::environment::NoWind;
+use sim::environment::{NoWind, PaperForce, PaperForceProfile};
 use sim::experiment::AnyController;
 use sim::lanes::{Lanes, LANE_COUNT};
 use sim::mission::{fly, fly_batch, MissionConfig};
 use sim::path::StraightLine;
-use sim::sensor::Perfect;
+use sim::sensor::{PaperNoise, Perfect};
 use sim::Vehicle;
 
 fn plan() -> StraightLine {
@@ -95,7 +97,56 @@ fn flights(c: &mut Criterion) {
             .expect("valid config")
         })
     });
+    // The tables' own protocol: the paper's wind force (Table 1, 50 N) and, for Table 2, its
+    // 10 N with 5 % sensor noise; every flight with its own seeded streams.
+    let winds = || std::array::from_fn(|i| wind_force(50.0, i as u64));
+    group.bench_function("fuzzy-batch8-wind-table", |b| {
+        b.iter(|| {
+            fly_batch(
+                &vehicle,
+                &plans,
+                &mut fuzzy,
+                &mut winds(),
+                &mut [Perfect; LANE_COUNT],
+                &config,
+            )
+            .expect("valid config")
+        })
+    });
+    group.bench_function("fuzzy-batch8-noise-table", |b| {
+        b.iter(|| {
+            fly_batch(
+                &vehicle,
+                &plans,
+                &mut fuzzy,
+                &mut std::array::from_fn(|i| wind_force(10.0, i as u64)),
+                &mut std::array::from_fn(|i| {
+                    PaperNoise::new(5.0, 100 + i as u64).expect("valid noise")
+                }),
+                &config,
+            )
+            .expect("valid config")
+        })
+    });
+    group.bench_function("paper-fuzzy-batch8-wind-table", |b| {
+        b.iter(|| {
+            fly_batch(
+                &vehicle,
+                &plans,
+                &mut paper,
+                &mut winds(),
+                &mut [Perfect; LANE_COUNT],
+                &config,
+            )
+            .expect("valid config")
+        })
+    });
     group.finish();
+}
+
+/// The paper's time-varying force of `newtons`, seeded.
+fn wind_force(newtons: f64, seed: u64) -> PaperForce {
+    PaperForce::new(newtons, PaperForceProfile::default(), seed).expect("valid force")
 }
 
 criterion_group!(benches, flights);

@@ -195,6 +195,24 @@ fn paper_force_has_the_tables_magnitude_horizontal_and_smooth_onset() {
 }
 
 #[test]
+fn the_turned_force_direction_stays_on_the_heading() {
+    // The direction is turned step by step, not recomputed: over 600 s of 1 ms steps it must
+    // still point along psi0 + wander and keep the force's magnitude.
+    let mut f = PaperForce::new(30.0, PaperForceProfile::default(), 5).unwrap();
+    let mut worst = 0.0f64;
+    for k in 0..600_000 {
+        let force = f.environment(k as f64 * 1e-3, &hover()).external_force;
+        if k % 1000 == 999 {
+            let (sin, cos) = f.heading().sin_cos();
+            let along = force.x * cos + force.y * sin;
+            let across = force.y * cos - force.x * sin;
+            worst = worst.max((across / along).abs());
+        }
+    }
+    assert!(worst < 1e-12, "the direction drifted by {worst} rad");
+}
+
+#[test]
 fn steady_paper_force_is_constant_and_seeds_pick_directions() {
     let heading = |seed| {
         PaperForce::new(10.0, PaperForceProfile::steady(), seed)

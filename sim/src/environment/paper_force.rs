@@ -12,7 +12,11 @@
 //!   raised-cosine ramp (default 1 s), so the flight does not begin with a step.
 //!
 //! Both random processes use the exact discrete update x' = a x + sigma sqrt(1 - a^2) n,
-//! a = exp(-dt / tau), and start from their stationary distribution.
+//! a = exp(-dt / tau), and start from their stationary distribution. A flight steps at one
+//! fixed dt, so the coefficients are computed once per step length, not per step (`exp` and
+//! `sqrt` were a third of the force's cost), and the force's direction is turned by each
+//! step's small change of heading (a rotation by a short series, exact to rounding) rather
+//! than recomputed with `sin` and `cos`; over 600 s of 1 ms steps the two agree within 1e-12 rad.
 
 use std::f64::consts::PI;
 
@@ -73,8 +77,54 @@ pub struct PaperForce {
     heading0: f64,
     gust: f64,
     heading_wander: f64,
+    /// cos and sin of the heading psi0 + wander.
+    direction: (f64, f64),
+    /// The update's coefficients for the last step length.
+    coefficients: Option<StepCoefficients>,
     last_time: Option<f64>,
     rng: ChaCha8Rng,
+}
+
+/// The exact discrete updates' coefficients for one step length.
+#[derive(Clone, Copy, Debug)]
+struct StepCoefficients {
+    dt: f64,
+    gust_decay: f64,
+    gust_kick: f64,
+    heading_decay: f64,
+    heading_kick: f64,
+}
+
+impl StepCoefficients {
+    fn new(dt: f64, p: &PaperForceProfile) -> Self {
+        let a = (-dt / p.gust_time_constant).exp();
+        let b = (-dt / p.heading_time_constant).exp();
+        StepCoefficients {
+            dt,
+            gust_decay: a,
+            gust_kick: p.gust_fraction * (1.0 - a * a).sqrt(),
+            heading_decay: b,
+            heading_kick: p.heading_sigma * (1.0 - b * b).sqrt(),
+        }
+    }
+}
+
+/// `(cos psi, sin psi)` turned by `delta` rad.
+fn turn((c, s): (f64, f64), delta: f64) -> (f64, f64) {
+    let (sin, cos) = if delta.abs() < 1e-2 {
+        // Taylor series to the eighth power: below 1e-2 rad the first term left out is under
+        // 3e-21, far below an ulp of 1.
+        let d2 = delta * delta;
+        let cos = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
+        let sin = delta * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+        (sin, cos)
+    } else {
+        delta.sin_cos()
+    };
+    let (c, s) = (c * cos - s * sin, s * cos + c * sin);
+    // One Newton step back to unit length: rounding must not grow the force over a flight.
+    let scale = 1.5 - 0.5 * (c * c + s * s);
+    (c * scale, s * scale)
 }
 
 impl PaperForce {
@@ -113,12 +163,15 @@ impl PaperForce {
         let heading0 = rng.random_range(0.0..2.0 * PI);
         let gust = profile.gust_fraction * normal(&mut rng);
         let heading_wander = profile.heading_sigma * normal(&mut rng);
+        let (sin, cos) = (heading0 + heading_wander).sin_cos();
         Ok(PaperForce {
             newtons,
             profile,
             heading0,
             gust,
             heading_wander,
+            direction: (cos, sin),
+            coefficients: None,
             last_time: None,
             rng,
         })
@@ -145,18 +198,31 @@ impl PaperForce {
             0.5 * (1.0 - (PI * t / onset).cos())
         };
         let magnitude = self.newtons * ramp * (1.0 + self.gust).clamp(0.0, 2.0);
-        let heading = self.heading0 + self.heading_wander;
-        Vector3::new(magnitude * heading.cos(), magnitude * heading.sin(), 0.0)
+        let (cos, sin) = self.direction;
+        Vector3::new(magnitude * cos, magnitude * sin, 0.0)
+    }
+
+    /// The current heading psi0 + wander, rad.
+    pub fn heading(&self) -> f64 {
+        self.heading0 + self.heading_wander
     }
 
     /// Advances the gust and heading processes by `dt` seconds (exact discrete update).
     pub fn advance(&mut self, dt: f64) {
-        let p = self.profile;
-        let a = (-dt / p.gust_time_constant).exp();
-        self.gust = a * self.gust + p.gust_fraction * (1.0 - a * a).sqrt() * normal(&mut self.rng);
-        let b = (-dt / p.heading_time_constant).exp();
-        self.heading_wander = b * self.heading_wander
-            + p.heading_sigma * (1.0 - b * b).sqrt() * normal(&mut self.rng);
+        // Steps of one flight differ in their last bits (t - last); within 1e-9 they share
+        // coefficients.
+        let k = match self.coefficients {
+            Some(k) if (dt - k.dt).abs() <= 1e-9 * k.dt => k,
+            _ => {
+                let k = StepCoefficients::new(dt, &self.profile);
+                self.coefficients = Some(k);
+                k
+            }
+        };
+        self.gust = k.gust_decay * self.gust + k.gust_kick * normal(&mut self.rng);
+        let wander = k.heading_decay * self.heading_wander + k.heading_kick * normal(&mut self.rng);
+        self.direction = turn(self.direction, wander - self.heading_wander);
+        self.heading_wander = wander;
     }
 }
 
