@@ -3,20 +3,20 @@
 //! without end or a trajectory of NaNs.
 //!
 //! Each limit is far outside anything a quadrotor does and far inside what the arithmetic
-//! survives: a day of flight, 10 km from the origin, 100 m/s of wind (a category-5 hurricane
+//! survives: an hour of flight (longer than any battery), 10 km from the origin, 100 m/s of wind (a category-5 hurricane
 //! is about 70 m/s), 10 kN of external force (100 times the paper's top row).
 
 use std::fmt;
 
 /// Shortest physics step, s: a microsecond (a thousandth of the default).
 pub const MIN_STEP: f64 = 1e-6;
-/// Longest flight (plan plus hold) or replay, s: a day.
-pub const MAX_FLIGHT_TIME: f64 = 86_400.0;
-/// Most physics steps in one flight or replay (a day at the default 1 ms step; about half a
-/// minute of computing for one flight).
-pub const MAX_STEPS: f64 = 86_400_000.0;
-/// Most trajectory samples one flight or replay records (about 1.5 GB of states).
-pub const MAX_SAMPLES: f64 = 10_000_000.0;
+/// Longest flight (plan plus hold) or replay, s: an hour.
+pub const MAX_FLIGHT_TIME: f64 = 3_600.0;
+/// Most physics steps in one flight or replay: an hour at 0.1 ms (seconds of computing).
+pub const MAX_STEPS: f64 = 36_000_000.0;
+/// Most trajectory samples one flight or replay records: a million rows of CSV (about 300 MB),
+/// half of what the replay page reads (`view::MAX_SAMPLES`).
+pub const MAX_SAMPLES: f64 = 1_000_000.0;
 /// Slowest controller rate, Hz.
 pub const MIN_CONTROL_RATE: f64 = 1.0;
 /// Largest distance of a start, goal or initial position from the origin along any axis, m.
@@ -278,9 +278,9 @@ mod tests {
         let none = ("record_every", None);
         assert!(work("hold_time", 1e308, 0.001, none).is_err());
         assert!(work("hold_time", 10.0, 1e-6, none).is_ok());
-        assert!(work("hold_time", 86_000.0, 1e-4, none).is_err());
+        assert!(work("hold_time", 3_500.0, 5e-5, none).is_err());
         assert!(work("hold_time", 1000.0, 0.001, ("record_every", Some(1e-3))).is_ok());
-        let e = work("hold_time", 86_000.0, 0.001, ("record_every", Some(1e-3))).unwrap_err();
+        let e = work("hold_time", 3_500.0, 0.001, ("record_every", Some(1e-3))).unwrap_err();
         assert_eq!(e.name, "record_every");
     }
 }

@@ -506,7 +506,7 @@ fn work_without_end_and_values_beyond_the_arithmetic_are_refused_before_flying()
     let o = dir.to_str().unwrap();
     refused(
         &["fly", "--hold", "1e308", "-o", o],
-        "--hold is 1e308 s; it must be between 0 s and 86400 s",
+        "--hold is 1e308 s; it must be between 0 s and 3600 s",
     );
     refused(
         &["fly", "--dt", "1e-300", "-o", o],
@@ -530,7 +530,7 @@ fn work_without_end_and_values_beyond_the_arithmetic_are_refused_before_flying()
         stderr.starts_with("error: the flight (its planned duration plus --hold) is ")
             && stderr
                 .trim_end()
-                .ends_with("it must be between 0 s and 86400 s"),
+                .ends_with("it must be between 0 s and 3600 s"),
         "{stderr}"
     );
     refused(

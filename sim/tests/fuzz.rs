@@ -26,7 +26,7 @@ fn number() -> impl Strategy<Value = f64> {
         1 => any::<f64>(),
         1 => prop::sample::select(vec![
             0.0, -0.0, 1e308, -1e308, 1e-300, 5e-324, f64::NAN, f64::INFINITY,
-            f64::NEG_INFINITY, f64::MAX, 1e16, 0.0011, 0.02, 86_400.0,
+            f64::NEG_INFINITY, f64::MAX, 1e16, 0.0011, 0.02, 3_600.0,
         ]),
     ]
 }

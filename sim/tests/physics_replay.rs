@@ -156,10 +156,10 @@ fn replay_rejects_bad_settings() {
     let err = replay(&v, &s0, &forever, 1e-3, 1.0)
         .unwrap_err()
         .to_string();
-    assert!(err.contains("between 0 s and 86400 s"), "{err}");
-    let long = [(0.0, Vector4::repeat(469.0)), (5e4, Vector4::repeat(469.0))];
+    assert!(err.contains("between 0 s and 3600 s"), "{err}");
+    let long = [(0.0, Vector4::repeat(469.0)), (2e3, Vector4::repeat(469.0))];
     let err = replay(&v, &s0, &long, 1e-3, 1e-3).unwrap_err().to_string();
-    assert!(err.contains("at most 10000000 samples"), "{err}");
+    assert!(err.contains("at most 1000000 samples"), "{err}");
     let err = replay(&v, &s0, &c, 0.02, 0.02).unwrap_err().to_string();
     assert!(err.contains("motor time constant"), "{err}");
     let gale = Environment {
