@@ -1,7 +1,7 @@
 //! Exact, branch-free defuzzification of piecewise-linear Mamdani outputs.
 
 use proc_macro2::TokenStream;
-use quote::quote;
+use quote::{format_ident, quote};
 
 use super::emit::{Emitter, Slot};
 use super::CodegenError;
@@ -615,9 +615,12 @@ fn sampled(
     );
     let n_lit = proc_macro2::Literal::u32_unsuffixed(n);
     let h = e.lit((range.hi - range.lo) / f64::from(n));
-    // The aggregated membership at `x`, folded in rule order as the engine does.
+    // The aggregated membership at `x`, folded in rule order as the engine does. Each step is
+    // a `let`: `probsum` names both operands twice, and folding the expressions themselves
+    // doubled the code with every rule (one 500-sample output expanded to 10 MB of Rust).
+    let mut steps = Vec::new();
     let mut value = quote!(#zero);
-    for (t, d) in conclusions {
+    for (k, (t, d)) in conclusions.iter().enumerate() {
         // Grid points may round just outside the range: no domain is assumed.
         let unbounded = (f64::NEG_INFINITY, f64::INFINITY);
         let m = super::emit::membership(e, &o.variable.terms[*t].shape, &quote!(x), unbounded);
@@ -625,9 +628,12 @@ fn sampled(
             Implication::Min => quote!(#d.at_most(#m)),
             Implication::Prod => quote!(#d * (#m)),
         };
-        value = e.aggregate(aggregation, &value, &implied);
+        let (implied_k, value_k) = (format_ident!("implied{k}"), format_ident!("aggregated{k}"));
+        let combined = e.aggregate(aggregation, &value, &quote!(#implied_k));
+        steps.push(quote!(let #implied_k: #ty = #implied; let #value_k: #ty = #combined;));
+        value = quote!(#value_k);
     }
-    let at = quote!({ let x: #ty = #lo + (i as #ty + #half) * #h; #value });
+    let at = quote!({ let x: #ty = #lo + (i as #ty + #half) * #h; #(#steps)* #value });
     let result = match o.defuzzifier {
         Defuzzifier::Centroid => {
             let (area, moment) = (e.bind(quote!(#zero)), e.bind(quote!(#zero)));
