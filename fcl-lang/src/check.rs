@@ -1,6 +1,7 @@
 //! Value checks on lowered controllers: ranges, shape parameters, weights, defuzzifier fit.
 
 use crate::diag::{Code, Diagnostic};
+use crate::display::Num;
 use crate::ir::*;
 
 /// Every value error in the controllers, in source order.
@@ -33,7 +34,7 @@ pub fn check(controllers: &[Controller]) -> Vec<Diagnostic> {
                     errors.push(
                         Diagnostic::new(
                             Code::WeightOutOfRange,
-                            format!("rule weight {} is outside [0, 1]", q.weight),
+                            format!("rule weight {} is outside [0, 1]", Num(q.weight)),
                             q.span,
                         )
                         .with_primary("weight out of range")
@@ -49,8 +50,13 @@ pub fn check(controllers: &[Controller]) -> Vec<Diagnostic> {
 
 fn check_variable(v: &Variable, errors: &mut Vec<Diagnostic>) {
     let r = v.range;
-    if !r.lo.is_finite() || !r.hi.is_finite() || r.lo >= r.hi {
-        let why = if !r.lo.is_finite() || !r.hi.is_finite() {
+    // A width `hi - lo` that overflows to infinity would make every step derived from it
+    // (sampling, centroids, plots) infinite or NaN; refused here, once, for every reader.
+    let wide = r.lo.is_finite() && r.hi.is_finite() && !r.width().is_finite();
+    if !r.lo.is_finite() || !r.hi.is_finite() || r.lo >= r.hi || wide {
+        let why = if wide {
+            "is too wide: `hi - lo` overflows to infinity (at most about 1.8e308)"
+        } else if !r.lo.is_finite() || !r.hi.is_finite() {
             "is not finite"
         } else if r.lo == r.hi {
             "is empty"
@@ -63,7 +69,7 @@ fn check_variable(v: &Variable, errors: &mut Vec<Diagnostic>) {
                 format!("range of `{}` {why}", v.name),
                 r.span,
             )
-            .with_primary(format!("[{}, {}]", r.lo, r.hi))
+            .with_primary(format!("[{}, {}]", Num(r.lo), Num(r.hi)))
             .with_help("write `[lo, hi]` with finite lo < hi"),
         );
     }
@@ -116,7 +122,10 @@ fn check_output(o: &Output, errors: &mut Vec<Diagnostic>) {
                 Code::DefaultOutOfRange,
                 format!(
                     "default {} of `{}` is outside its range [{}, {}]",
-                    o.default, v.name, r.lo, r.hi
+                    Num(o.default),
+                    v.name,
+                    Num(r.lo),
+                    Num(r.hi)
                 ),
                 span,
             )

@@ -1,9 +1,9 @@
 //! The one error type of the language: a coded diagnostic with spans, rendered by codespan-reporting.
 
 use codespan_reporting::diagnostic::{Diagnostic as CsDiagnostic, Label as CsLabel};
-use codespan_reporting::files::SimpleFile;
 use codespan_reporting::term::{self, termcolor, Config};
 
+use crate::excerpt::Excerpt;
 use crate::span::{SourceFile, Span};
 
 /// Stable codes for every error the front end reports.
@@ -313,14 +313,12 @@ pub struct Rendered<'a> {
 }
 
 impl Rendered<'_> {
-    fn to_codespan(self) -> CsDiagnostic<()> {
+    fn to_codespan(self, excerpt: &Excerpt<'_>) -> CsDiagnostic<()> {
         let mut labels =
-            vec![CsLabel::primary((), self.span.range()).with_message(self.primary_label)];
-        labels.extend(
-            self.labels.iter().map(|label| {
-                CsLabel::secondary((), label.span.range()).with_message(&label.message)
-            }),
-        );
+            vec![CsLabel::primary((), excerpt.map(self.span)).with_message(self.primary_label)];
+        labels.extend(self.labels.iter().map(|label| {
+            CsLabel::secondary((), excerpt.map(label.span)).with_message(&label.message)
+        }));
         let notes: Vec<String> = self.help.iter().map(|h| format!("help: {h}")).collect();
         let diagnostic = match self.severity {
             Severity::Error => CsDiagnostic::error(),
@@ -334,10 +332,18 @@ impl Rendered<'_> {
             .with_notes(notes)
     }
 
-    /// Plain text (no colour); `None` only if a span lies outside the text.
+    /// Only the lines the labels touch, cut around them: a few lines whatever the file.
+    fn excerpt(self, file: &SourceFile) -> Excerpt<'_> {
+        let spans: Vec<Span> = std::iter::once(self.span)
+            .chain(self.labels.iter().map(|l| l.span))
+            .collect();
+        Excerpt::new(file, &spans)
+    }
+
+    /// Plain text (no colour); `None` only if codespan-reporting cannot render it.
     pub fn render_plain(self, file: &SourceFile) -> Option<String> {
-        let files = SimpleFile::new(&file.name, &file.text);
-        term::emit_into_string(&Config::default(), &files, &self.to_codespan()).ok()
+        let excerpt = self.excerpt(file);
+        term::emit_into_string(&Config::default(), &excerpt, &self.to_codespan(&excerpt)).ok()
     }
 
     /// Renders to a colour-capable stream (colour as the stream allows).
@@ -346,9 +352,14 @@ impl Rendered<'_> {
         file: &SourceFile,
         stream: &mut dyn termcolor::WriteColor,
     ) -> std::io::Result<()> {
-        let files = SimpleFile::new(&file.name, &file.text);
-        term::emit_to_write_style(stream, &Config::default(), &files, &self.to_codespan())
-            .map_err(std::io::Error::other)
+        let excerpt = self.excerpt(file);
+        term::emit_to_write_style(
+            stream,
+            &Config::default(),
+            &excerpt,
+            &self.to_codespan(&excerpt),
+        )
+        .map_err(std::io::Error::other)
     }
 }
 

@@ -2,6 +2,28 @@
 
 use crate::ir::{Controller, Expr, Hedge, Rule};
 
+/// The one number format of messages and written files: Rust's shortest round-trip form, with
+/// an exponent for magnitudes from 1e16 up or below 1e-5 (`1e308`, not 309 digits), which the
+/// `.fz`, FCL and FLL readers all take back.
+pub fn number(x: f64) -> String {
+    let magnitude = x.abs();
+    if magnitude != 0.0 && magnitude.is_finite() && !(1e-5..1e16).contains(&magnitude) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// [`number`] as a `Display` value, for `format!` arguments.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Num(pub f64);
+
+impl std::fmt::Display for Num {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&number(self.0))
+    }
+}
+
 /// The rule as one line of `.fz` text: `if ... then ...`.
 pub fn rule_text(controller: &Controller, rule: &Rule) -> String {
     let conclusions: Vec<String> = rule
@@ -13,7 +35,7 @@ pub fn rule_text(controller: &Controller, rule: &Rule) -> String {
             if q.weight == 1.0 {
                 format!("{} is {term}", output.name)
             } else {
-                format!("{} is {term} with {}", output.name, q.weight)
+                format!("{} is {term} with {}", output.name, Num(q.weight))
             }
         })
         .collect();

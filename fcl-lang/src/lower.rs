@@ -326,7 +326,10 @@ impl Lowerer<'_> {
         self.error(
             Diagnostic::new(
                 Code::BadResolution,
-                format!("resolution {value} is not a whole number from 2 to 100000"),
+                format!(
+                    "resolution {} is not a whole number from 2 to 100000",
+                    crate::display::Num(value)
+                ),
                 s.span,
             )
             .with_primary("bad resolution")

@@ -221,6 +221,10 @@ fn sigmoid_points(inflection: f64, slope: f64) -> Vec<f64> {
 }
 
 fn points(p: &[(f64, f64)], x: f64) -> f64 {
+    // NaN has membership 0 in every term; the search below would find no segment for it.
+    if x.is_nan() || p.is_empty() {
+        return 0.0;
+    }
     let (first, last) = (p[0], p[p.len() - 1]);
     if x <= first.0 {
         return first.1;

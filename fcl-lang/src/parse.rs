@@ -15,11 +15,8 @@ mod grammar {
 }
 use grammar::{FzParser, Rule};
 
-/// How deeply `( ... )` and `not ( ... )` groups may nest inside a condition.
-///
-/// Building the syntax tree and lowering it recurse once per level, so deeper nesting would
-/// overflow the stack; the grammar itself accepts any depth.
-pub const MAX_NESTING: usize = 64;
+/// How deeply groups may nest inside a condition: the limit all readers share.
+pub use crate::limits::MAX_NESTING;
 
 /// Parses a whole file, or returns the first syntax error.
 pub fn parse(file: &SourceFile) -> Result<File, Diagnostic> {
@@ -57,16 +54,10 @@ fn check_nesting(file: &SourceFile, root: &Pair<'_, Rule>) -> Result<(), Diagnos
                 depth += 1;
                 if depth > MAX_NESTING + 1 {
                     let open = file.text[..pos.pos()].rfind('(').unwrap_or(pos.pos());
-                    return Err(Diagnostic::new(
-                        Code::Syntax,
-                        "condition nested too deeply",
+                    return Err(crate::limits::too_deep(
                         Span::new(open, open + 1),
-                    )
-                    .with_primary(format!("group nested more than {MAX_NESTING} deep"))
-                    .with_help(format!(
-                        "groups `( ... )` and `not ( ... )` may nest at most {MAX_NESTING} deep; \
-                         simplify the condition or split the rule"
-                    )));
+                        depth - 1,
+                    ));
                 }
             }
             Token::End {

@@ -42,26 +42,63 @@ pub struct SourceFile {
 }
 
 impl SourceFile {
-    /// A source file from its name and text.
+    /// A source file from its name and text; a leading UTF-8 byte-order mark is dropped.
+    ///
+    /// Every reader (`.fz`, FCL, FLL) starts from here, so none of them sees the invisible
+    /// mark, and spans and columns count from the first visible character.
     pub fn new(name: impl Into<String>, text: impl Into<String>) -> Self {
+        let mut text = text.into();
+        if text.starts_with('\u{feff}') {
+            text.drain(..'\u{feff}'.len_utf8());
+        }
         SourceFile {
             name: name.into(),
-            text: text.into(),
+            text,
         }
     }
 
     /// The 1-based line and column (in characters) of a byte offset.
+    ///
+    /// Lines end at `\n`, `\r\n` or a lone `\r`, as editors count them.
     pub fn line_col(&self, offset: usize) -> (usize, usize) {
-        let offset = offset.min(self.text.len());
-        let before = &self.text[..floor_char_boundary(&self.text, offset)];
-        let line = before.matches('\n').count() + 1;
-        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-        let col = before[line_start..].chars().count() + 1;
+        let offset = floor_char_boundary(&self.text, offset.min(self.text.len()));
+        let starts = line_starts(&self.text);
+        let line = starts.partition_point(|s| *s <= offset);
+        let line_start = starts[line - 1];
+        let col = self.text[line_start..offset].chars().count() + 1;
         (line, col)
     }
 }
 
-fn floor_char_boundary(text: &str, mut offset: usize) -> usize {
+/// The byte offset where each line starts (the first is 0); `\n`, `\r\n` and `\r` end lines.
+pub fn line_starts(text: &str) -> Vec<usize> {
+    let bytes = text.as_bytes();
+    let mut starts = vec![0];
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'\n' => starts.push(i + 1),
+            b'\r' if bytes.get(i + 1) == Some(&b'\n') => {
+                starts.push(i + 2);
+                i += 1;
+            }
+            b'\r' => starts.push(i + 1),
+            _ => {}
+        }
+        i += 1;
+    }
+    starts
+}
+
+/// The end of the line starting at `start`, before its line break.
+pub fn line_end(text: &str, start: usize) -> usize {
+    text[start..]
+        .find(['\n', '\r'])
+        .map_or(text.len(), |i| start + i)
+}
+
+/// The largest char boundary at or before `offset` (which must be at most `text.len()`).
+pub fn floor_char_boundary(text: &str, mut offset: usize) -> usize {
     while !text.is_char_boundary(offset) {
         offset -= 1;
     }

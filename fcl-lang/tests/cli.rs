@@ -85,7 +85,11 @@ fn eval_prints_outputs_and_trace() {
 #[test]
 fn bad_arguments_are_messages_and_exit_codes() {
     let out = fuzzc(&["eval", "rules/tipper.fz", "-i", "service"]);
-    assert_eq!(out.status.code(), Some(2), "clap's usage error code");
+    assert_eq!(
+        out.status.code(),
+        Some(64),
+        "a usage error, not 2 (file errors)"
+    );
     assert!(text(&out.stderr).contains("expected NAME=VALUE"));
 
     let out = fuzzc(&["eval", "rules/tipper.fz", "-i", "servce=3"]);
@@ -102,13 +106,28 @@ fn bad_arguments_are_messages_and_exit_codes() {
 }
 
 #[test]
-fn missing_inputs_are_nan_with_a_warning() {
+fn missing_or_repeated_inputs_are_usage_errors() {
     let out = fuzzc(&["eval", "rules/pd.fz", "-i", "rate=0.2"]);
-    assert!(out.status.success());
-    assert!(text(&out.stderr).contains("input `error` not given"));
-    assert_eq!(
-        text(&out.stdout),
-        "command = 0\n",
-        "no rule fires without `error`: the default"
+    assert_eq!(out.status.code(), Some(64));
+    assert!(
+        text(&out.stderr).contains("input `error` not given"),
+        "{}",
+        text(&out.stderr)
     );
+    assert_eq!(text(&out.stdout), "", "no answer from a NaN input");
+
+    let out = fuzzc(&[
+        "eval",
+        "rules/tipper.fz",
+        "-i",
+        "service=3",
+        "-i",
+        "service=4",
+        "-i",
+        "food=8",
+    ]);
+    assert_eq!(out.status.code(), Some(64));
+    let stderr = text(&out.stderr);
+    assert!(stderr.contains("input `service` given twice"), "{stderr}");
+    assert_eq!(text(&out.stdout), "");
 }

@@ -107,14 +107,18 @@ fn malformed_input_values_are_usage_errors() {
         .args(["eval", "rules/pd.fz", "--input", "error=fast"])
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(2), "clap's usage error");
+    assert_eq!(
+        out.status.code(),
+        Some(64),
+        "a usage error, not 2 (file errors)"
+    );
     assert!(text(&out.stderr).contains("`fast` is not a number"));
 
     let out = fuzzc()
         .args(["eval", "rules/pd.fz", "-i", "error:0.3"])
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(out.status.code(), Some(64));
     assert!(text(&out.stderr).contains("expected NAME=VALUE, found `error:0.3`"));
 
     let out = fuzzc()
@@ -248,7 +252,7 @@ fn csv_and_single_point_options_exclude_each_other() {
         .args(["eval", "rules/pd.fz", "--csv", "-", "-i", "error=1"])
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(out.status.code(), Some(64), "a usage error");
     assert!(text(&out.stderr).contains("cannot be used with"));
 }
 

@@ -241,15 +241,8 @@ fn proposition(
     words.join(" ")
 }
 
-/// A number in Rust's shortest round-trip form, with an exponent when it is very large or small.
-pub fn number(x: f64) -> String {
-    let magnitude = x.abs();
-    if magnitude != 0.0 && !(1e-5..1e16).contains(&magnitude) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
-    }
-}
+/// A number as written in files and messages: [`crate::display::number`].
+pub use crate::display::number;
 
 fn hedge(h: Hedge) -> &'static str {
     match h {

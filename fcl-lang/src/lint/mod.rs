@@ -300,6 +300,9 @@ pub fn lint_controller(controller: &Controller, syntax: &ast::Controller) -> Vec
 /// Formats a number for messages: short, and without `-0`.
 pub(crate) fn num(x: f64) -> String {
     let x = if x == 0.0 { 0.0 } else { x };
+    if x.abs() >= 1e16 || !x.is_finite() {
+        return crate::display::number(x);
+    }
     if x != 0.0 && x.abs() < 1e-3 {
         return format!("{x:.2e}");
     }
@@ -317,7 +320,7 @@ pub(crate) fn exact(x: f64) -> String {
     if short.parse::<f64>() == Ok(x) {
         short
     } else {
-        format!("{x}")
+        crate::display::number(x)
     }
 }
 
@@ -356,6 +359,8 @@ mod tests {
         assert_eq!(num(3.7e-6), "3.70e-6");
         assert_eq!(exact(1.0 / 3.0).parse::<f64>(), Ok(1.0 / 3.0));
         assert_eq!(exact(0.25), "0.25");
+        assert_eq!(num(1e308), "1e308");
+        assert_eq!(exact(-1.5e300), "-1.5e300");
     }
 
     #[test]

@@ -66,7 +66,7 @@ pub fn run(args: &Args) -> ExitCode {
         }))
     {
         if let Err(why) = add(&mut options, what) {
-            eprintln!("error: {why}");
+            errln!("error: {why}");
             return ExitCode::from(EXIT_USAGE);
         }
     }
@@ -80,8 +80,8 @@ pub fn run(args: &Args) -> ExitCode {
     }
     match args.format {
         Format::Human => print_human(&reports),
-        Format::Json => println!("{}", lint::json::to_json(&reports)),
-        Format::Sarif => println!("{}", lint::json::to_sarif(&reports)),
+        Format::Json => outln!("{}", lint::json::to_json(&reports)),
+        Format::Sarif => outln!("{}", lint::json::to_sarif(&reports)),
     }
     if unreadable || reports.iter().any(|r| !r.errors.is_empty()) {
         ExitCode::from(EXIT_ERRORS)
@@ -97,12 +97,11 @@ fn print_human(reports: &[FileReport]) {
     for r in reports {
         if r.errors.is_empty() && r.lints.is_empty() {
             let names = controller_names(r);
-            println!("{}: ok ({names})", r.file.name);
+            outln!("{}: ok ({names})", r.file.name);
             continue;
         }
-        // A failed write to stderr leaves nothing better to report to.
-        let _ = r.emit(&mut stderr);
-        eprintln!("{}", r.summary_line());
+        crate::out::check(crate::out::Stream::Err, r.emit(&mut stderr));
+        errln!("{}", r.summary_line());
     }
 }
 

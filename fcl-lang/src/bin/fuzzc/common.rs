@@ -1,6 +1,6 @@
 //! What every subcommand shares: reading and compiling files, choosing a controller, exit codes.
 
-use std::io::{IsTerminal, Read, Write};
+use std::io::{IsTerminal, Read};
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -28,7 +28,7 @@ pub fn stderr_stream() -> StandardStream {
 /// Reads a file (or standard input for `-`) as UTF-8 text, printing the reason on failure.
 pub fn read(path: &Path) -> Result<SourceFile, ExitCode> {
     let fail = |why: String| {
-        eprintln!("error: cannot read {}: {why}", path.display());
+        errln!("error: cannot read {}: {why}", path.display());
         ExitCode::from(EXIT_ERRORS)
     };
     let bytes = if path.as_os_str() == STDIN {
@@ -70,16 +70,10 @@ pub fn read(path: &Path) -> Result<SourceFile, ExitCode> {
 pub fn report(file: &SourceFile, diagnostics: &[Diagnostic]) {
     let mut stderr = stderr_stream();
     for d in diagnostics {
-        // A failed write to stderr leaves nothing better to report to.
-        let _ = d.emit(file, &mut stderr);
+        crate::out::check(crate::out::Stream::Err, d.emit(file, &mut stderr));
     }
     let n = diagnostics.len();
-    let _ = writeln!(
-        stderr,
-        "{}: {n} error{}",
-        file.name,
-        if n == 1 { "" } else { "s" }
-    );
+    errln!("{}: {n} error{}", file.name, if n == 1 { "" } else { "s" });
 }
 
 /// Compiles a file, printing its diagnostics; `None` if it cannot be read or has errors.
@@ -111,7 +105,7 @@ pub fn select<'c>(
     match (name, controllers) {
         (None, [only]) => Ok(only),
         (None, _) => {
-            eprintln!(
+            errln!(
                 "error: {} has {} controllers; choose one with --controller ({})",
                 path.display(),
                 controllers.len(),
@@ -120,7 +114,7 @@ pub fn select<'c>(
             Err(usage)
         }
         (Some(n), all) => all.iter().find(|c| c.name == n).ok_or_else(|| {
-            eprintln!(
+            errln!(
                 "error: {} has no controller `{n}` (it has: {})",
                 path.display(),
                 names()

@@ -69,7 +69,7 @@ fn format_of(path: &Path, flag: Option<Format>, role: &str) -> Result<Format, Ex
         Some("fcl") => Ok(Format::Fcl),
         Some("fll") => Ok(Format::Fll),
         _ => {
-            eprintln!(
+            errln!(
                 "error: cannot tell the format of {} from its extension; name it with --{role} fz|fcl|fll",
                 path.display()
             );
@@ -91,7 +91,7 @@ fn convert(args: &Args) -> Result<(), ExitCode> {
     let stdout = Path::new("-");
     let target = args.output.as_deref().unwrap_or(stdout);
     let to = if target == stdout && args.to.is_none() {
-        eprintln!("error: writing to standard output needs --to fz|fcl|fll");
+        errln!("error: writing to standard output needs --to fz|fcl|fll");
         return Err(ExitCode::from(EXIT_USAGE));
     } else {
         format_of(target, args.to, "to")?
@@ -132,9 +132,9 @@ fn convert(args: &Args) -> Result<(), ExitCode> {
         }
     };
     if target == stdout {
-        print!("{text}");
+        out!("{text}");
     } else if let Err(e) = std::fs::write(target, text) {
-        eprintln!("error: cannot write {}: {e}", target.display());
+        errln!("error: cannot write {}: {e}", target.display());
         return Err(ExitCode::from(EXIT_ERRORS));
     }
     Ok(())
@@ -146,8 +146,10 @@ fn import(file: &SourceFile, from: Format) -> Result<Vec<Controller>, ExitCode> 
         Format::Fll => fll::read_with_notes(file).map(|import| {
             let mut stderr = stderr_stream();
             for note in &import.notes {
-                // A failed write to stderr leaves nothing better to report to.
-                let _ = note.rendered().emit(file, &mut stderr);
+                crate::out::check(
+                    crate::out::Stream::Err,
+                    note.rendered().emit(file, &mut stderr),
+                );
             }
             import.controllers
         }),
@@ -166,11 +168,11 @@ fn location(file: &SourceFile, span: Span) -> String {
 
 fn export_error(file: &SourceFile, format: &str, message: &str, span: Option<Span>) -> ExitCode {
     match span {
-        Some(span) => eprintln!(
+        Some(span) => errln!(
             "error: cannot write {format}: {message}\n  --> {}",
             location(file, span)
         ),
-        None => eprintln!("error: cannot write {format}: {message}"),
+        None => errln!("error: cannot write {format}: {message}"),
     }
     ExitCode::from(EXIT_ERRORS)
 }

@@ -1,6 +1,6 @@
 //! `fuzzc eval`: a controller at one input point (optionally with its trace) or over a CSV batch.
 
-use std::io::{Read, Write};
+use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -14,9 +14,9 @@ use crate::common::{load, select, EXIT_ERRORS, EXIT_USAGE, STDIN};
     about = "Evaluate a controller at one point (--input) or over a CSV batch (--csv)",
     long_about = "Evaluate a controller with the reference engine (exact, f64).\n\n\
         With --input, at one point: prints `OUTPUT = VALUE` per output, and with --trace each \
-        rule's firing strength and each output term's activation. Inputs not given are NaN, \
-        which has membership 0 in every term (a warning says so). Inputs outside their range \
-        are clamped to it.\n\n\
+        rule's firing strength and each output term's activation. Every input must be given \
+        exactly once (else a usage error, exit 64). Inputs outside their range are clamped \
+        to it.\n\n\
         With --csv, over a batch: the CSV's header names the controller's inputs, in any order \
         (every input exactly once, no other column); each row is one point. Standard output \
         gets a CSV with the input columns as given followed by one column per output.",
@@ -27,7 +27,7 @@ use crate::common::{load, select, EXIT_ERRORS, EXIT_USAGE, STDIN};
         printf 'rate,error\\n0.1,0.3\\n' | fuzzc eval rules/pd.fz --csv -\n\n\
         Exit codes: 0 evaluated, 2 the rule file or the CSV cannot be read or has errors \
         (missing or extra columns, a value that is not a number: the message names the row \
-        and column), 64 bad arguments (unknown controller or input)."
+        and column), 64 bad arguments (unknown controller or input, an input missing or given twice)."
 )]
 pub struct Args {
     /// The `.fz` file.
@@ -70,7 +70,7 @@ pub fn run(args: &Args) -> ExitCode {
         Some(path) => match batch(controller, path) {
             Ok(()) => ExitCode::SUCCESS,
             Err(message) => {
-                eprintln!("error: {message}");
+                errln!("error: {message}");
                 ExitCode::from(EXIT_ERRORS)
             }
         },
@@ -81,24 +81,42 @@ pub fn run(args: &Args) -> ExitCode {
 /// One point: `name = value` per output, then the trace if asked.
 fn point(controller: &Controller, args: &Args) -> ExitCode {
     let named: Vec<(&str, f64)> = args.inputs.iter().map(|(n, v)| (n.as_str(), *v)).collect();
-    for v in &controller.inputs {
-        if !args.inputs.iter().any(|(n, _)| *n == v.name) {
-            eprintln!(
-                "warning: input `{}` not given; it is NaN (membership 0 in every term)",
-                v.name
+    // A repeated input is a usage error, not "the last one wins" in silence.
+    for (i, (name, value)) in named.iter().enumerate() {
+        if let Some((_, first)) = named[..i].iter().find(|(n, _)| n == name) {
+            errln!(
+                "error: input `{name}` given twice (--input {name}={first} and --input \
+                 {name}={value}); give each input once"
             );
+            return ExitCode::from(EXIT_USAGE);
         }
+    }
+    // An input left out would be NaN, and the answer the default: refuse instead.
+    let missing: Vec<String> = controller
+        .inputs
+        .iter()
+        .filter(|v| !named.iter().any(|(n, _)| *n == v.name))
+        .map(|v| format!("`{}`", v.name))
+        .collect();
+    if !missing.is_empty() && named.iter().all(|(n, _)| controller.input(n).is_some()) {
+        errln!(
+            "error: input{} {} not given; `{}` needs every input: add --input NAME=VALUE for each",
+            if missing.len() == 1 { "" } else { "s" },
+            missing.join(", "),
+            controller.name
+        );
+        return ExitCode::from(EXIT_USAGE);
     }
     let engine = Engine::new(controller);
     let values = match engine.eval_named(&named) {
         Ok(v) => v,
         Err(e) => {
-            eprintln!("error: {e}");
+            errln!("error: {e}");
             return ExitCode::from(EXIT_USAGE);
         }
     };
     for (o, value) in controller.outputs.iter().zip(&values) {
-        println!("{} = {value}", o.variable.name);
+        outln!("{} = {value}", o.variable.name);
     }
     if args.trace {
         let mut x = vec![f64::NAN; controller.inputs.len()];
@@ -115,11 +133,11 @@ fn point(controller: &Controller, args: &Args) -> ExitCode {
                 .enumerate()
             {
                 let text = fcl_lang::display::rule_text(controller, rule);
-                println!("rule {:>3}  {strength:.6}  {text}", i + 1);
+                outln!("rule {:>3}  {strength:.6}  {text}", i + 1);
             }
             for (o, terms) in controller.outputs.iter().zip(&evaluation.term_activations) {
                 for (t, a) in o.variable.terms.iter().zip(terms) {
-                    println!("{}.{} activation {a:.6}", o.variable.name, t.name);
+                    outln!("{}.{} activation {a:.6}", o.variable.name, t.name);
                 }
             }
         }
@@ -183,10 +201,8 @@ fn batch(controller: &Controller, path: &Path) -> Result<(), String> {
     let table = writer
         .into_inner()
         .map_err(|e| format!("cannot write the results: {e}"))?;
-    std::io::stdout()
-        .lock()
-        .write_all(&table)
-        .map_err(|e| format!("cannot write the results: {e}"))
+    crate::out::out_bytes(&table);
+    Ok(())
 }
 
 /// For each CSV column, the index of the input it names; every input exactly once.

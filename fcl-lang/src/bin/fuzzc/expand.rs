@@ -69,22 +69,22 @@ pub fn run(args: &Args) -> ExitCode {
     let tokens = match generate(controller, &options) {
         Ok(tokens) => tokens,
         Err(e @ fcl_lang::codegen::CodegenError::BadName(_)) => {
-            eprintln!("error: {e}");
+            errln!("error: {e}");
             return ExitCode::from(EXIT_USAGE);
         }
         Err(e) => {
-            eprintln!("error: {}: {e}", args.file.display());
+            errln!("error: {}: {e}", args.file.display());
             return ExitCode::from(EXIT_ERRORS);
         }
     };
     match syn::parse2::<syn::File>(tokens) {
         Ok(file) => {
-            print!("{}", prettyplease::unparse(&file));
+            out!("{}", prettyplease::unparse(&file));
             ExitCode::SUCCESS
         }
         Err(e) => {
             // The generator's output always parses (its snapshot tests check it); say so if not.
-            eprintln!("error: internal: the generated code does not parse: {e}");
+            errln!("error: internal: the generated code does not parse: {e}");
             ExitCode::from(EXIT_ERRORS)
         }
     }

@@ -17,13 +17,13 @@ pub struct Args {
 /// Prints the description, or the list; exit 64 for an unknown code.
 pub fn run(args: &Args) -> ExitCode {
     let Some(code) = &args.code else {
-        println!("Language errors (the file does not compile):");
+        outln!("Language errors (the file does not compile):");
         for c in Code::ALL {
-            println!("  {}  {}", c.as_str(), explain::error_summary(c));
+            outln!("  {}  {}", c.as_str(), explain::error_summary(c));
         }
-        println!("\nLints (`fuzzc check`; allow with `// fuzzc: allow(CODE) reason`):");
+        outln!("\nLints (`fuzzc check`; allow with `// fuzzc: allow(CODE) reason`):");
         for c in LintCode::ALL {
-            println!(
+            outln!(
                 "  {}  {:<7}  {:<24} {}",
                 c.as_str(),
                 c.default_severity().as_str(),
@@ -35,11 +35,11 @@ pub fn run(args: &Args) -> ExitCode {
     };
     match explain::explain(code) {
         Some(text) => {
-            print!("{text}");
+            out!("{text}");
             ExitCode::SUCCESS
         }
         None => {
-            eprintln!("error: `{code}` is not a code; `fuzzc explain` lists them all");
+            errln!("error: `{code}` is not a code; `fuzzc explain` lists them all");
             ExitCode::from(EXIT_USAGE)
         }
     }

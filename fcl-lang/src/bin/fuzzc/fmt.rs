@@ -53,7 +53,7 @@ pub fn run(args: &Args) -> ExitCode {
     for path in &args.files {
         if path.is_dir() {
             if let Err(e) = fz_files_in(path, &mut files) {
-                eprintln!("error: cannot read {}: {e}", path.display());
+                errln!("error: cannot read {}: {e}", path.display());
                 failed = true;
             }
         } else {
@@ -80,24 +80,24 @@ pub fn run(args: &Args) -> ExitCode {
                 unformatted.push(file.name.clone());
             }
         } else if to_stdout {
-            print!("{formatted}");
+            out!("{formatted}");
         } else if formatted != file.text {
             if let Err(e) = std::fs::write(path, &formatted) {
-                eprintln!("error: cannot write {}: {e}", path.display());
+                errln!("error: cannot write {}: {e}", path.display());
                 failed = true;
             } else {
-                eprintln!("formatted {}", path.display());
+                errln!("formatted {}", path.display());
             }
         }
     }
     if !unformatted.is_empty() {
         let n = unformatted.len();
-        eprintln!(
+        errln!(
             "{n} file{} would be reformatted: {}",
             if n == 1 { "" } else { "s" },
             unformatted.join(", ")
         );
-        eprintln!("help: run `fuzzc fmt` on them to apply the changes shown above");
+        errln!("help: run `fuzzc fmt` on them to apply the changes shown above");
     }
     if failed {
         ExitCode::from(EXIT_ERRORS)
@@ -127,7 +127,7 @@ fn fz_files_in(dir: &Path, found: &mut Vec<PathBuf>) -> std::io::Result<()> {
 /// A unified diff from the file as it is to the file formatted.
 fn print_diff(name: &str, old: &str, new: &str) {
     let diff = similar::TextDiff::from_lines(old, new);
-    print!(
+    out!(
         "{}",
         diff.unified_diff()
             .context_radius(2)

@@ -2,6 +2,9 @@
 //!
 //! Each subcommand lives in its own module with its own `Args`; this file only dispatches.
 
+#[macro_use]
+mod out;
+
 mod check;
 mod common;
 mod convert;
@@ -59,7 +62,25 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    match Cli::parse().command {
+    // clap's own exit code for a usage error is 2, which fuzzc uses for a file with errors.
+    let code = match Cli::try_parse() {
+        Ok(cli) => run(cli),
+        Err(e) if e.use_stderr() => {
+            out::check(out::Stream::Err, e.print());
+            ExitCode::from(common::EXIT_USAGE)
+        }
+        // --help and --version.
+        Err(e) => {
+            out::check(out::Stream::Out, e.print());
+            ExitCode::SUCCESS
+        }
+    };
+    out::flush();
+    code
+}
+
+fn run(cli: Cli) -> ExitCode {
+    match cli.command {
         Command::Check(args) => check::run(&args),
         Command::Explain(args) => explain::run(&args),
         Command::Eval(args) => eval::run(&args),

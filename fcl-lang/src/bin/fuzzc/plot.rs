@@ -53,19 +53,19 @@ pub fn run(args: &Args) -> ExitCode {
         None => controllers.iter().collect(),
     };
     if let Err(e) = std::fs::create_dir_all(&args.out_dir) {
-        eprintln!("error: cannot create {}: {e}", args.out_dir.display());
+        errln!("error: cannot create {}: {e}", args.out_dir.display());
         return ExitCode::from(EXIT_ERRORS);
     }
     for controller in chosen {
         let plots = match fcl_lang::plot::plots(controller, args.steps as usize) {
             Ok(p) => p,
             Err(e) => {
-                eprintln!("error: controller `{}`: {e}", controller.name);
+                errln!("error: controller `{}`: {e}", controller.name);
                 return ExitCode::from(EXIT_ERRORS);
             }
         };
         if controller.inputs.len() > 2 {
-            eprintln!(
+            errln!(
                 "note: no control surface for `{}`: it has {} inputs (surfaces need two)",
                 controller.name,
                 controller.inputs.len(),
@@ -74,10 +74,10 @@ pub fn run(args: &Args) -> ExitCode {
         for plot in plots {
             let path = args.out_dir.join(&plot.file_name);
             if let Err(e) = std::fs::write(&path, &plot.svg) {
-                eprintln!("error: cannot write {}: {e}", path.display());
+                errln!("error: cannot write {}: {e}", path.display());
                 return ExitCode::from(EXIT_ERRORS);
             }
-            println!("{}", path.display());
+            outln!("{}", path.display());
         }
     }
     ExitCode::SUCCESS

@@ -133,6 +133,7 @@ pub(crate) fn parse(
         pos: 0,
         mixed,
         errors: Vec::new(),
+        nesting: crate::limits::Nesting::default(),
     };
     let mut blocks = Vec::new();
     while !matches!(p.peek().kind, Kind::End) {
@@ -155,6 +156,8 @@ pub(super) struct Parser<'t> {
     pos: usize,
     pub(super) mixed: MixedAndOr,
     pub(super) errors: Vec<Diagnostic>,
+    /// Open groups of the condition being read (`(`, `NOT`), against the shared limit.
+    pub(super) nesting: crate::limits::Nesting,
 }
 
 /// Words that end or start an item, so never the optional name of a block.

@@ -180,14 +180,26 @@ impl Parser<'_> {
         let t = self.peek();
         if t.is_word("NOT") {
             let start = self.bump().span;
-            let inner = self.unary()?;
+            self.nesting.enter(start)?;
+            // `NOT (...)` is one group, as `not (...)` is in `.fz`.
+            let inner = if self.peek().is_punct("(") {
+                self.bump();
+                let inner = self.condition()?;
+                self.punct(")", "close the parenthesis")?;
+                inner
+            } else {
+                self.unary()?
+            };
+            self.nesting.exit();
             let span = start.join(inner.span());
             return Ok(ast::Expr::Not(Box::new(inner), span));
         }
         if t.is_punct("(") {
-            self.bump();
+            let open = self.bump().span;
+            self.nesting.enter(open)?;
             let inner = self.condition()?;
             self.punct(")", "close the parenthesis")?;
+            self.nesting.exit();
             return Ok(inner);
         }
         let help =

@@ -22,7 +22,7 @@ fn num(v: f64) -> String {
     if v == 0.0 {
         "0".to_string() // also for -0.0, which FCL readers may not take
     } else {
-        format!("{v}")
+        crate::display::number(v)
     }
 }
 

@@ -55,6 +55,8 @@ fn tokens(text: Tok<'_>) -> Vec<Tok<'_>> {
 struct Parser<'t, 's> {
     tokens: Vec<Tok<'t>>,
     pos: usize,
+    /// Open `(` groups, against the limit every reader shares.
+    nesting: crate::limits::Nesting,
     scope: &'s Scope<'s>,
     errors: Vec<Diagnostic>,
     end: Span,
@@ -71,6 +73,7 @@ pub(super) fn parse(
     let mut p = Parser {
         tokens: tokens(text),
         pos: 0,
+        nesting: crate::limits::Nesting::default(),
         scope,
         errors: Vec::new(),
         end: Span::new(text.span.end, text.span.end),
@@ -227,8 +230,15 @@ impl<'t> Parser<'t, '_> {
 
     fn factor(&mut self) -> Option<Expr> {
         if self.at("(") {
+            if let Err(d) = self.nesting.enter(self.here()) {
+                self.errors.push(d);
+                // Abandon the rule: nothing after a refused group is worth reporting.
+                self.pos = self.tokens.len();
+                return None;
+            }
             self.pos += 1;
             let inner = self.or();
+            self.nesting.exit();
             if inner.is_some() {
                 self.expect(")")?;
             }

@@ -1,0 +1,226 @@
+//! Issue 18 at the library level: inputs that used to crash, hang or answer wrong in silence.
+
+use fcl_lang::formats::{fcl, fll};
+use fcl_lang::limits::MAX_NESTING;
+use fcl_lang::{compile, Diagnostic, SourceFile};
+
+/// An FCL controller whose one rule has `condition` as its condition.
+fn fcl_with(condition: &str) -> SourceFile {
+    SourceFile::new(
+        "deep.fcl",
+        format!(
+            "FUNCTION_BLOCK deep\nVAR_INPUT x : REAL; END_VAR\nVAR_OUTPUT y : REAL; END_VAR\n\
+             FUZZIFY x\n TERM a := (0, 0) (1, 1);\n RANGE := (0 .. 1);\nEND_FUZZIFY\n\
+             DEFUZZIFY y\n TERM b := (0, 0) (1, 1);\n METHOD : COG;\n DEFAULT := 0;\n \
+             RANGE := (0 .. 1);\nEND_DEFUZZIFY\n\
+             RULEBLOCK r\n AND : MIN;\n RULE 1 : IF {condition} THEN y IS b;\nEND_RULEBLOCK\n\
+             END_FUNCTION_BLOCK\n"
+        ),
+    )
+}
+
+/// An FLL controller whose one rule has `condition` as its condition.
+fn fll_with(condition: &str) -> SourceFile {
+    SourceFile::new(
+        "deep.fll",
+        format!(
+            "Engine: deep\nInputVariable: x\n  range: 0 1\n  term: a Ramp 0 1\n\
+             OutputVariable: y\n  range: 0 1\n  defuzzifier: Centroid 100\n  aggregation: Maximum\n  default: 0\n  \
+             term: b Ramp 0 1\nRuleBlock: r\n  conjunction: Minimum\n  implication: Minimum\n  \
+             rule: if {condition} then y is b\n"
+        ),
+    )
+}
+
+fn nested(open: &str, close: &str, depth: usize, inner: &str) -> String {
+    format!("{}{inner}{}", open.repeat(depth), close.repeat(depth))
+}
+
+/// The nesting refusal among the diagnostics, rendered.
+fn refusal(file: &SourceFile, errors: &[Diagnostic]) -> String {
+    let d = errors
+        .iter()
+        .find(|d| d.message.contains("nested"))
+        .unwrap_or_else(|| panic!("no nesting refusal in {errors:?}"));
+    let text = d.render_plain(file);
+    assert!(
+        text.contains(&format!("the limit is {MAX_NESTING}")),
+        "{text}"
+    );
+    text
+}
+
+#[test]
+fn fcl_deep_parentheses_are_refused_not_a_stack_overflow() {
+    let file = fcl_with(&nested("(", ")", 4500, "x IS a"));
+    let errors = fcl::read(&file).expect_err("refused");
+    let text = refusal(&file, &errors);
+    assert!(text.contains("condition nested 65 deep"), "{text}");
+    assert!(text.contains("deep.fcl:16:"), "{text}");
+}
+
+#[test]
+fn fcl_long_not_chains_are_refused_not_a_stack_overflow() {
+    let file = fcl_with(&format!("{}x IS a", "NOT ".repeat(12_500)));
+    let errors = fcl::read(&file).expect_err("refused");
+    refusal(&file, &errors);
+}
+
+#[test]
+fn fcl_65_nots_are_refused_as_fz_refuses_them_and_64_convert_to_valid_fz() {
+    let file = fcl_with(&format!("{}x IS a", "NOT ".repeat(MAX_NESTING + 1)));
+    let errors = fcl::read(&file).expect_err("refused");
+    refusal(&file, &errors);
+    let file = fcl_with(&format!("{}x IS a", "NOT ".repeat(MAX_NESTING)));
+    let controllers = fcl::read(&file).expect("64 NOTs are within the limit");
+    let fz = fcl_lang::formats::fz::write_all(&controllers);
+    compile(&SourceFile::new("back.fz", fz)).expect("the written .fz compiles");
+    // `NOT (...)` counts once, as `not (...)` does in `.fz`.
+    let file = fcl_with(&format!(
+        "{}x IS a{}",
+        "NOT (".repeat(MAX_NESTING),
+        ")".repeat(MAX_NESTING)
+    ));
+    fcl::read(&file).expect("64 `NOT (` groups are within the limit");
+}
+
+#[test]
+fn fll_deep_parentheses_are_refused_not_a_stack_overflow() {
+    let file = fll_with(&nested("(", ")", 8400, "x is a"));
+    let errors = fll::read(&file).expect_err("refused");
+    let text = refusal(&file, &errors);
+    assert!(text.contains("deep.fll:14:"), "{text}");
+    let file = fll_with(&nested("(", ")", MAX_NESTING, "x is a"));
+    fll::read(&file).expect("64 groups are within the limit");
+    let file = fll_with(&nested("(", ")", MAX_NESTING + 1, "x is a"));
+    fll::read(&file).expect_err("65 are not");
+}
+
+#[test]
+fn fz_refuses_with_the_same_words() {
+    let text = format!(
+        "controller c {{\n input x in [0, 1] {{ a = ramp(0, 1) }}\n \
+         output y in [0, 1] {{ b = ramp(0, 1) }}\n rules {{ if {} then y is b }}\n}}\n",
+        nested("(", ")", MAX_NESTING + 1, "x is a")
+    );
+    let file = SourceFile::new("deep.fz", text);
+    let errors = compile(&file).expect_err("refused");
+    let text = refusal(&file, &errors);
+    assert!(text.contains("condition nested 65 deep"), "{text}");
+}
+
+const SMALL: &str = "controller c {\n    input x in [0, 1] {\n        a = ramp(0, 1)\n    }\n    \
+    output y in [0, 1] {\n        b = triangle(0, 0.5, 1)\n    }\n    rules {\n        \
+    if x is a then y is b\n    }\n}\n";
+
+#[test]
+fn a_range_whose_width_overflows_is_refused_not_a_panic() {
+    let text = "controller c {\n input x in [-1e308, 1e308] { a = points((-1e308, 0), (0, 1), (1e308, 0)) }\n \
+                output y in [0, 1] { b = ramp(0, 1) }\n rules { if x is a then y is b }\n}\n";
+    let file = SourceFile::new("wide.fz", text);
+    let errors = compile(&file).expect_err("refused");
+    let d = errors
+        .iter()
+        .find(|d| d.code == fcl_lang::Code::BadRange)
+        .expect("a range error");
+    assert!(d.message.contains("too wide"), "{}", d.message);
+    let rendered = d.render_plain(&file);
+    assert!(rendered.contains("[-1e308, 1e308]"), "{rendered}");
+    assert!(rendered.contains("wide.fz:2:"), "{rendered}");
+    // The same refusal through FLL, whose reader shares the checks.
+    let fll_text = "Engine: e\nInputVariable: x\n  range: -1e308 1e308\n  term: a Ramp 0 1\n\
+                    OutputVariable: y\n  range: 0 1\n  aggregation: Maximum\n  \
+                    defuzzifier: Centroid 100\n  default: 0\n  term: b Ramp 0 1\n\
+                    RuleBlock: r\n  implication: Minimum\n  rule: if x is a then y is b\n";
+    let errors = fll::read(&SourceFile::new("wide.fll", fll_text)).expect_err("refused");
+    assert!(
+        errors.iter().any(|d| d.message.contains("too wide")),
+        "{errors:?}"
+    );
+}
+
+#[test]
+fn points_have_membership_zero_at_nan() {
+    let p = fcl_lang::ir::Shape::Points(vec![(0.0, 0.0), (1.0, 1.0), (2.0, 0.0)]);
+    assert_eq!(p.membership(f64::NAN), 0.0);
+}
+
+#[test]
+fn cr_only_line_ends_count_as_lines_and_snippets_stay_short() {
+    let broken = SMALL.replace("triangle(0, 0.5, 1)", "triangle(1, 0.5, 0)");
+    for ending in ["\r", "\r\n", "\n"] {
+        let file = SourceFile::new("cr.fz", broken.replace('\n', ending));
+        let errors = compile(&file).expect_err("shape out of order");
+        let text = errors[0].render_plain(&file);
+        assert!(text.contains("cr.fz:6:13"), "{ending:?}: {text}");
+        assert!(text.lines().count() < 10, "{ending:?}: {text}");
+        assert!(text.len() < 600, "{ending:?}: {} bytes", text.len());
+    }
+}
+
+#[test]
+fn a_very_long_line_is_cut_around_the_error() {
+    let padding = " ".repeat(100_000);
+    let text = SMALL.replace(
+        "b = triangle(0, 0.5, 1)",
+        &format!("{padding}b = triangle(1, 0.5, 0){padding}"),
+    );
+    let file = SourceFile::new("long.fz", text);
+    let errors = compile(&file).expect_err("shape out of order");
+    let rendered = errors[0].render_plain(&file);
+    assert!(rendered.len() < 1000, "{} bytes", rendered.len());
+    assert!(rendered.contains("…"), "{rendered}");
+    assert!(rendered.contains("triangle(1, 0.5, 0)"), "{rendered}");
+    assert!(
+        rendered.contains(&format!("long.fz:6:{}", 100_000 + 13)),
+        "{rendered}"
+    );
+}
+
+#[test]
+fn a_leading_byte_order_mark_is_skipped_by_every_reader() {
+    compile(&SourceFile::new("bom.fz", format!("\u{feff}{SMALL}"))).expect("compiles");
+    let broken = "\u{feff}controller 1c {}";
+    let errors = compile(&SourceFile::new("bom.fz", broken)).expect_err("bad name");
+    let file = SourceFile::new("bom.fz", "\u{feff}controller 1c {}");
+    assert!(
+        errors[0].location(&file).ends_with(":1:12"),
+        "{}",
+        errors[0].location(&file)
+    );
+    let fcl_text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fcl/iec_valve.fcl"
+    ))
+    .expect("fixture");
+    fcl::read(&SourceFile::new("bom.fcl", format!("\u{feff}{fcl_text}"))).expect("FCL reads");
+    let fll_text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fll/drastic.fll"
+    ))
+    .expect("fixture");
+    fll::read(&SourceFile::new("bom.fll", format!("\u{feff}{fll_text}"))).expect("FLL reads");
+}
+
+#[test]
+fn numbers_print_short_with_exponents_and_read_back() {
+    use fcl_lang::display::number;
+    assert_eq!(number(1e308), "1e308");
+    assert_eq!(number(-2.5e-7), "-2.5e-7");
+    assert_eq!(number(0.1), "0.1");
+    assert_eq!(number(123456.0), "123456");
+    let text = SMALL
+        .replace("[0, 1] {\n        b", "[-1e300, 1e300] {\n        b")
+        .replace("triangle(0, 0.5, 1)", "triangle(-1e300, 0, 1e300)");
+    let controllers = compile(&SourceFile::new("big.fz", text)).expect("compiles");
+    let fz = fcl_lang::formats::fz::write_all(&controllers);
+    assert!(fz.contains("[-1e300, 1e300]"), "{fz}");
+    let again = compile(&SourceFile::new("again.fz", fz)).expect("re-reads");
+    assert_eq!(again[0].outputs[0].variable.range.hi, 1e300);
+    let fcl_text =
+        fcl::write_dialect(&controllers[0], fcl::Dialect::JFuzzyLogic).expect("writes FCL");
+    assert!(fcl_text.contains("1e300"), "{fcl_text}");
+    assert!(fcl_text.len() < 2000, "{fcl_text}");
+    let back = fcl::read(&SourceFile::new("big.fcl", fcl_text)).expect("FCL re-reads");
+    assert_eq!(back[0].outputs[0].variable.range.hi, 1e300);
+}
