@@ -224,3 +224,93 @@ fn numbers_print_short_with_exponents_and_read_back() {
     let back = fcl::read(&SourceFile::new("big.fcl", fcl_text)).expect("FCL re-reads");
     assert_eq!(back[0].outputs[0].variable.range.hi, 1e300);
 }
+
+fn eval_one(text: &str, x: f64) -> f64 {
+    let controllers = compile(&SourceFile::new("e.fz", text)).expect("compiles");
+    fcl_lang::Engine::new(&controllers[0])
+        .eval(&[x])
+        .expect("evaluates")[0]
+}
+
+#[test]
+fn a_narrow_set_in_a_wide_output_range_keeps_its_centroid() {
+    for range in ["[-1e16, 1e16]", "[-1e300, 1e300]"] {
+        let text = format!(
+            "controller c {{\n input x in [0, 1] {{ a = ramp(0, 1) }}\n \
+             output y in {range} {{ b = triangle(0, 1, 2)  default = 7 }}\n \
+             rules {{ if x is a then y is b }}\n}}\n"
+        );
+        assert_eq!(eval_one(&text, 1.0), 1.0, "{range}");
+    }
+}
+
+#[test]
+fn an_infinite_sugeno_conclusion_is_clamped_and_nan_stays_the_default() {
+    let text = "controller c {\n input x in [0, 2] { a = ramp(0, 1) }\n \
+                output y in [0, 10] { t = linear(1e308 * x)  defuzzify = weighted_average  default = 3 }\n \
+                rules { if x is a then y is t }\n}\n";
+    assert_eq!(
+        eval_one(text, 2.0),
+        10.0,
+        "2e308 is +inf, clamped to the range"
+    );
+    let text = text.replace("linear(1e308 * x)", "linear(-1e308 * x)");
+    assert_eq!(eval_one(&text, 2.0), 0.0);
+}
+
+#[test]
+fn a_term_touching_the_range_only_at_its_end_gives_the_default_and_the_lint_says_so() {
+    let text = "controller c {\n input x in [0, 1] { a = ramp(0, 1) }\n \
+                output y in [-1, 1] { e = triangle(1, 1, 2)  m = triangle(-1, 0, 1)  default = 0.25 }\n \
+                rules { if x is a then y is e  if x is not a then y is m }\n}\n";
+    assert_eq!(
+        eval_one(text, 1.0),
+        0.25,
+        "a set with no area has no centroid"
+    );
+    let file = SourceFile::new("edge.fz", text);
+    let report = fcl_lang::lint::check_source(&file, &fcl_lang::lint::Options::default());
+    let n0204 = report
+        .lints
+        .iter()
+        .find(|l| l.code == fcl_lang::lint::LintCode::OutputFlankClipped)
+        .expect("N0204 fires");
+    assert!(
+        n0204.message.contains("takes its default 0.25"),
+        "{}",
+        n0204.message
+    );
+}
+
+#[test]
+fn a_rule_repeated_many_times_gets_one_duplicate_lint_per_copy_and_evaluates_once() {
+    let copies = 20_000;
+    let rules = "if x is a then y is b\n".repeat(copies);
+    let text = format!(
+        "controller c {{\n input x in [0, 1] {{ a = ramp(0, 1) }}\n \
+         output y in [0, 1] {{ b = triangle(0, 0.5, 1) }}\n rules {{\n{rules} }}\n}}\n"
+    );
+    let file = SourceFile::new("many.fz", text.clone());
+    let report = fcl_lang::lint::check_source(&file, &fcl_lang::lint::Options::default());
+    let duplicates: Vec<_> = report
+        .lints
+        .iter()
+        .filter(|l| l.code == fcl_lang::lint::LintCode::DuplicateRule)
+        .collect();
+    assert_eq!(duplicates.len(), copies - 1);
+    assert!(
+        duplicates[0].message.starts_with("rule 2 repeats"),
+        "{}",
+        duplicates[0].message
+    );
+    assert!(
+        duplicates[copies - 2].message.contains("of rule 1 "),
+        "{}",
+        duplicates[copies - 2].message
+    );
+    assert!(!report
+        .lints
+        .iter()
+        .any(|l| l.code == fcl_lang::lint::LintCode::SubsumedRule));
+    assert!((eval_one(&text, 1.0) - 0.5).abs() < 1e-12);
+}

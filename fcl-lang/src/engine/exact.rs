@@ -44,16 +44,21 @@ impl Piece {
         sum
     }
 
-    /// `integral_0^w t P(t) dt`.
-    fn first_moment(&self) -> f64 {
+    /// The area and the centroid's offset from `a`, or `None` for a piece without area.
+    fn area_and_centroid(&self) -> Option<(f64, f64)> {
         let w = self.width();
-        let mut power = w * w;
-        let mut sum = 0.0;
+        // Sums of c_k w^k / (k + 1) and / (k + 2): the area and first moment divided by w and
+        // w^2, which stay finite where the moment itself would overflow.
+        let (mut area, mut moment, mut power) = (0.0, 0.0, 1.0);
         for (k, c) in self.poly.iter().enumerate() {
-            sum += c * power / (k + 2) as f64;
+            if *c != 0.0 {
+                area += c * power / (k + 1) as f64;
+                moment += c * power / (k + 2) as f64;
+            }
             power *= w;
         }
-        sum
+        let total = area * w;
+        (total > 0.0 && total.is_finite()).then(|| (total, (w * (moment / area)).clamp(0.0, w)))
     }
 }
 
@@ -304,16 +309,32 @@ fn multiply(p: &[f64], q: &[f64]) -> Vec<f64> {
 }
 
 /// The centre of area, or `None` for a set with no area.
-pub fn centroid(range: Range, pieces: &[Piece]) -> Option<f64> {
-    let mut area = 0.0;
-    let mut moment = 0.0;
-    for piece in pieces {
-        let a = piece.integral_to(piece.width());
-        area += a;
-        // Moments about the range's lower end keep the sum well conditioned.
-        moment += (piece.a - range.lo) * a + piece.first_moment();
+///
+/// Each piece's area and centroid are found on their own, then averaged weighted by area
+/// relative to the largest, about the first piece with area. So nothing overflows on a range
+/// as wide as f64 allows (`[-1e300, 1e300]`), and the answer is as precise as the set's own
+/// extent, not the range's (a set at 1 in `[-1e16, 1e16]` gives 1, not 0 from `lo + 1e16`).
+pub fn centroid(_range: Range, pieces: &[Piece]) -> Option<f64> {
+    let parts: Vec<(f64, f64)> = pieces
+        .iter()
+        .filter_map(|p| {
+            let (area, offset) = p.area_and_centroid()?;
+            Some((area, p.a + offset))
+        })
+        .collect();
+    let largest = parts.iter().map(|p| p.0).fold(0.0, f64::max);
+    if !(largest > 0.0 && largest.is_finite()) {
+        return None;
     }
-    (area > 0.0).then(|| range.lo + moment / area)
+    let origin = parts[0].1;
+    // A running weighted mean of the offsets from `origin`: no sum of moments to overflow.
+    let (mut weight, mut mean) = (0.0, 0.0);
+    for (area, x) in parts {
+        let w = area / largest;
+        weight += w;
+        mean += (w / weight) * ((x - origin) - mean);
+    }
+    Some(origin + mean)
 }
 
 /// The bisector, or `None` for a set with no area.

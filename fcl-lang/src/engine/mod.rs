@@ -152,11 +152,31 @@ impl<'c> Engine<'c> {
                 let output = &c.outputs[q.output.index()];
                 let slot = &mut term_activations[q.output.index()][q.term.index()];
                 *slot = aggregation.apply(*slot, degree);
-                if degree > 0.0 {
+                if degree > 0.0 && aggregation != Aggregation::Max {
                     activations[q.output.index()].push(Activation {
                         shape: &output.variable.terms[q.term.index()].shape,
                         degree,
                     });
+                }
+            }
+        }
+        if aggregation == Aggregation::Max {
+            // Under `max`, a term's implied sets are all below the one of its largest
+            // activation (both implications grow with the degree): one set per term gives the
+            // same aggregate, and a rule repeated 10^5 times costs no more than one.
+            for ((o, acts), terms) in c
+                .outputs
+                .iter()
+                .zip(&mut activations)
+                .zip(&term_activations)
+            {
+                for (t, degree) in o.variable.terms.iter().zip(terms) {
+                    if *degree > 0.0 {
+                        acts.push(Activation {
+                            shape: &t.shape,
+                            degree: *degree,
+                        });
+                    }
                 }
             }
         }
@@ -249,6 +269,9 @@ impl<'c> Engine<'c> {
         };
         match value {
             Some(v) if v.is_finite() => range.clamp(v),
+            // An infinite Takagi-Sugeno conclusion lies out of range like any large one, on a
+            // known side: clamped. NaN has no side and stays the default.
+            Some(v) if v.is_infinite() && o.defuzzifier.is_weighted() => range.clamp(v),
             _ => o.default,
         }
     }

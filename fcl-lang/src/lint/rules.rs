@@ -4,11 +4,11 @@
 //! Conditions are compared in a canonical form: `and`/`or` chains flattened and sorted (every
 //! t-norm and s-norm of the language is commutative and associative), double `not` removed.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use super::{Lint, LintCode, MAX_RULES};
 use crate::display::rule_text;
-use crate::ir::{Aggregation, Controller, Expr, Hedge, Rule};
+use crate::ir::{Aggregation, Controller, Expr, Hedge, OutputId, Rule};
 
 /// All lints of this module.
 pub(crate) fn lint(c: &Controller) -> Vec<Lint> {
@@ -107,21 +107,17 @@ fn describe(c: &Controller, i: usize, r: &Rule) -> String {
 /// W0401 and W0402: a later rule with the same condition as an earlier one.
 fn same_condition(c: &Controller, keys: &[String]) -> Vec<Lint> {
     let mut found = Vec::new();
-    let mut first: HashMap<&str, Vec<usize>> = HashMap::new();
+    // Per condition, per output: the first rule concluding it and that conclusion. One lookup
+    // per conclusion, so a rule repeated 10^5 times costs 10^5 lookups, not 10^10 comparisons.
+    let mut first: HashMap<&str, HashMap<OutputId, (usize, usize)>> = HashMap::new();
     for (j, rule) in c.rules.iter().enumerate() {
         let earlier = first.entry(keys[j].as_str()).or_default();
         for q in &rule.consequents {
             let output = &c.outputs[q.output.index()].variable;
-            let clash = earlier.iter().find_map(|&i| {
-                c.rules[i]
-                    .consequents
-                    .iter()
-                    .find(|p| p.output == q.output)
-                    .map(|p| (i, p))
-            });
-            let Some((i, p)) = clash else {
+            let Some(&(i, k)) = earlier.get(&q.output) else {
                 continue;
             };
+            let p = &c.rules[i].consequents[k];
             let lint = if p.term == q.term {
                 Lint::new(
                     LintCode::DuplicateRule,
@@ -164,7 +160,9 @@ fn same_condition(c: &Controller, keys: &[String]) -> Vec<Lint> {
             };
             found.push(lint);
         }
-        earlier.push(j);
+        for (k, q) in rule.consequents.iter().enumerate() {
+            earlier.entry(q.output).or_insert((j, k));
+        }
     }
     found
 }
@@ -185,6 +183,9 @@ fn conjunction(e: &Expr) -> Option<Vec<String>> {
     Some(keys)
 }
 
+/// A rule's conclusions as comparable values: output, term, weight bits.
+type Conclusions = Vec<(OutputId, usize, u64)>;
+
 /// W0403: rule A whose propositions include all of rule B's and more (or all of one operand of
 /// B's `or`), with B concluding at least as much. Every t-norm is at most each operand and
 /// every s-norm at least each, so A is never stronger than B, and under `aggregation = max` A
@@ -196,13 +197,34 @@ fn subsumed(c: &Controller, keys: &[String]) -> Vec<Lint> {
         c.rules.iter().map(|r| conjunction(&r.antecedent)).collect();
     // A general rule is found by its propositions, or, for an `or`, by those of any operand:
     // every s-norm is at least each operand, so an `or` rule is at least as strong as each.
+    //
+    // Of rules with the same condition and the same conclusions only the first is kept as a
+    // candidate: a copy is more general exactly where its first is, and the first is the one
+    // reported. This keeps a rule repeated many times linear instead of quadratic.
+    let mut seen: HashSet<(&str, Conclusions)> = HashSet::new();
+    let first_copy: Vec<bool> = c
+        .rules
+        .iter()
+        .zip(keys)
+        .map(|(rule, key)| {
+            let conclusions = rule
+                .consequents
+                .iter()
+                .map(|q| (q.output, q.term.index(), q.weight.to_bits()))
+                .collect();
+            seen.insert((key.as_str(), conclusions))
+        })
+        .collect();
     let mut general_by_set: HashMap<String, Vec<usize>> = HashMap::new();
     for (i, set) in sets.iter().enumerate() {
-        if let Some(set) = set {
+        if let (Some(set), true) = (set, first_copy[i]) {
             general_by_set.entry(set.join(",")).or_default().push(i);
         }
     }
     for (i, rule) in c.rules.iter().enumerate() {
+        if !first_copy[i] {
+            continue;
+        }
         let mut operands = Vec::new();
         if matches!(rule.antecedent, Expr::Or(..)) {
             flatten(&rule.antecedent, false, &mut operands);

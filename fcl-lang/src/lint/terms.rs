@@ -185,7 +185,31 @@ fn output_term(o: &Output, t: &Term) -> Option<Lint> {
         return None;
     }
     let end = if cut_lo { lo } else { hi };
-    let centroid = clipped_centroid(v, t);
+    // A set with no area inside the range has no centroid: the engine gives the default.
+    let Some(centroid) = clipped_centroid(v, t) else {
+        return Some(
+            Lint::new(
+                LintCode::OutputFlankClipped,
+                format!(
+                    "output term `{}` touches the range of `{}` only at {}: alone and fully \
+                     active it has no area inside the range, so `{}` takes its default {}",
+                    t.name,
+                    v.name,
+                    num(end),
+                    v.name,
+                    num(o.default)
+                ),
+                t.shape_span,
+            )
+            .with_primary("no area inside the range")
+            .with_label(v.range.span, "implied sets are cut at this range")
+            .with_help(format!(
+                "move the term inside the range, or use `mom`/`som`/`lom` if `{}` should reach {}",
+                v.name,
+                num(end)
+            )),
+        );
+    };
     Some(
         Lint::new(
             LintCode::OutputFlankClipped,
@@ -212,8 +236,9 @@ fn output_term(o: &Output, t: &Term) -> Option<Lint> {
     )
 }
 
-/// The centroid of a term cut at its output's range (midpoint rule on a fine grid).
-fn clipped_centroid(v: &Variable, t: &Term) -> f64 {
+/// The centroid of a term cut at its output's range (midpoint rule on a fine grid); `None`
+/// when the cut set has no area there.
+fn clipped_centroid(v: &Variable, t: &Term) -> Option<f64> {
     let (lo, hi) = (v.range.lo, v.range.hi);
     let (mut area, mut moment) = (0.0, 0.0);
     for i in 0..GRID {
@@ -222,11 +247,7 @@ fn clipped_centroid(v: &Variable, t: &Term) -> f64 {
         area += m;
         moment += m * x;
     }
-    if area > 0.0 {
-        moment / area
-    } else {
-        0.5 * (lo + hi)
-    }
+    (area > 0.0).then(|| moment / area)
 }
 
 fn mark(e: &Expr, used: &mut [Vec<bool>]) {
