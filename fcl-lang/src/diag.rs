@@ -314,12 +314,17 @@ pub struct Rendered<'a> {
 
 impl Rendered<'_> {
     fn to_codespan(self, excerpt: &Excerpt<'_>) -> CsDiagnostic<()> {
-        let mut labels =
-            vec![CsLabel::primary((), excerpt.map(self.span)).with_message(self.primary_label)];
+        let mut labels = vec![CsLabel::primary((), excerpt.map(self.span))
+            .with_message(one_line(self.primary_label, MAX_MESSAGE))];
         labels.extend(self.labels.iter().map(|label| {
-            CsLabel::secondary((), excerpt.map(label.span)).with_message(&label.message)
+            CsLabel::secondary((), excerpt.map(label.span))
+                .with_message(one_line(&label.message, MAX_MESSAGE))
         }));
-        let notes: Vec<String> = self.help.iter().map(|h| format!("help: {h}")).collect();
+        let notes: Vec<String> = self
+            .help
+            .iter()
+            .map(|h| format!("help: {}", one_line(h, 2 * MAX_MESSAGE)))
+            .collect();
         let diagnostic = match self.severity {
             Severity::Error => CsDiagnostic::error(),
             Severity::Warning => CsDiagnostic::warning(),
@@ -327,7 +332,7 @@ impl Rendered<'_> {
         };
         diagnostic
             .with_code(self.code)
-            .with_message(self.message)
+            .with_message(one_line(self.message, MAX_MESSAGE))
             .with_labels(labels)
             .with_notes(notes)
     }
@@ -361,6 +366,27 @@ impl Rendered<'_> {
         )
         .map_err(std::io::Error::other)
     }
+}
+
+/// The longest message or label shown, in characters (a help line may be twice as long).
+const MAX_MESSAGE: usize = 300;
+
+/// A message as one bounded line: control characters escaped (a name read up to a lone `\r`
+/// holds the rest of the file), and text past `max` characters cut with an ellipsis.
+fn one_line(text: &str, max: usize) -> String {
+    let mut out = String::new();
+    for (i, c) in text.chars().enumerate() {
+        if i == max {
+            out.push('…');
+            break;
+        }
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 /// Renders many diagnostics as plain text, separated as a terminal would show them.

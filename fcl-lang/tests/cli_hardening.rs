@@ -155,3 +155,32 @@ fn convert_refuses_deep_fcl_instead_of_overflowing_the_stack() {
     );
     assert!(stderr.contains("deep.fcl:14:78"), "{stderr}");
 }
+
+#[test]
+fn csv_messages_name_a_directory_and_stay_on_one_line() {
+    let out = fuzzc()
+        .args(["eval", "rules/pd.fz", "--csv", "rules"])
+        .output()
+        .expect("runs");
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("cannot read rules: it is a directory; --csv takes a CSV file"),
+        "{stderr}"
+    );
+    let out = fuzzc()
+        .args(["eval", "rules/pd.fz", "--csv", "-"])
+        .write_stdin("error,rate\n\"1\nfast\",0.5\n")
+        .output()
+        .expect("runs");
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.contains(r#""1\nfast" is not a number"#), "{stderr}");
+    let out = fuzzc().args(["check", "rules"]).output().expect("runs");
+    assert!(
+        text(&out.stderr).contains("cannot read rules: it is a directory"),
+        "{}",
+        text(&out.stderr)
+    );
+}

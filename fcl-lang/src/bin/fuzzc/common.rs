@@ -31,6 +31,9 @@ pub fn read(path: &Path) -> Result<SourceFile, ExitCode> {
         errln!("error: cannot read {}: {why}", path.display());
         ExitCode::from(EXIT_ERRORS)
     };
+    if path.is_dir() {
+        return Err(fail("it is a directory, not a rule file".to_string()));
+    }
     let bytes = if path.as_os_str() == STDIN {
         let mut bytes = Vec::new();
         std::io::stdin()

@@ -152,6 +152,12 @@ fn batch(controller: &Controller, path: &Path) -> Result<(), String> {
     } else {
         path.display().to_string()
     };
+    if path.is_dir() {
+        return Err(format!(
+            "cannot read {name}: it is a directory; --csv takes a CSV file (or `-` for standard \
+             input)"
+        ));
+    }
     let source: Box<dyn Read> = if path.as_os_str() == STDIN {
         Box::new(std::io::stdin().lock())
     } else {
@@ -187,9 +193,10 @@ fn batch(controller: &Controller, path: &Path) -> Result<(), String> {
         for (column, (text, input)) in record.iter().zip(&columns).enumerate() {
             x[*input] = text.parse::<f64>().map_err(|_| {
                 format!(
-                    "{name}: line {line} (row {row}), column {} (`{}`): `{text}` is not a number",
+                    "{name}: line {line} (row {row}), column {} ({}): {} is not a number",
                     column + 1,
-                    &header[column]
+                    quoted(&header[column]),
+                    quoted(text)
                 )
             })?;
         }
@@ -226,7 +233,7 @@ fn input_columns(
                 return Err(format!("column {} repeats input `{name}`", k + 1));
             }
             Some(id) => columns.push(id.index()),
-            None => unknown.push(format!("`{name}`")),
+            None => unknown.push(quoted(name)),
         }
     }
     let missing: Vec<String> = controller
@@ -260,6 +267,16 @@ fn input_columns(
             controller.name,
             inputs()
         ))
+    }
+}
+
+/// A CSV value for a message: in backticks, or escaped as a Rust string if it holds a line
+/// break, a control character or a backtick, so that a message stays one line.
+fn quoted(text: &str) -> String {
+    if text.chars().any(|c| c.is_control() || c == '`') {
+        format!("{text:?}")
+    } else {
+        format!("`{text}`")
     }
 }
 

@@ -1,0 +1,82 @@
+//! The long fuzz run of issue 18: N generated inputs per reader (`.fz`, FCL, FLL), each through
+//! what `fuzzc check`, `eval`, `fmt` and `convert` do on the library level (read, lint, format,
+//! evaluate at random points, write every format and read it back). Counts panics, slow inputs
+//! (over 30 s: a hang), non-finite outputs and written files that do not read back.
+//!
+//! `cargo run --release -p fcl-lang --example fuzz_readers -- [N] [SEED]` (default 100000, 1);
+//! `scripts/fuzz-readers` runs it. Inputs that panic are saved to `target/fuzz-found/`.
+
+#[path = "../tests/fuzz_support/mod.rs"]
+mod fuzz_support;
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::time::{Duration, Instant};
+
+use fuzz_support::{exercise, mutate, seeds, soup, Reader, Rng};
+
+/// An input slower than this counts as a hang.
+const HANG: Duration = Duration::from_secs(30);
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let n: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(100_000);
+    let seed: u64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(1);
+    // Panics are counted, not printed one by one.
+    std::panic::set_hook(Box::new(|_| {}));
+    let found = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fuzz-found");
+    let started = Instant::now();
+    let mut failed = false;
+    for reader in Reader::ALL {
+        let seeds = seeds(reader);
+        let mut rng = Rng::new(seed ^ reader as u64);
+        let (mut panics, mut hangs, mut non_finite, mut unreadable, mut accepted) = (0, 0, 0, 0, 0);
+        let mut slowest = Duration::ZERO;
+        let reader_started = Instant::now();
+        for i in 0..n {
+            let text = if i % 4 == 3 {
+                soup(&mut rng)
+            } else {
+                let mut text = seeds[rng.below(seeds.len())].clone();
+                for _ in 0..1 + rng.below(5) {
+                    text = mutate(&text, &mut rng);
+                }
+                text
+            };
+            let mut case_rng = rng.clone();
+            let t0 = Instant::now();
+            let result = catch_unwind(AssertUnwindSafe(|| exercise(reader, &text, &mut case_rng)));
+            let took = t0.elapsed();
+            slowest = slowest.max(took);
+            if took > HANG {
+                hangs += 1;
+            }
+            match result {
+                Ok(outcome) => {
+                    accepted += usize::from(outcome.accepted);
+                    non_finite += outcome.non_finite;
+                    unreadable += outcome.unreadable_writes;
+                }
+                Err(_) => {
+                    panics += 1;
+                    let _ = std::fs::create_dir_all(&found);
+                    let path = found.join(format!("{}-{i}.{}", seed, reader.extension()));
+                    let _ = std::fs::write(path, &text);
+                }
+            }
+            rng.next();
+        }
+        println!(
+            "{:<4} inputs {n}  accepted {accepted}  panics {panics}  hangs(>30s) {hangs}  \
+             non-finite outputs {non_finite}  unreadable writes {unreadable}  slowest {:.3} s  \
+             time {:.1} s",
+            reader.extension(),
+            slowest.as_secs_f64(),
+            reader_started.elapsed().as_secs_f64()
+        );
+        failed |= panics + hangs + non_finite > 0;
+    }
+    println!("total wall time {:.1} s", started.elapsed().as_secs_f64());
+    if failed {
+        std::process::exit(1);
+    }
+}
