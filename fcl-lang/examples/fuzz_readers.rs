@@ -16,6 +16,33 @@ use fuzz_support::{exercise, mutate, seeds, soup, Reader, Rng};
 
 /// An input slower than this counts as a hang.
 const HANG: Duration = Duration::from_secs(30);
+/// Resident memory above which the run stops, saving the input that is being read.
+const MEMORY_LIMIT_KB: u64 = 4 << 20;
+
+/// The input being exercised, for the memory watchdog.
+static CURRENT: std::sync::Mutex<(String, &str)> = std::sync::Mutex::new((String::new(), ""));
+
+fn resident_kb() -> u64 {
+    std::fs::read_to_string("/proc/self/statm")
+        .ok()
+        .and_then(|s| s.split_whitespace().nth(1)?.parse::<u64>().ok())
+        .map_or(0, |pages| pages * 4)
+}
+
+/// Stops the run once memory passes the limit (a runaway input), saving that input first.
+fn watchdog(found: std::path::PathBuf) {
+    std::thread::spawn(move || loop {
+        std::thread::sleep(Duration::from_millis(100));
+        if resident_kb() > MEMORY_LIMIT_KB {
+            let (text, extension) = CURRENT.lock().map(|c| c.clone()).unwrap_or_default();
+            let _ = std::fs::create_dir_all(&found);
+            let path = found.join(format!("memory.{extension}"));
+            let _ = std::fs::write(&path, text);
+            eprintln!("memory above 4 GiB; the input is in {}", path.display());
+            std::process::exit(2);
+        }
+    });
+}
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -24,6 +51,7 @@ fn main() {
     // Panics are counted, not printed one by one.
     std::panic::set_hook(Box::new(|_| {}));
     let found = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fuzz-found");
+    watchdog(found.clone());
     let started = Instant::now();
     let mut failed = false;
     for reader in Reader::ALL {
@@ -42,6 +70,9 @@ fn main() {
                 }
                 text
             };
+            if let Ok(mut current) = CURRENT.lock() {
+                *current = (text.clone(), reader.extension());
+            }
             let mut case_rng = rng.clone();
             let t0 = Instant::now();
             let result = catch_unwind(AssertUnwindSafe(|| exercise(reader, &text, &mut case_rng)));

@@ -9,7 +9,7 @@ use std::ops::Range;
 
 use codespan_reporting::files::{Error, Files};
 
-use crate::span::{floor_char_boundary, line_end, line_starts, SourceFile, Span};
+use crate::span::{floor_char_boundary, line_end, SourceFile, Span};
 
 /// Bytes of context kept on each side of the labels on a long line.
 const CONTEXT: usize = 40;
@@ -39,14 +39,14 @@ pub(crate) struct Excerpt<'a> {
     file: &'a str,
     text: String,
     lines: Vec<Line>,
-    starts: Vec<usize>,
+    starts: std::borrow::Cow<'a, [usize]>,
 }
 
 impl<'a> Excerpt<'a> {
     /// The excerpt of `file` that shows every span in `spans`.
     pub(crate) fn new(file: &'a SourceFile, spans: &[Span]) -> Self {
         let text = file.text.as_str();
-        let starts = line_starts(text);
+        let starts = file.line_starts();
         let line_of = |offset: usize| starts.partition_point(|s| *s <= offset) - 1;
         // For each line to show: the least and greatest label offset on it, if any.
         let mut touched: BTreeMap<usize, Option<(usize, usize)>> = BTreeMap::new();
@@ -82,7 +82,7 @@ impl<'a> Excerpt<'a> {
             file: text,
             text: String::new(),
             lines: Vec::new(),
-            starts: Vec::new(),
+            starts: std::borrow::Cow::Borrowed(&[]),
         };
         for (index, offsets) in touched {
             let line_start = starts[index];

@@ -33,13 +33,24 @@ impl From<pest::Span<'_>> for Span {
 }
 
 /// A named source text: what diagnostics point into.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone)]
 pub struct SourceFile {
     /// The name shown in diagnostics, usually the path.
     pub name: String,
     /// The whole text.
     pub text: String,
+    /// Where each line starts, computed once for the text of that length: every diagnostic
+    /// needs it, and 10^5 diagnostics each scanning a 6 MB file would take minutes.
+    line_starts: std::sync::OnceLock<(usize, Vec<usize>)>,
 }
+
+impl PartialEq for SourceFile {
+    fn eq(&self, other: &Self) -> bool {
+        self.name == other.name && self.text == other.text
+    }
+}
+
+impl Eq for SourceFile {}
 
 impl SourceFile {
     /// A source file from its name and text; a leading UTF-8 byte-order mark is dropped.
@@ -54,6 +65,19 @@ impl SourceFile {
         SourceFile {
             name: name.into(),
             text,
+            line_starts: std::sync::OnceLock::new(),
+        }
+    }
+
+    /// Where each line starts (see [`line_starts`]), cached; recomputed if `text` changed length.
+    pub fn line_starts(&self) -> std::borrow::Cow<'_, [usize]> {
+        let (len, starts) = self
+            .line_starts
+            .get_or_init(|| (self.text.len(), line_starts(&self.text)));
+        if *len == self.text.len() {
+            std::borrow::Cow::Borrowed(starts)
+        } else {
+            std::borrow::Cow::Owned(line_starts(&self.text))
         }
     }
 
@@ -62,7 +86,7 @@ impl SourceFile {
     /// Lines end at `\n`, `\r\n` or a lone `\r`, as editors count them.
     pub fn line_col(&self, offset: usize) -> (usize, usize) {
         let offset = floor_char_boundary(&self.text, offset.min(self.text.len()));
-        let starts = line_starts(&self.text);
+        let starts = self.line_starts();
         let line = starts.partition_point(|s| *s <= offset);
         let line_start = starts[line - 1];
         let col = self.text[line_start..offset].chars().count() + 1;

@@ -184,3 +184,18 @@ fn csv_messages_name_a_directory_and_stay_on_one_line() {
         text(&out.stderr)
     );
 }
+
+#[test]
+fn a_range_whose_width_overflows_is_refused_by_check_and_plot() {
+    let file = "fcl-lang/tests/fuzz_corpus/refused_fz_wide_range_points.fz";
+    for args in [
+        &["check", file][..],
+        &["plot", file, "-o", "target/tmp/wide-plot"],
+    ] {
+        let out = fuzzc().args(args).output().expect("runs");
+        let stderr = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains("E0201"), "{args:?}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+    }
+}

@@ -101,6 +101,7 @@ fn print_human(reports: &[FileReport]) {
             continue;
         }
         crate::out::check(crate::out::Stream::Err, r.emit(&mut stderr));
+        crate::common::flush_stderr(&mut stderr);
         errln!("{}", r.summary_line());
     }
 }

@@ -4,7 +4,7 @@ use std::io::{IsTerminal, Read};
 use std::path::Path;
 use std::process::ExitCode;
 
-use codespan_reporting::term::termcolor::{ColorChoice, StandardStream};
+use codespan_reporting::term::termcolor::{BufferedStandardStream, ColorChoice};
 use fcl_lang::{compile, Controller, Diagnostic, SourceFile};
 
 /// Exit code for language errors in an input file, or a file that cannot be read.
@@ -16,13 +16,21 @@ pub const EXIT_USAGE: u8 = 64;
 pub const STDIN: &str = "-";
 
 /// Colour only on a terminal; `Auto` still honours NO_COLOR and TERM=dumb there.
-pub fn stderr_stream() -> StandardStream {
+///
+/// Buffered: a diagnostic is dozens of small writes, and 10^5 of them unbuffered cost a minute
+/// of system time. Flush it ([`flush_stderr`]) before writing to stderr any other way.
+pub fn stderr_stream() -> BufferedStandardStream {
     let choice = if std::io::stderr().is_terminal() {
         ColorChoice::Auto
     } else {
         ColorChoice::Never
     };
-    StandardStream::stderr(choice)
+    BufferedStandardStream::stderr(choice)
+}
+
+/// Flushes a stream from [`stderr_stream`], ending the process as [`crate::out`] does on error.
+pub fn flush_stderr(stream: &mut BufferedStandardStream) {
+    crate::out::check(crate::out::Stream::Err, std::io::Write::flush(stream));
 }
 
 /// Reads a file (or standard input for `-`) as UTF-8 text, printing the reason on failure.
@@ -75,6 +83,7 @@ pub fn report(file: &SourceFile, diagnostics: &[Diagnostic]) {
     for d in diagnostics {
         crate::out::check(crate::out::Stream::Err, d.emit(file, &mut stderr));
     }
+    flush_stderr(&mut stderr);
     let n = diagnostics.len();
     errln!("{}: {n} error{}", file.name, if n == 1 { "" } else { "s" });
 }

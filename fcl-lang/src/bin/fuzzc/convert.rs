@@ -151,6 +151,7 @@ fn import(file: &SourceFile, from: Format) -> Result<Vec<Controller>, ExitCode> 
                     note.rendered().emit(file, &mut stderr),
                 );
             }
+            crate::common::flush_stderr(&mut stderr);
             import.controllers
         }),
         Format::Fcl => fcl::read(file),
