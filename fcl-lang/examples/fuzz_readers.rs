@@ -58,6 +58,7 @@ fn main() {
         let seeds = seeds(reader);
         let mut rng = Rng::new(seed ^ reader as u64);
         let (mut panics, mut hangs, mut non_finite, mut unreadable, mut accepted) = (0, 0, 0, 0, 0);
+        let mut unreadable_imports = 0;
         let mut slowest = Duration::ZERO;
         let reader_started = Instant::now();
         for i in 0..n {
@@ -86,6 +87,7 @@ fn main() {
                     accepted += usize::from(outcome.accepted);
                     non_finite += outcome.non_finite;
                     unreadable += outcome.unreadable_writes;
+                    unreadable_imports += outcome.unreadable_imports;
                 }
                 Err(_) => {
                     panics += 1;
@@ -98,10 +100,12 @@ fn main() {
         }
         println!(
             "{:<4} inputs {n}  accepted {accepted}  panics {panics}  hangs(>30s) {hangs}  \
-             non-finite outputs {non_finite}  unreadable writes {unreadable}  slowest {:.3} s  \
-             time {:.1} s",
+             non-finite outputs {non_finite}  unreadable .fz writes {unreadable}  \
+             unreadable FCL/FLL writes {unreadable_imports}  slowest {:.3} s  \
+             resident {} MB  time {:.1} s",
             reader.extension(),
             slowest.as_secs_f64(),
+            resident_kb() / 1024,
             reader_started.elapsed().as_secs_f64()
         );
         failed |= panics + hangs + non_finite > 0;

@@ -1,7 +1,9 @@
 //! Fuzzing that stays: every reader (`.fz`, FCL, FLL) on random text and on mutations of the
 //! real rule files (and of FCL/FLL written by our own writers). No panic; anything read
-//! evaluates to finite values and writes back as `.fz` that reads again; a refusal is a
-//! diagnostic of bounded size. The crashing inputs found so far are kept in `fuzz_corpus/`.
+//! evaluates to finite values and writes back as `.fz` that reads again (FCL and FLL written
+//! back are re-read without panic, but a refusal there is only counted, by the long run); a
+//! refusal is a diagnostic of bounded size. The crashing inputs found so far are kept in
+//! `fuzz_corpus/`.
 //!
 //! Budget: 120 cases per property, 360 inputs per reader (under 20 s in the test profile on an
 //! idle 2-core machine); the long run is `scripts/fuzz-readers`.

@@ -314,6 +314,11 @@ pub fn mutate(text: &str, rng: &mut Rng) -> String {
             // A line repeated many times (repeated rules, long files).
             let start = text[..a].rfind('\n').map_or(0, |i| i + 1);
             let end = text[a..].find('\n').map_or(text.len(), |i| a + i + 1);
+            // Inputs stay under about 1 MB: a "line" of a CR-only file is the whole file,
+            // and repeating that 500 times twice made a 1.3 GB input.
+            if end - start > 512 || text.len() > 500_000 {
+                return text.to_string();
+            }
             let times = 1 + rng.below(500);
             format!(
                 "{}{}{}",
@@ -351,8 +356,10 @@ pub struct Outcome {
     pub accepted: bool,
     /// Evaluations whose output was NaN or infinite.
     pub non_finite: usize,
-    /// Writer outputs that our own readers refused.
+    /// `.fz` written by `formats::fz` that does not compile again.
     pub unreadable_writes: usize,
+    /// FCL or FLL written by our writers (which said they could) that our readers refuse.
+    pub unreadable_imports: usize,
 }
 
 /// Reads `text` with `reader` and, if it reads, lints, formats, evaluates at a few random
@@ -409,12 +416,12 @@ pub fn exercise(reader: Reader, text: &str, rng: &mut Rng) -> Outcome {
         }
         if let Ok(text) = fcl::write_dialect(c, fcl::Dialect::Fuzzylite) {
             if fcl::read(&SourceFile::new("back.fcl", text)).is_err() {
-                outcome.unreadable_writes += 1;
+                outcome.unreadable_imports += 1;
             }
         }
         if let Ok(text) = fll::write(c) {
             if fll::read(&SourceFile::new("back.fll", text)).is_err() {
-                outcome.unreadable_writes += 1;
+                outcome.unreadable_imports += 1;
             }
         }
     }
