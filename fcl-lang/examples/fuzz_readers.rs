@@ -87,6 +87,11 @@ fn main() {
                     accepted += usize::from(outcome.accepted);
                     non_finite += outcome.non_finite;
                     unreadable += outcome.unreadable_writes;
+                    if outcome.unreadable_writes + outcome.unreadable_imports > 0 {
+                        let _ = std::fs::create_dir_all(&found);
+                        let name = format!("unreadable-{seed}-{i}.{}", reader.extension());
+                        let _ = std::fs::write(found.join(name), &text);
+                    }
                     unreadable_imports += outcome.unreadable_imports;
                 }
                 Err(_) => {
