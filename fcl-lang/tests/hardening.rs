@@ -314,3 +314,28 @@ fn a_rule_repeated_many_times_gets_one_duplicate_lint_per_copy_and_evaluates_onc
         .any(|l| l.code == fcl_lang::lint::LintCode::SubsumedRule));
     assert!((eval_one(&text, 1.0) - 0.5).abs() < 1e-12);
 }
+
+#[test]
+fn fcl_units_and_docs_that_fz_cannot_write_do_not_break_the_fz_written() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fuzz_corpus/fcl_unit_breaks_fz_write.fcl"
+    );
+    let text = std::fs::read_to_string(path).expect("corpus file");
+    let controllers = fcl::read(&SourceFile::new("odd.fcl", text)).expect("reads");
+    let fz = fcl_lang::formats::fz::write_all(&controllers);
+    compile(&SourceFile::new("odd.fz", fz.clone())).expect("the written .fz compiles");
+    // A CR-only FCL file: docs and comments end at the lone `\r`.
+    let iec = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fcl/iec_valve.fcl"
+    ))
+    .expect("fixture")
+    .replace("VAR_INPUT", "/// the inputs\nVAR_INPUT")
+    .replace("    level : REAL;", "    level : REAL; // unit: m")
+    .replace('\n', "\r");
+    let controllers = fcl::read(&SourceFile::new("cr.fcl", iec)).expect("reads");
+    assert_eq!(controllers[0].inputs[0].unit.as_deref(), Some("m"));
+    let fz = fcl_lang::formats::fz::write_all(&controllers);
+    compile(&SourceFile::new("cr.fz", fz)).expect("the written .fz compiles");
+}

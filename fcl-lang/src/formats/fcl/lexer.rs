@@ -70,18 +70,23 @@ pub(crate) fn lex(text: &str) -> Result<Vec<Token>, Diagnostic> {
         }
         let rest = &text[i..];
         if rest.starts_with("///") && !rest.starts_with("////") {
-            let end = rest.find('\n').map_or(text.len(), |n| i + n);
-            let line = text[i + 3..end].trim_end_matches('\r');
+            // A lone `\r` ends a line too, as everywhere line ends are counted.
+            let end = rest.find(['\n', '\r']).map_or(text.len(), |n| i + n);
+            let line = &text[i + 3..end];
             doc.push(line.strip_prefix(' ').unwrap_or(line).to_string());
             i = end;
             continue;
         }
         if rest.starts_with("//") || c == b'#' {
-            let end = rest.find('\n').map_or(text.len(), |n| i + n);
+            let end = rest.find(['\n', '\r']).map_or(text.len(), |n| i + n);
             let body = text[i..end].trim_start_matches(['/', '#']).trim();
             if let (Some(unit), Some(last)) = (body.strip_prefix("unit:"), tokens.last_mut()) {
-                if !text[last.span.end..i].contains('\n') {
-                    last.unit = Some(unit.trim().to_string());
+                // Only a unit `.fz` can write back is kept; any other comment is a comment.
+                let unit = unit.trim();
+                if !text[last.span.end..i].contains(['\n', '\r'])
+                    && crate::formats::fll::read::valid_unit(unit)
+                {
+                    last.unit = Some(unit.to_string());
                 }
             }
             i = end;

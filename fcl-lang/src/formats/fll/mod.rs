@@ -44,7 +44,7 @@
 mod blocks;
 mod lex;
 mod outputs;
-mod read;
+pub(crate) mod read;
 mod rule;
 mod terms;
 mod write;

@@ -186,7 +186,8 @@ fn stem_name(path: &str) -> String {
     name
 }
 
-fn valid_unit(u: &str) -> bool {
+/// Whether `u` is a unit the `.fz` grammar takes (its `unit` rule), so that it can be written.
+pub(crate) fn valid_unit(u: &str) -> bool {
     let mut chars = u.chars();
     chars
         .next()
