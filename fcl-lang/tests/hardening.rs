@@ -339,3 +339,15 @@ fn fcl_units_and_docs_that_fz_cannot_write_do_not_break_the_fz_written() {
     let fz = fcl_lang::formats::fz::write_all(&controllers);
     compile(&SourceFile::new("cr.fz", fz)).expect("the written .fz compiles");
 }
+
+#[test]
+fn imported_docs_with_a_lone_cr_write_valid_fz() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fuzz_corpus/fll_doc_with_cr.fll"
+    );
+    let text = std::fs::read_to_string(path).expect("corpus file");
+    let controllers = fll::read(&SourceFile::new("doc.fll", text)).expect("reads");
+    let fz = fcl_lang::formats::fz::write_all(&controllers);
+    compile(&SourceFile::new("doc.fz", fz)).expect("the written .fz compiles");
+}

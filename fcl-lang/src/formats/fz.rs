@@ -55,7 +55,8 @@ pub fn write_all(controllers: &[Controller]) -> String {
 }
 
 fn doc(out: &mut String, indent: &str, lines: &[String]) {
-    for line in lines {
+    // An imported doc line may hold a line break (a lone `\r` in FLL): one `///` line each.
+    for line in lines.iter().flat_map(|l| l.split(['\r', '\n'])) {
         // The parser drops one blank after `///` and trailing blanks.
         let sep = if line.is_empty() { "" } else { " " };
         let _ = writeln!(out, "{indent}///{sep}{line}");
