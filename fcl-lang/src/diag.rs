@@ -1,9 +1,9 @@
 //! The one error type of the language: a coded diagnostic with spans, rendered by codespan-reporting.
 
 use codespan_reporting::diagnostic::{Diagnostic as CsDiagnostic, Label as CsLabel};
-use codespan_reporting::files::SimpleFile;
 use codespan_reporting::term::{self, termcolor, Config};
 
+use crate::excerpt::Excerpt;
 use crate::span::{SourceFile, Span};
 
 /// Stable codes for every error the front end reports.
@@ -313,15 +313,18 @@ pub struct Rendered<'a> {
 }
 
 impl Rendered<'_> {
-    fn to_codespan(self) -> CsDiagnostic<()> {
-        let mut labels =
-            vec![CsLabel::primary((), self.span.range()).with_message(self.primary_label)];
-        labels.extend(
-            self.labels.iter().map(|label| {
-                CsLabel::secondary((), label.span.range()).with_message(&label.message)
-            }),
-        );
-        let notes: Vec<String> = self.help.iter().map(|h| format!("help: {h}")).collect();
+    fn to_codespan(self, excerpt: &Excerpt<'_>) -> CsDiagnostic<()> {
+        let mut labels = vec![CsLabel::primary((), excerpt.map(self.span))
+            .with_message(one_line(self.primary_label, MAX_MESSAGE))];
+        labels.extend(self.labels.iter().map(|label| {
+            CsLabel::secondary((), excerpt.map(label.span))
+                .with_message(one_line(&label.message, MAX_MESSAGE))
+        }));
+        let notes: Vec<String> = self
+            .help
+            .iter()
+            .map(|h| format!("help: {}", one_line(h, 2 * MAX_MESSAGE)))
+            .collect();
         let diagnostic = match self.severity {
             Severity::Error => CsDiagnostic::error(),
             Severity::Warning => CsDiagnostic::warning(),
@@ -329,15 +332,23 @@ impl Rendered<'_> {
         };
         diagnostic
             .with_code(self.code)
-            .with_message(self.message)
+            .with_message(one_line(self.message, MAX_MESSAGE))
             .with_labels(labels)
             .with_notes(notes)
     }
 
-    /// Plain text (no colour); `None` only if a span lies outside the text.
+    /// Only the lines the labels touch, cut around them: a few lines whatever the file.
+    fn excerpt(self, file: &SourceFile) -> Excerpt<'_> {
+        let spans: Vec<Span> = std::iter::once(self.span)
+            .chain(self.labels.iter().map(|l| l.span))
+            .collect();
+        Excerpt::new(file, &spans)
+    }
+
+    /// Plain text (no colour); `None` only if codespan-reporting cannot render it.
     pub fn render_plain(self, file: &SourceFile) -> Option<String> {
-        let files = SimpleFile::new(&file.name, &file.text);
-        term::emit_into_string(&Config::default(), &files, &self.to_codespan()).ok()
+        let excerpt = self.excerpt(file);
+        term::emit_into_string(&Config::default(), &excerpt, &self.to_codespan(&excerpt)).ok()
     }
 
     /// Renders to a colour-capable stream (colour as the stream allows).
@@ -346,10 +357,36 @@ impl Rendered<'_> {
         file: &SourceFile,
         stream: &mut dyn termcolor::WriteColor,
     ) -> std::io::Result<()> {
-        let files = SimpleFile::new(&file.name, &file.text);
-        term::emit_to_write_style(stream, &Config::default(), &files, &self.to_codespan())
-            .map_err(std::io::Error::other)
+        let excerpt = self.excerpt(file);
+        term::emit_to_write_style(
+            stream,
+            &Config::default(),
+            &excerpt,
+            &self.to_codespan(&excerpt),
+        )
+        .map_err(std::io::Error::other)
     }
+}
+
+/// The longest message or label shown, in characters (a help line may be twice as long).
+const MAX_MESSAGE: usize = 300;
+
+/// A message as one bounded line: control characters escaped (a name read up to a lone `\r`
+/// holds the rest of the file), and text past `max` characters cut with an ellipsis.
+fn one_line(text: &str, max: usize) -> String {
+    let mut out = String::new();
+    for (i, c) in text.chars().enumerate() {
+        if i == max {
+            out.push('…');
+            break;
+        }
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 /// Renders many diagnostics as plain text, separated as a terminal would show them.

@@ -55,7 +55,8 @@ pub fn write_all(controllers: &[Controller]) -> String {
 }
 
 fn doc(out: &mut String, indent: &str, lines: &[String]) {
-    for line in lines {
+    // An imported doc line may hold a line break (a lone `\r` in FLL): one `///` line each.
+    for line in lines.iter().flat_map(|l| l.split(['\r', '\n'])) {
         // The parser drops one blank after `///` and trailing blanks.
         let sep = if line.is_empty() { "" } else { " " };
         let _ = writeln!(out, "{indent}///{sep}{line}");
@@ -241,15 +242,8 @@ fn proposition(
     words.join(" ")
 }
 
-/// A number in Rust's shortest round-trip form, with an exponent when it is very large or small.
-pub fn number(x: f64) -> String {
-    let magnitude = x.abs();
-    if magnitude != 0.0 && !(1e-5..1e16).contains(&magnitude) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
-    }
-}
+/// A number as written in files and messages: [`crate::display::number`].
+pub use crate::display::number;
 
 fn hedge(h: Hedge) -> &'static str {
     match h {

@@ -1,10 +1,10 @@
 //! What every subcommand shares: reading and compiling files, choosing a controller, exit codes.
 
-use std::io::{IsTerminal, Read, Write};
+use std::io::{IsTerminal, Read};
 use std::path::Path;
 use std::process::ExitCode;
 
-use codespan_reporting::term::termcolor::{ColorChoice, StandardStream};
+use codespan_reporting::term::termcolor::{BufferedStandardStream, ColorChoice};
 use fcl_lang::{compile, Controller, Diagnostic, SourceFile};
 
 /// Exit code for language errors in an input file, or a file that cannot be read.
@@ -16,21 +16,32 @@ pub const EXIT_USAGE: u8 = 64;
 pub const STDIN: &str = "-";
 
 /// Colour only on a terminal; `Auto` still honours NO_COLOR and TERM=dumb there.
-pub fn stderr_stream() -> StandardStream {
+///
+/// Buffered: a diagnostic is dozens of small writes, and 10^5 of them unbuffered cost a minute
+/// of system time. Flush it ([`flush_stderr`]) before writing to stderr any other way.
+pub fn stderr_stream() -> BufferedStandardStream {
     let choice = if std::io::stderr().is_terminal() {
         ColorChoice::Auto
     } else {
         ColorChoice::Never
     };
-    StandardStream::stderr(choice)
+    BufferedStandardStream::stderr(choice)
+}
+
+/// Flushes a stream from [`stderr_stream`], ending the process as [`crate::out`] does on error.
+pub fn flush_stderr(stream: &mut BufferedStandardStream) {
+    crate::out::check(crate::out::Stream::Err, std::io::Write::flush(stream));
 }
 
 /// Reads a file (or standard input for `-`) as UTF-8 text, printing the reason on failure.
 pub fn read(path: &Path) -> Result<SourceFile, ExitCode> {
     let fail = |why: String| {
-        eprintln!("error: cannot read {}: {why}", path.display());
+        errln!("error: cannot read {}: {why}", path.display());
         ExitCode::from(EXIT_ERRORS)
     };
+    if path.is_dir() {
+        return Err(fail("it is a directory, not a rule file".to_string()));
+    }
     let bytes = if path.as_os_str() == STDIN {
         let mut bytes = Vec::new();
         std::io::stdin()
@@ -70,16 +81,11 @@ pub fn read(path: &Path) -> Result<SourceFile, ExitCode> {
 pub fn report(file: &SourceFile, diagnostics: &[Diagnostic]) {
     let mut stderr = stderr_stream();
     for d in diagnostics {
-        // A failed write to stderr leaves nothing better to report to.
-        let _ = d.emit(file, &mut stderr);
+        crate::out::check(crate::out::Stream::Err, d.emit(file, &mut stderr));
     }
+    flush_stderr(&mut stderr);
     let n = diagnostics.len();
-    let _ = writeln!(
-        stderr,
-        "{}: {n} error{}",
-        file.name,
-        if n == 1 { "" } else { "s" }
-    );
+    errln!("{}: {n} error{}", file.name, if n == 1 { "" } else { "s" });
 }
 
 /// Compiles a file, printing its diagnostics; `None` if it cannot be read or has errors.
@@ -111,7 +117,7 @@ pub fn select<'c>(
     match (name, controllers) {
         (None, [only]) => Ok(only),
         (None, _) => {
-            eprintln!(
+            errln!(
                 "error: {} has {} controllers; choose one with --controller ({})",
                 path.display(),
                 controllers.len(),
@@ -120,7 +126,7 @@ pub fn select<'c>(
             Err(usage)
         }
         (Some(n), all) => all.iter().find(|c| c.name == n).ok_or_else(|| {
-            eprintln!(
+            errln!(
                 "error: {} has no controller `{n}` (it has: {})",
                 path.display(),
                 names()
