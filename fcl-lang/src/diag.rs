@@ -235,6 +235,7 @@ impl Diagnostic {
             primary_label: &self.primary_label,
             labels: &self.labels,
             help: self.help.as_deref(),
+            note: None,
         }
     }
 
@@ -310,6 +311,8 @@ pub struct Rendered<'a> {
     pub labels: &'a [Label],
     /// The help line.
     pub help: Option<&'a str>,
+    /// A note shown after the help line.
+    pub note: Option<&'a str>,
 }
 
 impl Rendered<'_> {
@@ -324,6 +327,11 @@ impl Rendered<'_> {
             .help
             .iter()
             .map(|h| format!("help: {}", one_line(h, 2 * MAX_MESSAGE)))
+            .chain(
+                self.note
+                    .iter()
+                    .map(|n| format!("note: {}", one_line(n, 2 * MAX_MESSAGE))),
+            )
             .collect();
         let diagnostic = match self.severity {
             Severity::Error => CsDiagnostic::error(),

@@ -283,7 +283,7 @@ fn a_term_touching_the_range_only_at_its_end_gives_the_default_and_the_lint_says
 }
 
 #[test]
-fn a_rule_repeated_many_times_gets_one_duplicate_lint_per_copy_and_evaluates_once() {
+fn a_rule_repeated_many_times_is_one_duplicate_lint_listing_every_copy_and_evaluates_once() {
     let copies = 20_000;
     let rules = "if x is a then y is b\n".repeat(copies);
     let text = format!(
@@ -297,22 +297,97 @@ fn a_rule_repeated_many_times_gets_one_duplicate_lint_per_copy_and_evaluates_onc
         .iter()
         .filter(|l| l.code == fcl_lang::lint::LintCode::DuplicateRule)
         .collect();
-    assert_eq!(duplicates.len(), copies - 1);
+    assert_eq!(duplicates.len(), 1);
+    let lint = duplicates[0];
     assert!(
-        duplicates[0].message.starts_with("rule 2 repeats"),
+        lint.message.starts_with("rule 2 repeats"),
         "{}",
-        duplicates[0].message
+        lint.message
     );
-    assert!(
-        duplicates[copies - 2].message.contains("of rule 1 "),
-        "{}",
-        duplicates[copies - 2].message
+    assert!(lint.message.contains("of rule 1 "), "{}", lint.message);
+    // Every later copy is listed, in order, one per line of the file.
+    assert_eq!(lint.also.len(), copies - 2);
+    let lines: Vec<usize> = lint.also.iter().map(|s| file.line_col(s.start).0).collect();
+    assert_eq!(lines[0], 7);
+    assert!(lines.windows(2).all(|w| w[1] == w[0] + 1));
+    let note = lint.note.as_deref().expect("a note names the other places");
+    assert_eq!(
+        note,
+        format!(
+            "the same at {} more places, on lines 7, 8, 9, 10, 11, ... {}",
+            copies - 2,
+            copies + 4
+        )
     );
+    // The whole report stays a few lines however many copies there are.
+    let shown: String = report.lints.iter().map(|l| l.render_plain(&file)).collect();
+    assert!(shown.lines().count() < 40, "{shown}");
     assert!(!report
         .lints
         .iter()
         .any(|l| l.code == fcl_lang::lint::LintCode::SubsumedRule));
     assert!((eval_one(&text, 1.0) - 0.5).abs() < 1e-12);
+}
+
+#[test]
+fn an_allow_or_deny_on_one_copy_of_a_rule_applies_to_that_copy_only() {
+    let text = "controller c {\n input x in [0, 1] { a = ramp(0, 1) }\n \
+                output y in [0, 1] { b = triangle(0, 0.5, 1) }\n rules {\n\
+                if x is a then y is b\n\
+                if x is a then y is b\n\
+                // fuzzc: allow(W0401) kept on purpose\n\
+                if x is a then y is b\n\
+                if x is a then y is b\n\
+                // fuzzc: deny(W0401)\n\
+                if x is a then y is b\n\
+                if x is a then y is b\n }\n}\n";
+    let file = SourceFile::new("copies.fz", text);
+    let report = fcl_lang::lint::check_source(&file, &fcl_lang::lint::Options::default());
+    let found: Vec<(usize, &str, Vec<usize>)> = report
+        .lints
+        .iter()
+        .filter(|l| l.code == fcl_lang::lint::LintCode::DuplicateRule)
+        .map(|l| {
+            let also = l.also.iter().map(|s| file.line_col(s.start).0).collect();
+            (file.line_col(l.span.start).0, l.severity.as_str(), also)
+        })
+        .collect();
+    // Rule 2 (line 6) is a warning that also lists line 9 and 12; the allowed copy (line 8) is
+    // gone; the denied copy (line 11) is an error of its own.
+    assert_eq!(
+        found,
+        vec![(6, "warning", vec![9, 12]), (11, "error", vec![])],
+        "{report:?}"
+    );
+    // Machine formats list the other places too: JSON in `also`, SARIF as related locations.
+    let reports = [report];
+    let json: serde_json::Value =
+        serde_json::from_str(&fcl_lang::lint::json::to_json(&reports)).unwrap();
+    let duplicates: Vec<&serde_json::Value> = json["files"][0]["diagnostics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|d| d["code"] == "W0401")
+        .collect();
+    let first = duplicates[0];
+    let lines: Vec<u64> = first["also"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l["line"].as_u64().unwrap())
+        .collect();
+    assert_eq!(lines, [9, 12]);
+    assert!(duplicates[1].get("also").is_none());
+    let sarif: serde_json::Value =
+        serde_json::from_str(&fcl_lang::lint::json::to_sarif(&reports)).unwrap();
+    let result = sarif["runs"][0]["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["ruleId"] == "W0401")
+        .unwrap();
+    let related = &result["relatedLocations"];
+    assert_eq!(related[1]["physicalLocation"]["region"]["startLine"], 12);
 }
 
 #[test]

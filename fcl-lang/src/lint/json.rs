@@ -62,6 +62,10 @@ pub struct Entry {
     pub labels: Vec<Location>,
     /// The help line, if any.
     pub help: Option<String>,
+    /// The same finding at further places (copies of one rule), reported once; left out when
+    /// there are none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub also: Vec<Location>,
 }
 
 /// A span with 1-based line and column (in characters) of both ends, and its byte offsets.
@@ -123,6 +127,7 @@ fn entries(r: &FileReport) -> Vec<Entry> {
                 .map(|l| location(f, l.span, &l.message))
                 .collect(),
             help: d.help.clone(),
+            also: Vec::new(),
         })
         .collect();
     out.extend(r.lints.iter().map(|l| {
@@ -139,6 +144,7 @@ fn entries(r: &FileReport) -> Vec<Entry> {
                 .map(|x| location(f, x.span, &x.message))
                 .collect(),
             help: l.help.clone(),
+            also: l.also.iter().map(|&s| location(f, s, "")).collect(),
         }
     }));
     out
@@ -172,6 +178,21 @@ pub fn to_json(files: &[FileReport]) -> String {
         .unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
 }
 
+/// A SARIF `location` of a file and region.
+fn sarif_location(uri: &str, l: &Location) -> serde_json::Value {
+    serde_json::json!({
+        "physicalLocation": {
+            "artifactLocation": { "uri": uri },
+            "region": {
+                "startLine": l.line,
+                "startColumn": l.column,
+                "endLine": l.end_line,
+                "endColumn": l.end_column,
+            }
+        }
+    })
+}
+
 /// A SARIF 2.1.0 log with one run, every code as a rule, every finding as a result.
 pub fn to_sarif(files: &[FileReport]) -> String {
     let mut rules: Vec<serde_json::Value> = Code::ALL
@@ -196,25 +217,23 @@ pub fn to_sarif(files: &[FileReport]) -> String {
         .iter()
         .flat_map(|r| {
             entries(r).into_iter().map(move |e| {
-                serde_json::json!({
+                let mut result = serde_json::json!({
                     "ruleId": e.code,
                     "level": e.severity,
                     "message": { "text": match &e.help {
                         Some(h) => format!("{} ({h})", e.message),
                         None => e.message.clone(),
                     } },
-                    "locations": [{
-                        "physicalLocation": {
-                            "artifactLocation": { "uri": r.file.name },
-                            "region": {
-                                "startLine": e.primary.line,
-                                "startColumn": e.primary.column,
-                                "endLine": e.primary.end_line,
-                                "endColumn": e.primary.end_column,
-                            }
-                        }
-                    }],
-                })
+                    "locations": [sarif_location(&r.file.name, &e.primary)],
+                });
+                if !e.also.is_empty() {
+                    result["relatedLocations"] = e
+                        .also
+                        .iter()
+                        .map(|l| sarif_location(&r.file.name, l))
+                        .collect();
+                }
+                result
             })
         })
         .collect();

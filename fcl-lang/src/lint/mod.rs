@@ -25,6 +25,7 @@ pub mod explain;
 pub mod json;
 mod operators;
 mod partition;
+mod repeats;
 mod rules;
 mod tables;
 mod terms;
@@ -57,6 +58,12 @@ pub struct Lint {
     pub help: Option<String>,
     /// The controller it is about, if any.
     pub controller: Option<String>,
+    /// The same finding at further places (copies of one rule), reported once with this one.
+    pub also: Vec<Span>,
+    /// What is said under the help line: where the further places are.
+    pub note: Option<String>,
+    /// Lints with equal keys are one finding at several places, merged into `also`.
+    pub(crate) same_finding: Option<(Span, usize)>,
 }
 
 impl Lint {
@@ -71,6 +78,9 @@ impl Lint {
             labels: Vec::new(),
             help: None,
             controller: None,
+            also: Vec::new(),
+            note: None,
+            same_finding: None,
         }
     }
 
@@ -89,6 +99,13 @@ impl Lint {
         self
     }
 
+    /// Marks the lint as one place of a finding that may recur: lints with the same code and
+    /// key are reported once, the others listed in [`Lint::also`].
+    pub(crate) fn same_finding_as(mut self, key: (Span, usize)) -> Self {
+        self.same_finding = Some(key);
+        self
+    }
+
     /// Sets the help line.
     pub fn with_help(mut self, help: impl Into<String>) -> Self {
         self.help = Some(help.into());
@@ -104,6 +121,7 @@ impl Lint {
             primary_label: &self.primary_label,
             labels: &self.labels,
             help: self.help.as_deref(),
+            note: self.note.as_deref(),
         }
     }
 
@@ -269,7 +287,7 @@ pub fn check_source(file: &SourceFile, options: &Options) -> FileReport {
     for (controller, ast) in controllers.iter().zip(&syntax.controllers) {
         found.extend(lint_controller(controller, ast));
     }
-    let lints = allow::apply(file, &syntax, found, options);
+    let lints = repeats::merge(file, allow::apply(file, &syntax, found, options));
     report(file, Vec::new(), lints)
 }
 

@@ -110,6 +110,8 @@ fn same_condition(c: &Controller, keys: &[String]) -> Vec<Lint> {
     // Per condition, per output: the first rule concluding it and that conclusion. One lookup
     // per conclusion, so a rule repeated 10^5 times costs 10^5 lookups, not 10^10 comparisons.
     let mut first: HashMap<&str, HashMap<OutputId, (usize, usize)>> = HashMap::new();
+    // The text of each rule that was copied, written once however many copies it has.
+    let mut described: HashMap<usize, String> = HashMap::new();
     for (j, rule) in c.rules.iter().enumerate() {
         let earlier = first.entry(keys[j].as_str()).or_default();
         for q in &rule.consequents {
@@ -118,6 +120,9 @@ fn same_condition(c: &Controller, keys: &[String]) -> Vec<Lint> {
                 continue;
             };
             let p = &c.rules[i].consequents[k];
+            let original = described
+                .entry(i)
+                .or_insert_with(|| describe(c, i, &c.rules[i]));
             let lint = if p.term == q.term {
                 Lint::new(
                     LintCode::DuplicateRule,
@@ -126,7 +131,7 @@ fn same_condition(c: &Controller, keys: &[String]) -> Vec<Lint> {
                         j + 1,
                         output.name,
                         output.terms[q.term.index()].name,
-                        describe(c, i, &c.rules[i])
+                        original
                     ),
                     q.span,
                 )
@@ -145,7 +150,7 @@ fn same_condition(c: &Controller, keys: &[String]) -> Vec<Lint> {
                         j + 1,
                         output.name,
                         output.terms[q.term.index()].name,
-                        describe(c, i, &c.rules[i]),
+                        original,
                         output.name,
                         output.terms[p.term.index()].name
                     ),
@@ -158,7 +163,7 @@ fn same_condition(c: &Controller, keys: &[String]) -> Vec<Lint> {
                      conditions differ",
                 )
             };
-            found.push(lint);
+            found.push(lint.same_finding_as((p.span, q.term.index())));
         }
         for (k, q) in rule.consequents.iter().enumerate() {
             earlier.entry(q.output).or_insert((j, k));

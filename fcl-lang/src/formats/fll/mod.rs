@@ -84,6 +84,7 @@ impl Note {
             primary_label: "fuzzylite means something else here",
             labels: &[],
             help: None,
+            note: None,
         }
     }
 }
