@@ -48,6 +48,8 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let n: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(100_000);
     let seed: u64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(1);
+    // An optional third argument (`fz`, `fcl` or `fll`) runs that reader alone.
+    let only = args.next();
     // Panics are counted, not printed one by one.
     std::panic::set_hook(Box::new(|_| {}));
     let found = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fuzz-found");
@@ -55,6 +57,9 @@ fn main() {
     let started = Instant::now();
     let mut failed = false;
     for reader in Reader::ALL {
+        if only.as_deref().is_some_and(|o| o != reader.extension()) {
+            continue;
+        }
         let seeds = seeds(reader);
         let mut rng = Rng::new(seed ^ reader as u64);
         let (mut panics, mut hangs, mut non_finite, mut unreadable, mut accepted) = (0, 0, 0, 0, 0);

@@ -35,15 +35,11 @@ fn check_mutations(reader: Reader, seed: u64, edits: usize) {
         outcome.non_finite, 0,
         "non-finite output for seed {seed}:\n{text}"
     );
-    // Known and open: an FCL/FLL import whose docs or unit hold line breaks or odd text is
-    // written as `.fz` that does not compile (about 1 in 4,000 mutated FCL files; counted by
-    // scripts/fuzz-readers). Asserted for `.fz` input only, so that CI is not flaky.
-    if reader == Reader::Fz {
-        assert_eq!(
-            outcome.unreadable_writes, 0,
-            "a written file does not read back, seed {seed}:\n{text}"
-        );
-    }
+    assert_eq!(
+        outcome.unreadable_writes + outcome.unreadable_imports,
+        0,
+        "a written file does not read back, seed {seed}:\n{text}"
+    );
 }
 
 fn check_soup(reader: Reader, seed: u64) {
@@ -118,6 +114,12 @@ fn the_corpus_of_past_crashes_reads_without_panic() {
         let text = String::from_utf8_lossy(&bytes);
         let outcome = exercise(reader, &text, &mut Rng::new(1));
         assert_eq!(outcome.non_finite, 0, "{}", path.display());
+        assert_eq!(
+            outcome.unreadable_writes + outcome.unreadable_imports,
+            0,
+            "{}: a written file does not read back",
+            path.display()
+        );
         let refused = path
             .file_stem()
             .and_then(|s| s.to_str())

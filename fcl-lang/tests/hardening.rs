@@ -426,3 +426,30 @@ fn imported_docs_with_a_lone_cr_write_valid_fz() {
     let fz = fcl_lang::formats::fz::write_all(&controllers);
     compile(&SourceFile::new("doc.fz", fz)).expect("the written .fz compiles");
 }
+
+#[test]
+fn a_rule_concluding_one_output_twice_writes_as_rules_that_read_back_the_same() {
+    // FLL allows `then y is lo and y is hi`; `.fz` refuses it (E0304), so the writer splits it.
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fuzz_corpus/fll_one_output_twice.fll"
+    );
+    let text = std::fs::read_to_string(path).expect("corpus file");
+    let imported = fll::read(&SourceFile::new("twice.fll", text)).expect("reads");
+    assert_eq!(imported[0].rules.len(), 1);
+    let fz = fcl_lang::formats::fz::write_all(&imported);
+    assert!(
+        fz.contains("if x is a then y is lo\n") && fz.contains("if x is a then y is hi\n"),
+        "{fz}"
+    );
+    let reread = compile(&SourceFile::new("twice.fz", fz.as_str())).expect("the .fz compiles");
+    assert_eq!(reread[0].rules.len(), 2);
+    let (a, b) = (
+        fcl_lang::Engine::new(&imported[0]),
+        fcl_lang::Engine::new(&reread[0]),
+    );
+    for i in 0..=20 {
+        let x = f64::from(i) / 20.0;
+        assert_eq!(a.eval(&[x]).unwrap(), b.eval(&[x]).unwrap(), "x = {x}");
+    }
+}

@@ -41,7 +41,9 @@ pub fn write(controller: &Controller) -> String {
         out.push_str("\n    rules {\n");
         for r in &controller.rules {
             doc(&mut out, "        ", &r.doc);
-            let _ = writeln!(out, "        {}", rule(controller, r));
+            for line in rule(controller, r) {
+                let _ = writeln!(out, "        {line}");
+            }
         }
         out.push_str("    }\n");
     }
@@ -55,8 +57,7 @@ pub fn write_all(controllers: &[Controller]) -> String {
 }
 
 fn doc(out: &mut String, indent: &str, lines: &[String]) {
-    // An imported doc line may hold a line break (a lone `\r` in FLL): one `///` line each.
-    for line in lines.iter().flat_map(|l| l.split(['\r', '\n'])) {
+    for line in super::doc_lines(lines) {
         // The parser drops one blank after `///` and trailing blanks.
         let sep = if line.is_empty() { "" } else { " " };
         let _ = writeln!(out, "{indent}///{sep}{line}");
@@ -158,24 +159,28 @@ fn linear(coefficients: &[f64], constant: f64, input_names: &[&str]) -> String {
     text
 }
 
-/// A rule as one line of `.fz` text.
-fn rule(controller: &Controller, r: &Rule) -> String {
-    let conclusions: Vec<String> = r
-        .consequents
-        .iter()
-        .map(|q| {
-            let o = &controller.outputs[q.output.index()].variable;
-            let term = &o.terms[q.term.index()].name;
-            if q.weight == 1.0 {
-                format!("{} is {term}", o.name)
-            } else {
-                format!("{} is {term} with {}", o.name, number(q.weight))
-            }
-        })
-        .collect();
+/// A rule as lines of `.fz` text: one per group of [`super::conclusion_groups`].
+fn rule(controller: &Controller, r: &Rule) -> Vec<String> {
     let condition = condition(controller, &r.antecedent, false)
         .unwrap_or_else(|_| unreachable!("`.fz` writes every condition"));
-    format!("if {condition} then {}", conclusions.join(", "))
+    super::conclusion_groups(r)
+        .iter()
+        .map(|group| {
+            let conclusions: Vec<String> = group
+                .iter()
+                .map(|q| {
+                    let o = &controller.outputs[q.output.index()].variable;
+                    let term = &o.terms[q.term.index()].name;
+                    if q.weight == 1.0 {
+                        format!("{} is {term}", o.name)
+                    } else {
+                        format!("{} is {term} with {}", o.name, number(q.weight))
+                    }
+                })
+                .collect();
+            format!("if {condition} then {}", conclusions.join(", "))
+        })
+        .collect()
 }
 
 /// A condition as text in the words `.fz` and FLL share (`is`, hedges, `and`, `or`, parentheses).

@@ -8,3 +8,28 @@
 pub mod fcl;
 pub mod fll;
 pub mod fz;
+
+use crate::ir::{Consequent, Rule};
+
+/// A rule's conclusions in groups that each conclude an output at most once, in order.
+///
+/// FLL and fuzzylite's FCL allow `y is a and y is b`; `.fz` and our FCL reader refuse it
+/// (E0304). A writer puts each group in a rule of its own with the same condition, which means
+/// the same: every conclusion is activated and aggregated on its own either way.
+pub(crate) fn conclusion_groups(rule: &Rule) -> Vec<Vec<&Consequent>> {
+    let mut groups: Vec<Vec<&Consequent>> = Vec::new();
+    for q in &rule.consequents {
+        let fits = |g: &Vec<&Consequent>| !g.iter().any(|p| p.output == q.output);
+        match groups.iter_mut().find(|g| fits(g)) {
+            Some(g) => g.push(q),
+            None => groups.push(vec![q]),
+        }
+    }
+    groups
+}
+
+/// Documentation lines as written: an imported line holding a line break (a lone `\r` read
+/// from FLL) becomes one line per part, so no writer's comment ends early.
+pub(crate) fn doc_lines(lines: &[String]) -> impl Iterator<Item = &str> {
+    lines.iter().flat_map(|l| l.split(['\r', '\n']))
+}

@@ -27,7 +27,7 @@ fn num(v: f64) -> String {
 }
 
 fn doc(out: &mut String, indent: &str, lines: &[String]) {
-    for line in lines {
+    for line in crate::formats::doc_lines(lines) {
         if line.is_empty() {
             let _ = writeln!(out, "{indent}///");
         } else {
@@ -286,9 +286,14 @@ impl Writer<'_> {
             let _ = writeln!(out, "    ACCU : {};", self.accu()?);
         }
         out.push('\n');
-        for (i, r) in self.c.rules.iter().enumerate() {
+        // A rule concluding an output twice is written as one rule per conclusion group.
+        let mut number = 0;
+        for r in &self.c.rules {
             doc(out, "    ", &r.doc);
-            let _ = writeln!(out, "    RULE {} : {}", i + 1, self.rule(r, i + 1)?);
+            for group in crate::formats::conclusion_groups(r) {
+                number += 1;
+                let _ = writeln!(out, "    RULE {number} : {}", self.rule(r, &group, number)?);
+            }
         }
         out.push_str("END_RULEBLOCK\n\n");
         Ok(())
@@ -302,14 +307,19 @@ impl Writer<'_> {
         }
     }
 
-    fn rule(&self, r: &Rule, number: usize) -> Result<String, ExportError> {
+    fn rule(
+        &self,
+        r: &Rule,
+        conclusions: &[&Consequent],
+        number: usize,
+    ) -> Result<String, ExportError> {
         let mut s = format!(
             "{} {} {} ",
             self.kw("IF"),
             self.expr(&r.antecedent, number)?,
             self.kw("THEN")
         );
-        let weights: Vec<f64> = r.consequents.iter().map(|q| q.weight).collect();
+        let weights: Vec<f64> = conclusions.iter().map(|q| q.weight).collect();
         if weights.is_empty() {
             return Err(self.err(
                 "a rule without conclusions",
@@ -326,7 +336,7 @@ impl Writer<'_> {
                 "in FCL a WITH after the last conclusion weighs the whole rule; reorder the conclusions so that the one without weight comes last, or split the rule",
             ));
         }
-        for (i, q) in r.consequents.iter().enumerate() {
+        for (i, q) in conclusions.iter().enumerate() {
             let o = &self.c.outputs[q.output.index()].variable;
             let _ = write!(
                 s,

@@ -123,7 +123,7 @@ fn negated_group(e: &Expr) -> Option<Span> {
 }
 
 fn comments(out: &mut String, indent: &str, lines: &[String]) {
-    for line in lines {
+    for line in crate::formats::doc_lines(lines) {
         let sep = if line.is_empty() { "" } else { " " };
         let _ = writeln!(out, "{indent}#{sep}{line}");
     }
