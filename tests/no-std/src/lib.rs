@@ -10,7 +10,10 @@ use fuzzy_macros::fuzzy_controller;
 fuzzy_controller!(pub Pd = "../../rules/pd.fz", lanes);
 fuzzy_controller!(pub Pd32 = "../../rules/pd.fz", f32, lanes);
 fuzzy_controller!(pub Hedged = "../fz/coverage.fz" :: ops_min, lanes);
-fuzzy_controller!(pub Defuzzifiers = "../fz/coverage.fz" :: defuzz_min_max, f32, lanes);
+fuzzy_controller!(pub Defuzzifiers = "../fz/coverage.fz" :: defuzz_min_max, f32);
+// Every defuzzifier in lanes too, on the controller whose exact code is smallest: min/max's
+// lanes form alone is 700 kB of source, minutes of this crate's build for nothing more.
+fuzzy_controller!(pub DefuzzifiersLanes = "../fz/coverage.fz" :: defuzz_prod_sum, f32, lanes);
 
 /// One evaluation of each controller, so that every generated function is type-checked in use.
 pub fn evaluate_all(x: f32) -> f32 {
@@ -35,7 +38,7 @@ pub fn evaluate_lanes(x: f32) -> f32 {
     let [pd] = Pd::eval_lanes([[x64, -x64, 0.0, 1.0], [0.0; 4]]);
     let [pd32] = Pd32::eval_lanes([[x, -x, 0.0, 1.0], [x; 4]]);
     let [hedged] = Hedged::eval_lanes([[x64; 4], [5.0; 4]]);
-    let d = Defuzzifiers::eval_lanes([[x, 0.5, -x, 2.0], [0.0; 4]]);
+    let d = DefuzzifiersLanes::eval_lanes([[x, 0.5, -x, 2.0], [0.0; 4]]);
     (pd.iter().sum::<f64>() + hedged.iter().sum::<f64>()) as f32
         + pd32.iter().sum::<f32>()
         + d.iter().flatten().sum::<f32>()
