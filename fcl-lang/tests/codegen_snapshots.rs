@@ -45,3 +45,40 @@ fn pd_f32_expansion_differs_only_in_types_and_literals() {
     assert_eq!(f64_code.lines().count(), f32_code.lines().count());
     assert!(f32_code.contains("pub error: f32") && !f32_code.contains("f64"));
 }
+
+/// The generated code of one controller of a `.fz` text.
+fn generated(text: &str) -> String {
+    let controllers = compile(&SourceFile::new("sampled.fz", text)).unwrap();
+    let options = Options {
+        type_name: "Sampled".to_string(),
+        visibility: quote_pub(),
+        float: Float::F64,
+        lanes: false,
+        source_path: None,
+    };
+    generate(&controllers[0], &options).unwrap().to_string()
+}
+
+#[test]
+fn curved_terms_of_a_sampled_output_are_tabulated_unless_the_table_is_too_large() {
+    let file = |resolution: u32| {
+        format!(
+            "controller c {{\n input x in [0, 1] {{ a = ramp(1, 0)  b = ramp(0, 1) }}\n \
+             output y in [0, 10] {{ g = gauss(2, 1)  bl = bell(6, 1.5, 2)  t = triangle(0, 5, 10)\n \
+             resolution = {resolution} }}\n \
+             rules {{ if x is a then y is g  if x is b then y is bl  if x is b then y is t }}\n}}\n"
+        )
+    };
+    // 2 curved terms x 1000 samples: two tables, and no `exp` or `powf` left.
+    let small = generated(&file(1000));
+    assert_eq!(
+        small.matches("const SAMPLED_MEMBERSHIP").count(),
+        2,
+        "{small}"
+    );
+    assert!(!small.contains("exp") && !small.contains("powf"), "{small}");
+    // 2 x 100000 is over the limit: computed in the loop.
+    let large = generated(&file(100_000));
+    assert!(!large.contains("SAMPLED_MEMBERSHIP"));
+    assert!(large.contains("exp"));
+}

@@ -1,7 +1,5 @@
-//! Generated code against `fcl_lang::Engine`: 100,000 random inputs per controller (10,000 for
-//! one with a sampled output, whose every evaluation computes each curved term at every sample
-//! point, in both: 97 s of the test run for one controller at 100,000), plus every range end,
-//! term vertex, out-of-range value, NaN and infinity (and their combinations).
+//! Generated code against `fcl_lang::Engine`: 100,000 random inputs per controller, plus every
+//! range end, term vertex, out-of-range value, NaN and infinity (and their combinations).
 //!
 //! Tolerance: |generated - engine| <= 1e-12 x output range in f64, 1e-5 x range in f32 (the
 //! engine then evaluates the f32 input, widened). Sampled outputs are not compared in f32: on a
@@ -12,9 +10,6 @@ use fcl_lang::{compile, Controller, Engine, SourceFile};
 use fuzzy_macros::fuzzy_controller;
 
 const RANDOM_INPUTS: usize = 100_000;
-
-/// Random inputs for a controller with a sampled output.
-const RANDOM_INPUTS_SAMPLED: usize = 10_000;
 
 fn load(file: &str, name: &str) -> Controller {
     let path = format!("{}/{file}", env!("CARGO_MANIFEST_DIR"));
@@ -60,7 +55,7 @@ fn special_values(c: &Controller) -> Vec<Vec<f64>> {
         .collect()
 }
 
-fn inputs(c: &Controller, seed: u64, random: usize) -> Vec<Vec<f64>> {
+fn inputs(c: &Controller, seed: u64) -> Vec<Vec<f64>> {
     let specials = special_values(c);
     let mut all: Vec<Vec<f64>> = vec![Vec::new()];
     for values in &specials {
@@ -75,7 +70,7 @@ fn inputs(c: &Controller, seed: u64, random: usize) -> Vec<Vec<f64>> {
         all.truncate(20_000);
     }
     let mut rng = Rng(seed);
-    for _ in 0..random {
+    for _ in 0..RANDOM_INPUTS {
         all.push(
             c.inputs
                 .iter()
@@ -100,13 +95,7 @@ fn compare(
     let engine = Engine::new(c);
     let mut worst = 0.0f64;
     let mut failures = Vec::new();
-    let sampled = c.outputs.iter().any(|o| o.resolution.is_some());
-    let random = if sampled {
-        RANDOM_INPUTS_SAMPLED
-    } else {
-        RANDOM_INPUTS
-    };
-    for x in inputs(c, 0x5EED ^ c.name.len() as u64, random) {
+    for x in inputs(c, 0x5EED ^ c.name.len() as u64) {
         let x = widen(&x);
         let want = engine.eval(&x).unwrap();
         let got = generated(&x);

@@ -69,3 +69,25 @@ fn pd_agrees() {
         );
     }
 }
+
+/// The README's five lines, as a user crate writes them.
+mod readme {
+    use fuzzy_macros::fuzzy_controller;
+
+    fuzzy_controller!(pub Pd = "../rules/pd.fz");
+
+    #[test]
+    fn the_five_line_example_compiles_and_runs() {
+        let command = Pd::eval(&PdInput {
+            error: 0.3,
+            rate: -0.1,
+        })
+        .command;
+        assert!(command > 0.0 && command < 1.0, "{command}");
+        let (_, strengths) = Pd::eval_traced(&PdInput {
+            error: 0.3,
+            rate: -0.1,
+        });
+        assert_eq!(strengths.len(), Pd::RULE_COUNT);
+    }
+}

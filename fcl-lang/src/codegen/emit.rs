@@ -82,6 +82,12 @@ impl Emitter {
         quote!(#literal)
     }
 
+    /// A name no other item of the body has, for a `const` table.
+    pub fn fresh_item(&mut self, prefix: &str) -> proc_macro2::Ident {
+        self.next += 1;
+        quote::format_ident!("{prefix}_{}", self.next)
+    }
+
     /// Stores `value` in a fresh slot and returns the slot.
     pub fn bind(&mut self, value: TokenStream) -> Slot {
         let slot = Slot(self.next);

@@ -594,6 +594,9 @@ fn maxima(e: &mut Emitter, pieces: &[Piece], d: Defuzzifier, default: &TokenStre
     quote!(select(#height > #zero, #value, #default))
 }
 
+/// The most membership values tabulated for one sampled output.
+const MAX_TABULATED: usize = 20_000;
+
 /// An output with `resolution = N`: the aggregated set at N cell midpoints, as
 /// `crate::engine::sampled` defines it, with loops of fixed trip count.
 fn sampled(
@@ -620,10 +623,46 @@ fn sampled(
     // doubled the code with every rule (one 500-sample output expanded to 10 MB of Rust).
     let mut steps = Vec::new();
     let mut value = quote!(#zero);
+    // A curved term's memberships at the sample points are constants: tabulated here, once
+    // per term, instead of `exp`/`powf` at every sample of every evaluation.
+    // Where the tables would be too large for the source (10^5 samples of many terms), the
+    // loop computes the memberships instead.
+    let mut curved: Vec<usize> = conclusions
+        .iter()
+        .map(|(t, _)| *t)
+        .filter(|t| !o.variable.terms[*t].shape.is_piecewise_linear())
+        .collect();
+    curved.sort_unstable();
+    curved.dedup();
+    let tabulate = curved.len() * n as usize <= MAX_TABULATED;
+    let mut tables: Vec<(usize, proc_macro2::Ident)> = Vec::new();
     for (k, (t, d)) in conclusions.iter().enumerate() {
-        // Grid points may round just outside the range: no domain is assumed.
-        let unbounded = (f64::NEG_INFINITY, f64::INFINITY);
-        let m = super::emit::membership(e, &o.variable.terms[*t].shape, &quote!(x), unbounded);
+        let shape = &o.variable.terms[*t].shape;
+        let m = if shape.is_piecewise_linear() || !tabulate {
+            // Grid points may round just outside the range: no domain is assumed.
+            let unbounded = (f64::NEG_INFINITY, f64::INFINITY);
+            super::emit::membership(e, shape, &quote!(x), unbounded)
+        } else {
+            let table = match tables.iter().find(|(u, _)| u == t) {
+                Some((_, name)) => name.clone(),
+                None => {
+                    let name = e.fresh_item("SAMPLED_MEMBERSHIP");
+                    let step = (range.hi - range.lo) / f64::from(n);
+                    // The same grid as the loops' `x` (in f64: the f32 table is the f64
+                    // membership rounded once).
+                    let values = (0..n).map(|i| {
+                        let x = range.lo + (f64::from(i) + 0.5) * step;
+                        e.lit(shape.membership(x))
+                    });
+                    let values: Vec<TokenStream> = values.collect();
+                    e.statements
+                        .push(quote!(const #name: [#ty; #n_lit] = [#(#values),*];));
+                    tables.push((*t, name.clone()));
+                    name
+                }
+            };
+            quote!(#table[i])
+        };
         let implied = match implication {
             Implication::Min => quote!(#d.at_most(#m)),
             Implication::Prod => quote!(#d * (#m)),

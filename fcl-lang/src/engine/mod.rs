@@ -59,7 +59,14 @@ pub struct Evaluation {
 #[derive(Debug, Clone)]
 pub struct Engine<'c> {
     controller: &'c Controller,
+    /// Per output with `resolution = N`: each term's membership at the N sample points,
+    /// computed at the first evaluation that needs it (a curved term's `exp`/`powf` once per
+    /// sample, not once per sample per evaluation). Empty where it would be too large.
+    sample_tables: Vec<std::sync::OnceLock<Vec<Vec<f64>>>>,
 }
+
+/// The most values an engine tabulates for one sampled output (8 MB).
+const MAX_TABULATED: usize = 1_000_000;
 
 /// One conclusion's contribution: the term it names and its activation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -73,7 +80,14 @@ pub struct Activation<'c> {
 impl<'c> Engine<'c> {
     /// An engine for this controller.
     pub fn new(controller: &'c Controller) -> Self {
-        Engine { controller }
+        Engine {
+            controller,
+            sample_tables: controller
+                .outputs
+                .iter()
+                .map(|_| std::sync::OnceLock::new())
+                .collect(),
+        }
     }
 
     /// The controller it evaluates.
@@ -183,9 +197,10 @@ impl<'c> Engine<'c> {
         let outputs = c
             .outputs
             .iter()
+            .enumerate()
             .zip(&activations)
             .zip(&term_activations)
-            .map(|((o, acts), terms)| self.output(o, acts, terms, &clamped))
+            .map(|(((k, o), acts), terms)| self.output(k, o, acts, terms, &clamped))
             .collect();
         Ok(Evaluation {
             outputs,
@@ -222,6 +237,7 @@ impl<'c> Engine<'c> {
 
     fn output(
         &self,
+        index: usize,
         o: &Output,
         activations: &[Activation<'_>],
         term_weights: &[f64],
@@ -241,14 +257,40 @@ impl<'c> Engine<'c> {
                 .iter()
                 .all(|t| t.shape.is_piecewise_linear());
             if let Some(n) = o.resolution {
-                sampled::defuzzify(
-                    range,
-                    activations,
-                    ops.implication,
-                    ops.aggregation,
-                    o.defuzzifier,
-                    n,
-                )
+                let terms = &o.variable.terms;
+                let tables = self.sample_tables[index].get_or_init(|| {
+                    if terms.len() * n as usize > MAX_TABULATED {
+                        return Vec::new();
+                    }
+                    let table = |t: &crate::ir::Term| sampled::table(range, &t.shape, n);
+                    terms.iter().map(table).collect()
+                });
+                // Each activation's term, found by its shape's address in the output.
+                let tabulated: Option<Vec<(f64, &[f64])>> = activations
+                    .iter()
+                    .map(|a| {
+                        let t = terms.iter().position(|t| std::ptr::eq(&t.shape, a.shape))?;
+                        Some((a.degree, tables.get(t)?.as_slice()))
+                    })
+                    .collect();
+                match tabulated {
+                    Some(degrees) => sampled::defuzzify_tabulated(
+                        range,
+                        &degrees,
+                        ops.implication,
+                        ops.aggregation,
+                        o.defuzzifier,
+                        n,
+                    ),
+                    None => sampled::defuzzify(
+                        range,
+                        activations,
+                        ops.implication,
+                        ops.aggregation,
+                        o.defuzzifier,
+                        n,
+                    ),
+                }
             } else if piecewise_linear {
                 exact::defuzzify(
                     range,

@@ -21,12 +21,63 @@ pub fn defuzzify(
     defuzzifier: Defuzzifier,
     resolution: u32,
 ) -> Option<f64> {
-    let n = resolution as usize;
-    let h = (range.hi - range.lo) / resolution as f64;
-    let x = |i: usize| range.lo + (i as f64 + 0.5) * h;
-    let samples: Vec<f64> = (0..n)
-        .map(|i| aggregated(x(i), activations, implication, aggregation))
+    let samples: Vec<f64> = (0..resolution as usize)
+        .map(|i| {
+            aggregated(
+                sample_point(range, resolution, i),
+                activations,
+                implication,
+                aggregation,
+            )
+        })
         .collect();
+    from_samples(range, &samples, defuzzifier, resolution)
+}
+
+/// The same as [`defuzzify`] from each activation's degree and its term's membership at the
+/// sample points ([`table`]): the same numbers, folded in the same order, without evaluating
+/// a membership function.
+pub fn defuzzify_tabulated(
+    range: Range,
+    activations: &[(f64, &[f64])],
+    implication: Implication,
+    aggregation: Aggregation,
+    defuzzifier: Defuzzifier,
+    resolution: u32,
+) -> Option<f64> {
+    let samples: Vec<f64> = (0..resolution as usize)
+        .map(|i| {
+            activations
+                .iter()
+                .map(|(degree, table)| implication.apply(*degree, table[i]))
+                .fold(0.0, |acc, m| aggregation.apply(acc, m))
+        })
+        .collect();
+    from_samples(range, &samples, defuzzifier, resolution)
+}
+
+/// A term's membership at the `resolution` sample points.
+pub fn table(range: Range, shape: &crate::ir::Shape, resolution: u32) -> Vec<f64> {
+    (0..resolution as usize)
+        .map(|i| shape.membership(sample_point(range, resolution, i)))
+        .collect()
+}
+
+/// The midpoint of cell `i`: `lo + (i + 1/2) h`.
+fn sample_point(range: Range, resolution: u32, i: usize) -> f64 {
+    let h = (range.hi - range.lo) / resolution as f64;
+    range.lo + (i as f64 + 0.5) * h
+}
+
+/// The defuzzified value of the samples, or `None` when every sample is 0.
+fn from_samples(
+    range: Range,
+    samples: &[f64],
+    defuzzifier: Defuzzifier,
+    resolution: u32,
+) -> Option<f64> {
+    let h = (range.hi - range.lo) / resolution as f64;
+    let x = |i: usize| sample_point(range, resolution, i);
     match defuzzifier {
         Defuzzifier::Centroid => {
             let (mut area, mut moment) = (0.0, 0.0);
