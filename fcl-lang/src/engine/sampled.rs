@@ -8,7 +8,6 @@
 //! exactly; its error against the exact value is of order `h` for the maxima and `h^2` times the
 //! set's curvature for the centroid.
 
-use super::numeric::aggregated;
 use super::Activation;
 use crate::ir::{Aggregation, Defuzzifier, Implication, Range};
 
@@ -21,17 +20,23 @@ pub fn defuzzify(
     defuzzifier: Defuzzifier,
     resolution: u32,
 ) -> Option<f64> {
-    let samples: Vec<f64> = (0..resolution as usize)
-        .map(|i| {
-            aggregated(
-                sample_point(range, resolution, i),
-                activations,
-                implication,
-                aggregation,
-            )
-        })
+    let tables: Vec<Vec<f64>> = activations
+        .iter()
+        .map(|a| table(range, a.shape, resolution))
         .collect();
-    from_samples(range, &samples, defuzzifier, resolution)
+    let degrees: Vec<(f64, &[f64])> = activations
+        .iter()
+        .zip(&tables)
+        .map(|(a, t)| (a.degree, t.as_slice()))
+        .collect();
+    defuzzify_tabulated(
+        range,
+        &degrees,
+        implication,
+        aggregation,
+        defuzzifier,
+        resolution,
+    )
 }
 
 /// The same as [`defuzzify`] from each activation's degree and its term's membership at the
