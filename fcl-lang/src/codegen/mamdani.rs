@@ -647,14 +647,12 @@ fn sampled(
                 Some((_, name)) => name.clone(),
                 None => {
                     let name = e.fresh_item("SAMPLED_MEMBERSHIP");
-                    let step = (range.hi - range.lo) / f64::from(n);
-                    // The same grid as the loops' `x` (in f64: the f32 table is the f64
-                    // membership rounded once).
-                    let values = (0..n).map(|i| {
-                        let x = range.lo + (f64::from(i) + 0.5) * step;
-                        e.lit(shape.membership(x))
-                    });
-                    let values: Vec<TokenStream> = values.collect();
+                    // The engine's own table on the loops' grid (in f64: the f32 table is the
+                    // f64 membership rounded once).
+                    let values: Vec<TokenStream> = crate::engine::sampled::table(range, shape, n)
+                        .into_iter()
+                        .map(|m| e.lit(m))
+                        .collect();
                     e.statements
                         .push(quote!(const #name: [#ty; #n_lit] = [#(#values),*];));
                     tables.push((*t, name.clone()));
