@@ -379,15 +379,17 @@ fn an_allow_or_deny_on_one_copy_of_a_rule_applies_to_that_copy_only() {
     assert_eq!(lines, [9, 12]);
     assert!(duplicates[1].get("also").is_none());
     let sarif: serde_json::Value =
-        serde_json::from_str(&fcl_lang::lint::json::to_sarif(&reports)).unwrap();
+        serde_json::from_str(&fcl_lang::lint::json::to_sarif(&reports, &[])).unwrap();
     let result = sarif["runs"][0]["results"]
         .as_array()
         .unwrap()
         .iter()
         .find(|r| r["ruleId"] == "W0401")
         .unwrap();
+    // The label's place first, then the copies.
     let related = &result["relatedLocations"];
-    assert_eq!(related[1]["physicalLocation"]["region"]["startLine"], 12);
+    assert_eq!(related[0]["message"]["text"], "first concluded here");
+    assert_eq!(related[2]["physicalLocation"]["region"]["startLine"], 12);
 }
 
 #[test]

@@ -218,10 +218,13 @@ fn json_follows_the_documented_schema() {
     assert_eq!(d["labels"][0]["line"], 4);
     assert!(d["help"].is_string());
     assert_eq!(value["summary"]["warnings"], 1);
-    let sarif: serde_json::Value = serde_json::from_str(&json::to_sarif(&[check_source(
-        &SourceFile::new("c.fz", text),
-        &Options::default(),
-    )]))
+    let sarif: serde_json::Value = serde_json::from_str(&json::to_sarif(
+        &[check_source(
+            &SourceFile::new("c.fz", text),
+            &Options::default(),
+        )],
+        &[],
+    ))
     .expect("valid SARIF JSON");
     assert_eq!(sarif["version"], "2.1.0");
     assert_eq!(sarif["runs"][0]["results"][0]["ruleId"], "W0402");

@@ -133,3 +133,63 @@ fn explain_prints_codes_and_rejects_unknown_ones() {
     let out = fuzzc().args(["explain", "W1234"]).output().expect("runs");
     assert_eq!(out.status.code(), Some(64));
 }
+
+#[test]
+fn json_witnesses_are_numbers_that_eval_confirms() {
+    let out = fuzzc()
+        .args(["check", "--format", "json", GAP])
+        .output()
+        .expect("runs");
+    let v: serde_json::Value = serde_json::from_str(&stdout(&out)).expect("JSON");
+    let gap = v["files"][0]["diagnostics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|d| d["code"] == "W0101")
+        .expect("a gap");
+    let interval = &gap["region"][0]["intervals"][0];
+    assert_eq!(gap["region"][0]["input"], "x");
+    assert_eq!(
+        (interval["lo"].as_f64(), interval["hi"].as_f64()),
+        (Some(4.0), Some(6.0))
+    );
+    let witness = &gap["witness"][0];
+    assert_eq!(witness["input"], "x");
+    let x = witness["value"].as_f64().expect("a number");
+    assert!(x > 4.0 && x < 6.0);
+    let out = fuzzc()
+        .args(["eval", GAP, "-i", &format!("x={x}"), "--trace"])
+        .output()
+        .expect("runs");
+    assert!(stdout(&out).contains("no rule fired"), "{}", stdout(&out));
+}
+
+#[test]
+fn sarif_reports_an_unreadable_file_as_a_failed_invocation() {
+    let out = fuzzc()
+        .args([
+            "check",
+            "--format",
+            "sarif",
+            GAP,
+            "tests/lint/no such file#.fz",
+        ])
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&out)).expect("SARIF");
+    let invocation = &v["runs"][0]["invocations"][0];
+    assert_eq!(invocation["executionSuccessful"], false);
+    let note = &invocation["toolExecutionNotifications"][0];
+    assert_eq!(note["level"], "error");
+    assert_eq!(
+        note["locations"][0]["physicalLocation"]["artifactLocation"]["uri"],
+        "tests/lint/no%20such%20file%23.fz"
+    );
+    let result = &v["runs"][0]["results"][0];
+    let index = result["ruleIndex"].as_u64().expect("an index") as usize;
+    assert_eq!(
+        v["runs"][0]["tool"]["driver"]["rules"][index]["id"],
+        result["ruleId"]
+    );
+}

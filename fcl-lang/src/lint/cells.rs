@@ -11,6 +11,7 @@
 //! Cells whose terms are in the same classes behave the same in every rule, so they are grouped;
 //! coverage searches over groups, not cells.
 
+use super::Interval;
 use crate::ir::{Controller, Expr, Shape, Variable};
 
 /// The class of a degree: 0, strictly between 0 and 1, or 1. Sets of classes are bit masks.
@@ -189,41 +190,6 @@ impl InputCells {
             previous_kept = kept;
         }
         out
-    }
-}
-
-/// A run of cells: an interval with open or closed ends.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Interval {
-    /// Left end.
-    pub lo: f64,
-    /// Right end.
-    pub hi: f64,
-    /// Whether `lo` belongs to it.
-    pub closed_lo: bool,
-    /// Whether `hi` belongs to it.
-    pub closed_hi: bool,
-}
-
-impl Interval {
-    /// `[a, b)`-style text; a single point as `x = a`.
-    pub fn text(&self, name: &str) -> String {
-        if self.lo == self.hi {
-            format!("{name} = {}", super::num(self.lo))
-        } else {
-            format!(
-                "{name} in {}{}, {}{}",
-                if self.closed_lo { "[" } else { "(" },
-                super::num(self.lo),
-                super::num(self.hi),
-                if self.closed_hi { "]" } else { ")" }
-            )
-        }
-    }
-
-    /// A point inside.
-    pub fn witness(&self) -> f64 {
-        short_inside(self.lo, self.hi)
     }
 }
 

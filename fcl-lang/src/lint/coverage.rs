@@ -13,7 +13,7 @@
 use std::collections::HashMap;
 
 use super::cells::{hedge_classes, negate, strength, Analysis, Cell, FIRES, ONE, PARTIAL, ZERO};
-use super::{exact, list, num, Lint, LintCode};
+use super::{exact, list, num, Lint, LintCode, RegionPart};
 use crate::ir::{Controller, Expr, SNorm, TNorm};
 
 /// At most this many gap regions are reported per output (the rest are counted).
@@ -44,7 +44,8 @@ pub(crate) fn lint(c: &Controller, a: &Analysis) -> Vec<Lint> {
         let gaps = find_gaps(c, a, &rules);
         let total = gaps.len();
         for (shown, gap) in gaps.iter().take(REGIONS_SHOWN).enumerate() {
-            let region = region_text(c, a, gap);
+            let parts = region_parts(c, a, gap);
+            let region = region_text(&parts);
             let witness = gap_witness(c, a, gap);
             let at: Vec<String> = c
                 .inputs
@@ -85,7 +86,15 @@ pub(crate) fn lint(c: &Controller, a: &Analysis) -> Vec<Lint> {
                     output.variable.name,
                     num(default)
                 ))
-                .with_help(help),
+                .with_help(help)
+                .with_witness(
+                    c.inputs
+                        .iter()
+                        .zip(&witness)
+                        .map(|(v, x)| (v.name.clone(), *x))
+                        .collect(),
+                )
+                .with_region(parts),
             );
         }
     }
@@ -410,26 +419,37 @@ fn merge(a: &Analysis, mut boxes: Vec<GapBox>) -> Vec<GapBox> {
     }
 }
 
-/// `x in (1, 2] and y = 0`: the box's bounds, inputs that may be anything left out.
-fn region_text(c: &Controller, a: &Analysis, gap: &GapBox) -> String {
-    let parts: Vec<String> = gap
-        .iter()
+/// The box as intervals per input; inputs that may be anything are left out.
+fn region_parts(c: &Controller, a: &Analysis, gap: &GapBox) -> Vec<RegionPart> {
+    gap.iter()
         .enumerate()
         .filter_map(|(i, groups)| {
             let groups = groups.as_ref()?;
-            let runs = a.inputs[i].runs(|g| groups.contains(&g));
-            let name = &c.inputs[i].name;
-            let mut texts: Vec<String> = runs.iter().take(3).map(|r| r.text(name)).collect();
+            Some(RegionPart {
+                input: c.inputs[i].name.clone(),
+                intervals: a.inputs[i].runs(|g| groups.contains(&g)),
+            })
+        })
+        .collect()
+}
+
+/// `x in (1, 2], y = 0`: the box's bounds, inputs that may be anything left out.
+fn region_text(parts: &[RegionPart]) -> String {
+    let texts: Vec<String> = parts
+        .iter()
+        .map(|part| {
+            let runs = &part.intervals;
+            let mut texts: Vec<String> = runs.iter().take(3).map(|r| r.text(&part.input)).collect();
             if runs.len() > 3 {
                 texts.push(format!("{} more intervals", runs.len() - 3));
             }
-            Some(texts.join(" or "))
+            texts.join(" or ")
         })
         .collect();
-    if parts.is_empty() {
+    if texts.is_empty() {
         "any input".to_string()
     } else {
-        parts.join(", ")
+        texts.join(", ")
     }
 }
 

@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use super::{FileReport, LintCode};
+use super::{FileReport, LintCode, RegionPart};
 use crate::diag::{Code, Severity};
 use crate::span::{SourceFile, Span};
 
@@ -66,6 +66,23 @@ pub struct Entry {
     /// there are none.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub also: Vec<Location>,
+    /// Input values where the finding shows (`fuzzc eval` there confirms it), in input order;
+    /// left out when the lint has none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub witness: Vec<WitnessValue>,
+    /// The region of the input space the finding covers, per constrained input; left out when
+    /// the lint has none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub region: Vec<RegionPart>,
+}
+
+/// One input's value in a witness.
+#[derive(Debug, Clone, Serialize)]
+pub struct WitnessValue {
+    /// The input's name.
+    pub input: String,
+    /// Its value, printed in shortest round-trip form.
+    pub value: f64,
 }
 
 /// A span with 1-based line and column (in characters) of both ends, and its byte offsets.
@@ -128,6 +145,8 @@ fn entries(r: &FileReport) -> Vec<Entry> {
                 .collect(),
             help: d.help.clone(),
             also: Vec::new(),
+            witness: Vec::new(),
+            region: Vec::new(),
         })
         .collect();
     out.extend(r.lints.iter().map(|l| {
@@ -145,6 +164,15 @@ fn entries(r: &FileReport) -> Vec<Entry> {
                 .collect(),
             help: l.help.clone(),
             also: l.also.iter().map(|&s| location(f, s, "")).collect(),
+            witness: l
+                .witness
+                .iter()
+                .map(|(input, value)| WitnessValue {
+                    input: input.clone(),
+                    value: *value,
+                })
+                .collect(),
+            region: l.region.clone(),
         }
     }));
     out
@@ -178,11 +206,54 @@ pub fn to_json(files: &[FileReport]) -> String {
         .unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
 }
 
+/// A file that could not be read, for the SARIF log's tool notifications.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Unreadable {
+    /// The path as given.
+    pub path: String,
+    /// Why it could not be read.
+    pub reason: String,
+}
+
+/// Characters an RFC 3986 path keeps as they are; everything else is percent-encoded.
+fn keeps(b: u8) -> bool {
+    b.is_ascii_alphanumeric() || b"-._~/!$&'()*+,;=:@".contains(&b)
+}
+
+fn percent_encode(path: &str) -> String {
+    let mut out = String::with_capacity(path.len());
+    for b in path.bytes() {
+        if keeps(b) {
+            out.push(b as char);
+        } else {
+            out.push_str(&format!("%{b:02X}"));
+        }
+    }
+    out
+}
+
+/// A SARIF `artifactLocation` for a path as given: an absolute path becomes a `file://` URI,
+/// a relative one a relative reference against `%SRCROOT%` (the working directory).
+fn artifact_location(path: &str) -> serde_json::Value {
+    let slashed = path.replace('\\', "/");
+    if slashed.starts_with('/') {
+        serde_json::json!({ "uri": format!("file://{}", percent_encode(&slashed)) })
+    } else {
+        let relative = slashed.trim_start_matches("./");
+        // A first segment with a `:` would read as a URI scheme.
+        let relative = match relative.split('/').next() {
+            Some(first) if first.contains(':') => format!("./{relative}"),
+            _ => relative.to_string(),
+        };
+        serde_json::json!({ "uri": percent_encode(&relative), "uriBaseId": "%SRCROOT%" })
+    }
+}
+
 /// A SARIF `location` of a file and region.
-fn sarif_location(uri: &str, l: &Location) -> serde_json::Value {
-    serde_json::json!({
+fn sarif_location(path: &str, l: &Location) -> serde_json::Value {
+    let mut location = serde_json::json!({
         "physicalLocation": {
-            "artifactLocation": { "uri": uri },
+            "artifactLocation": artifact_location(path),
             "region": {
                 "startLine": l.line,
                 "startColumn": l.column,
@@ -190,35 +261,84 @@ fn sarif_location(uri: &str, l: &Location) -> serde_json::Value {
                 "endColumn": l.end_column,
             }
         }
-    })
+    });
+    if !l.label.is_empty() {
+        location["message"] = serde_json::json!({ "text": l.label });
+    }
+    location
 }
 
-/// A SARIF 2.1.0 log with one run, every code as a rule, every finding as a result.
-pub fn to_sarif(files: &[FileReport]) -> String {
+/// The working directory as a `file://` URI ending in `/`, the base of relative paths.
+fn source_root() -> Option<String> {
+    let dir = std::env::current_dir().ok()?;
+    let mut text = dir.to_str()?.replace('\\', "/");
+    if !text.starts_with('/') {
+        text.insert(0, '/');
+    }
+    if !text.ends_with('/') {
+        text.push('/');
+    }
+    Some(format!("file://{}", percent_encode(&text)))
+}
+
+/// The first paragraph of a long description, as one line.
+fn first_paragraph(text: &str) -> String {
+    text.split("\n\n")
+        .next()
+        .unwrap_or_default()
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The SARIF rule of every code: language errors, then lints, in code order.
+fn sarif_rules() -> Vec<serde_json::Value> {
     let mut rules: Vec<serde_json::Value> = Code::ALL
         .iter()
         .map(|c| {
+            let text = super::explain::error_text(*c);
             serde_json::json!({
                 "id": c.as_str(),
                 "shortDescription": { "text": super::explain::error_summary(*c) },
+                "fullDescription": { "text": first_paragraph(&text) },
+                "help": { "text": text },
                 "defaultConfiguration": { "level": "error" },
             })
         })
         .collect();
     rules.extend(LintCode::ALL.iter().map(|c| {
+        let text = super::explain::explain(c.as_str()).unwrap_or_default();
         serde_json::json!({
             "id": c.as_str(),
             "name": c.name(),
             "shortDescription": { "text": c.summary() },
+            "fullDescription": { "text": first_paragraph(super::explain::lint_text(*c)) },
+            "help": { "text": text },
             "defaultConfiguration": { "level": c.default_severity().as_str() },
         })
     }));
+    rules
+}
+
+/// Where a code is in [`sarif_rules`].
+fn rule_index(code: &str) -> Option<usize> {
+    Code::ALL
+        .iter()
+        .map(|c| c.as_str())
+        .chain(LintCode::ALL.iter().map(|c| c.as_str()))
+        .position(|c| c == code)
+}
+
+/// A SARIF 2.1.0 log with one run: every code as a rule, every finding as a result, and one
+/// invocation that failed when a file could not be read (each such file a notification).
+pub fn to_sarif(files: &[FileReport], unreadable: &[Unreadable]) -> String {
     let results: Vec<serde_json::Value> = files
         .iter()
         .flat_map(|r| {
             entries(r).into_iter().map(move |e| {
                 let mut result = serde_json::json!({
                     "ruleId": e.code,
+                    "ruleIndex": rule_index(e.code),
                     "level": e.severity,
                     "message": { "text": match &e.help {
                         Some(h) => format!("{} ({h})", e.message),
@@ -226,28 +346,92 @@ pub fn to_sarif(files: &[FileReport]) -> String {
                     } },
                     "locations": [sarif_location(&r.file.name, &e.primary)],
                 });
-                if !e.also.is_empty() {
-                    result["relatedLocations"] = e
-                        .also
-                        .iter()
-                        .map(|l| sarif_location(&r.file.name, l))
-                        .collect();
+                let related: Vec<serde_json::Value> = e
+                    .labels
+                    .iter()
+                    .chain(&e.also)
+                    .map(|l| sarif_location(&r.file.name, l))
+                    .collect();
+                if !related.is_empty() {
+                    result["relatedLocations"] = related.into();
+                }
+                if !e.witness.is_empty() || !e.region.is_empty() {
+                    result["properties"] = serde_json::json!({
+                        "witness": e.witness,
+                        "region": e.region,
+                    });
                 }
                 result
             })
         })
         .collect();
+    let notifications: Vec<serde_json::Value> = unreadable
+        .iter()
+        .map(|u| {
+            serde_json::json!({
+                "level": "error",
+                "message": { "text": format!("cannot read {}: {}", u.path, u.reason) },
+                "locations": [{ "physicalLocation": {
+                    "artifactLocation": artifact_location(&u.path),
+                } }],
+            })
+        })
+        .collect();
+    let mut run = serde_json::json!({
+        "tool": { "driver": {
+            "name": "fuzzc",
+            "version": env!("CARGO_PKG_VERSION"),
+            "informationUri": env!("CARGO_PKG_REPOSITORY"),
+            "rules": sarif_rules(),
+        } },
+        "invocations": [{
+            "executionSuccessful": unreadable.is_empty(),
+            "toolExecutionNotifications": notifications,
+        }],
+        "results": results,
+    });
+    if let Some(root) = source_root() {
+        run["originalUriBaseIds"] = serde_json::json!({ "%SRCROOT%": { "uri": root } });
+    }
     let log = serde_json::json!({
         "$schema": "https://json.schemastore.org/sarif-2.1.0.json",
         "version": "2.1.0",
-        "runs": [{
-            "tool": { "driver": {
-                "name": "fuzzc",
-                "version": env!("CARGO_PKG_VERSION"),
-                "rules": rules,
-            } },
-            "results": results,
-        }],
+        "runs": [run],
     });
     serde_json::to_string_pretty(&log).unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paths_become_uri_references() {
+        assert_eq!(
+            artifact_location("/tmp/a dir#1/gap file.fz")["uri"],
+            "file:///tmp/a%20dir%231/gap%20file.fz"
+        );
+        let relative = artifact_location("./rules/100%.fz");
+        assert_eq!(relative["uri"], "rules/100%25.fz");
+        assert_eq!(relative["uriBaseId"], "%SRCROOT%");
+        assert_eq!(artifact_location("c:x.fz")["uri"], "./c:x.fz");
+        assert_eq!(artifact_location("é.fz")["uri"], "%C3%A9.fz");
+    }
+
+    #[test]
+    fn every_code_has_a_rule_index() {
+        let rules = sarif_rules();
+        for code in Code::ALL
+            .iter()
+            .map(|c| c.as_str())
+            .chain(LintCode::ALL.iter().map(|c| c.as_str()))
+        {
+            let i = rule_index(code).unwrap();
+            assert_eq!(rules[i]["id"], code);
+            assert!(!rules[i]["fullDescription"]["text"]
+                .as_str()
+                .unwrap()
+                .is_empty());
+        }
+    }
 }

@@ -62,6 +62,10 @@ pub struct Lint {
     pub also: Vec<Span>,
     /// What is said under the help line: where the further places are.
     pub note: Option<String>,
+    /// Input values where the finding shows, in input order: a point to run `fuzzc eval` at.
+    pub witness: Vec<(String, f64)>,
+    /// The region of the input space the finding covers (inputs left out may be anything).
+    pub region: Vec<RegionPart>,
     /// Lints with equal keys are one finding at several places, merged into `also`.
     pub(crate) same_finding: Option<(Span, usize)>,
 }
@@ -80,6 +84,8 @@ impl Lint {
             controller: None,
             also: Vec::new(),
             note: None,
+            witness: Vec::new(),
+            region: Vec::new(),
             same_finding: None,
         }
     }
@@ -103,6 +109,18 @@ impl Lint {
     /// key are reported once, the others listed in [`Lint::also`].
     pub(crate) fn same_finding_as(mut self, key: (Span, usize)) -> Self {
         self.same_finding = Some(key);
+        self
+    }
+
+    /// Sets the witness: input values where the finding shows.
+    pub fn with_witness(mut self, witness: Vec<(String, f64)>) -> Self {
+        self.witness = witness;
+        self
+    }
+
+    /// Sets the region the finding covers.
+    pub fn with_region(mut self, region: Vec<RegionPart>) -> Self {
+        self.region = region;
         self
     }
 
@@ -141,6 +159,55 @@ impl Lint {
     pub fn emit(&self, file: &SourceFile, stream: &mut dyn WriteColor) -> std::io::Result<()> {
         self.rendered().emit(file, stream)
     }
+}
+
+/// An interval of one input, `[lo, hi)`-style, or the single point `lo == hi`.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Interval {
+    /// Left end.
+    pub lo: f64,
+    /// Right end.
+    pub hi: f64,
+    /// Whether `lo` belongs to it.
+    pub closed_lo: bool,
+    /// Whether `hi` belongs to it.
+    pub closed_hi: bool,
+}
+
+impl Interval {
+    /// `name in [a, b)`-style text, a single point as `name = a`; the bounds are printed short
+    /// unless that would make two different bounds look the same.
+    pub fn text(&self, name: &str) -> String {
+        if self.lo == self.hi {
+            return format!("{name} = {}", exact(self.lo));
+        }
+        let (mut lo, mut hi) = (num(self.lo), num(self.hi));
+        if lo == hi
+            || lo.parse::<f64>().is_ok_and(|l| l >= self.hi)
+            || hi.parse::<f64>().is_ok_and(|h| h <= self.lo)
+        {
+            (lo, hi) = (exact(self.lo), exact(self.hi));
+        }
+        format!(
+            "{name} in {}{lo}, {hi}{}",
+            if self.closed_lo { "[" } else { "(" },
+            if self.closed_hi { "]" } else { ")" }
+        )
+    }
+
+    /// A point inside, with as few decimals as possible.
+    pub fn witness(&self) -> f64 {
+        cells::short_inside(self.lo, self.hi)
+    }
+}
+
+/// The intervals one input takes in the region of a finding.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RegionPart {
+    /// The input's name.
+    pub input: String,
+    /// Its intervals, in increasing order.
+    pub intervals: Vec<Interval>,
 }
 
 /// What the command line says about codes: `--allow`, `--deny`, `--deny warnings`.

@@ -6,7 +6,7 @@
 //! vertices a piecewise-linear sum is linear, so its extremes are among those points.
 
 use super::cells::{Analysis, ZERO};
-use super::{list, num, Lint, LintCode};
+use super::{exact, list, num, Lint, LintCode, RegionPart};
 use crate::ir::{Controller, Variable};
 
 /// Evenly spaced points for the partition quality notes.
@@ -48,12 +48,17 @@ pub(crate) fn lint(c: &Controller, a: &Analysis) -> Vec<Lint> {
                 .with_primary(format!(
                     "at {} = {} no proposition about `{}` is true at all",
                     v.name,
-                    num(first.witness()),
+                    exact(first.witness()),
                     v.name
                 ))
                 .with_help(
                     "widen the neighbouring terms until they overlap, or add a term for the hole",
-                ),
+                )
+                .with_witness(vec![(v.name.clone(), first.witness())])
+                .with_region(vec![RegionPart {
+                    input: v.name.clone(),
+                    intervals: holes.clone(),
+                }]),
             );
         }
         found.extend(quality(v, &holes));
@@ -79,7 +84,7 @@ fn grid(v: &Variable) -> Vec<f64> {
     xs
 }
 
-fn quality(v: &Variable, holes: &[super::cells::Interval]) -> Vec<Lint> {
+fn quality(v: &Variable, holes: &[super::Interval]) -> Vec<Lint> {
     let mut found = Vec::new();
     let xs = grid(v);
     let m: Vec<Vec<f64>> = v
@@ -117,7 +122,8 @@ fn quality(v: &Variable, holes: &[super::cells::Interval]) -> Vec<Lint> {
                 "no term is clearly true there; widen the terms so neighbours cross near 0.5"
             } else {
                 "several terms are strongly true at once; narrow them or remove a redundant one"
-            }),
+            })
+            .with_witness(vec![(v.name.clone(), xs[i])]),
         );
     }
     // Neighbours in the order of their peaks (the middle of where each term is highest).
@@ -190,7 +196,8 @@ fn quality(v: &Variable, holes: &[super::cells::Interval]) -> Vec<Lint> {
                 .with_help(
                     "terms that are true together cannot tell inputs apart; move them apart or \
                      merge them",
-                ),
+                )
+                .with_witness(vec![(v.name.clone(), at)]),
             );
         }
     }

@@ -4,9 +4,10 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use fcl_lang::diag::Severity;
+use fcl_lang::lint::json::Unreadable;
 use fcl_lang::lint::{self, FileReport, Options};
 
-use crate::common::{read, stderr_stream, EXIT_ERRORS, EXIT_USAGE};
+use crate::common::{read_or_reason, stderr_stream, EXIT_ERRORS, EXIT_USAGE};
 
 /// Exit code when a lint is denied (`--deny warnings`, `--deny CODE`, `// fuzzc: deny(...)`).
 const EXIT_DENIED: u8 = 1;
@@ -70,20 +71,26 @@ pub fn run(args: &Args) -> ExitCode {
             return ExitCode::from(EXIT_USAGE);
         }
     }
-    let mut unreadable = false;
+    let mut unreadable: Vec<Unreadable> = Vec::new();
     let mut reports: Vec<FileReport> = Vec::new();
     for path in &args.files {
-        match read(path) {
+        match read_or_reason(path) {
             Ok(file) => reports.push(lint::check_source(&file, &options)),
-            Err(_) => unreadable = true,
+            Err(reason) => {
+                errln!("error: cannot read {}: {reason}", path.display());
+                unreadable.push(Unreadable {
+                    path: path.display().to_string(),
+                    reason,
+                });
+            }
         }
     }
     match args.format {
         Format::Human => print_human(&reports),
         Format::Json => outln!("{}", lint::json::to_json(&reports)),
-        Format::Sarif => outln!("{}", lint::json::to_sarif(&reports)),
+        Format::Sarif => outln!("{}", lint::json::to_sarif(&reports, &unreadable)),
     }
-    if unreadable || reports.iter().any(|r| !r.errors.is_empty()) {
+    if !unreadable.is_empty() || reports.iter().any(|r| !r.errors.is_empty()) {
         ExitCode::from(EXIT_ERRORS)
     } else if reports.iter().any(|r| r.count(Severity::Error) > 0) {
         ExitCode::from(EXIT_DENIED)

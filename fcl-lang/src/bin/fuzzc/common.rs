@@ -35,10 +35,15 @@ pub fn flush_stderr(stream: &mut BufferedStandardStream) {
 
 /// Reads a file (or standard input for `-`) as UTF-8 text, printing the reason on failure.
 pub fn read(path: &Path) -> Result<SourceFile, ExitCode> {
-    let fail = |why: String| {
+    read_or_reason(path).map_err(|why| {
         errln!("error: cannot read {}: {why}", path.display());
         ExitCode::from(EXIT_ERRORS)
-    };
+    })
+}
+
+/// Reads a file (or standard input for `-`) as UTF-8 text, or says why it cannot.
+pub fn read_or_reason(path: &Path) -> Result<SourceFile, String> {
+    let fail = |why: String| why;
     if path.is_dir() {
         return Err(fail("it is a directory, not a rule file".to_string()));
     }

@@ -126,23 +126,53 @@ fn point(controller: &Controller, args: &Args) -> ExitCode {
             }
         }
         if let Ok(evaluation) = engine.eval_traced(&x) {
-            for (i, (rule, strength)) in controller
-                .rules
-                .iter()
-                .zip(&evaluation.rule_strengths)
-                .enumerate()
-            {
-                let text = fcl_lang::display::rule_text(controller, rule);
-                outln!("rule {:>3}  {strength:.6}  {text}", i + 1);
-            }
-            for (o, terms) in controller.outputs.iter().zip(&evaluation.term_activations) {
-                for (t, a) in o.variable.terms.iter().zip(terms) {
-                    outln!("{}.{} activation {a:.6}", o.variable.name, t.name);
-                }
-            }
+            trace(controller, &x, &evaluation);
         }
     }
     ExitCode::SUCCESS
+}
+
+/// The inputs' memberships (at the clamped value), each rule's strength, each output term's
+/// activation, and which outputs fell back to their default because nothing fired.
+fn trace(controller: &Controller, x: &[f64], evaluation: &fcl_lang::engine::Evaluation) {
+    for (v, &value) in controller.inputs.iter().zip(x) {
+        let at = value.clamp(v.range.lo, v.range.hi);
+        let clamped = if at == value {
+            String::new()
+        } else {
+            format!(" (clamped from {value})")
+        };
+        for t in &v.terms {
+            outln!(
+                "{}.{} membership {:.6} at {} = {at}{clamped}",
+                v.name,
+                t.name,
+                t.shape.membership(at),
+                v.name
+            );
+        }
+    }
+    for (i, (rule, strength)) in controller
+        .rules
+        .iter()
+        .zip(&evaluation.rule_strengths)
+        .enumerate()
+    {
+        let text = fcl_lang::display::rule_text(controller, rule);
+        outln!("rule {:>3}  {strength:.6}  {text}", i + 1);
+    }
+    for (o, terms) in controller.outputs.iter().zip(&evaluation.term_activations) {
+        for (t, a) in o.variable.terms.iter().zip(terms) {
+            outln!("{}.{} activation {a:.6}", o.variable.name, t.name);
+        }
+        if terms.iter().all(|a| *a == 0.0) {
+            outln!(
+                "{}: no rule fired, so it is its default {}",
+                o.variable.name,
+                o.default
+            );
+        }
+    }
 }
 
 /// Every row of the CSV at `path`, evaluated; the results as CSV on standard output.
