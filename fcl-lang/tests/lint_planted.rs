@@ -121,26 +121,22 @@ fn has(report: &FileReport, code: LintCode) -> bool {
     report.lints.iter().any(|l| l.code == code)
 }
 
-/// The witness of every W0101, parsed from its help line: `no rule fires at x0 = 1, x1 = 2.5; ...`.
+/// The witness of every W0101, from its structured field (the help line names the same point).
 fn witnesses(report: &FileReport, inputs: usize) -> Vec<Vec<f64>> {
     report
         .lints
         .iter()
         .filter(|l| l.code == LintCode::CoverageGap)
         .map(|l| {
-            let help = l.help.as_deref().expect("a help line");
-            let at = help
-                .strip_prefix("no rule fires at ")
-                .and_then(|h| h.split(';').next())
-                .expect("a witness");
             let mut x = vec![f64::NAN; inputs];
-            for part in at.replace(" and ", ", ").split(", ") {
-                let (name, value) = part.split_once(" = ").expect("name = value");
+            for (name, value) in &l.witness {
                 let i: usize = name
                     .trim_start_matches('x')
                     .parse()
                     .expect("an input index");
-                x[i] = value.parse().expect("a number");
+                x[i] = *value;
+                let help = l.help.as_deref().expect("a help line");
+                assert!(help.contains(&format!("{name} = {value}")), "{help}");
             }
             x
         })

@@ -16,6 +16,12 @@ pub enum LintCode {
     NeverFires,
     /// W0103: a conclusion `with 0`, which never contributes.
     ZeroWeight,
+    /// W0104: a rule whose condition is 1 for every input.
+    AlwaysFires,
+    /// W0105: inputs where an output is decided by rules firing below a threshold.
+    WeakDecision,
+    /// N0106: coverage decided by probing, where the cell analysis cannot be exact.
+    CoverageApproximate,
     /// W0201: points of an input's range where every term is 0.
     PartitionHole,
     /// W0202: a term that never reaches full membership inside its variable's range.
@@ -65,10 +71,13 @@ pub const MAX_RULES: usize = 1000;
 
 impl LintCode {
     /// Every lint code, in code order.
-    pub const ALL: [LintCode; 23] = [
+    pub const ALL: [LintCode; 26] = [
         LintCode::CoverageGap,
         LintCode::NeverFires,
         LintCode::ZeroWeight,
+        LintCode::AlwaysFires,
+        LintCode::WeakDecision,
+        LintCode::CoverageApproximate,
         LintCode::PartitionHole,
         LintCode::TermOutsideRange,
         LintCode::OutputTermClipped,
@@ -138,6 +147,21 @@ impl LintCode {
                 "W0103",
                 "zero-weight",
                 "a conclusion with weight 0 never contributes",
+            ),
+            LintCode::AlwaysFires => (
+                "W0104",
+                "always-fires",
+                "a rule whose condition is 1 for every input",
+            ),
+            LintCode::WeakDecision => (
+                "W0105",
+                "weak-decision",
+                "inputs where an output is decided only by rules firing below a threshold",
+            ),
+            LintCode::CoverageApproximate => (
+                "N0106",
+                "coverage-approximate",
+                "an output whose coverage was decided by probing, so a small gap can be missed",
             ),
             LintCode::PartitionHole => (
                 "W0201",

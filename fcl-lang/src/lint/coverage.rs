@@ -1,4 +1,5 @@
-//! W0101 (inputs where no rule concluding an output fires) and W0102 (rules that never fire).
+//! W0101 (inputs where no rule concluding an output fires), W0102 (rules that never fire) and
+//! W0104 (rules that always fire at 1).
 //!
 //! Both search the product of the inputs' cell groups ([`super::cells`]) depth first. At each
 //! node every live rule's condition is evaluated over classes (`Zero`, `Partial`, `One`) with
@@ -23,9 +24,24 @@ const MAX_BOXES: usize = 20_000;
 /// Probe points per cell where classes cannot decide.
 const PROBES: usize = 3;
 
-/// W0101 for every output, then W0102 for every rule.
-pub(crate) fn lint(c: &Controller, a: &Analysis) -> Vec<Lint> {
+/// What the search found for one output.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Coverage {
+    /// No rule concludes it (W0303's business).
+    Unconcluded,
+    /// A gap, reported as W0101.
+    Gap,
+    /// No gap, decided by classes alone: exact.
+    Covered,
+    /// No gap found, but this many boxes were decided by probing a few points.
+    Probed(usize),
+}
+
+/// W0101 for every output, then W0102 and W0104 for every rule; and per output what the
+/// coverage search could decide.
+pub(crate) fn lint(c: &Controller, a: &Analysis) -> (Vec<Lint>, Vec<Coverage>) {
     let mut found = Vec::new();
+    let mut coverage = Vec::with_capacity(c.outputs.len());
     for (o, output) in c.outputs.iter().enumerate() {
         let rules: Vec<usize> = c
             .rules
@@ -39,9 +55,15 @@ pub(crate) fn lint(c: &Controller, a: &Analysis) -> Vec<Lint> {
             .map(|(i, _)| i)
             .collect();
         if rules.is_empty() {
+            coverage.push(Coverage::Unconcluded);
             continue; // W0303 (no rule concludes it) says it better.
         }
-        let gaps = find_gaps(c, a, &rules);
+        let (gaps, probed) = find_gaps(c, a, &rules);
+        coverage.push(match (gaps.is_empty(), probed) {
+            (false, _) => Coverage::Gap,
+            (true, 0) => Coverage::Covered,
+            (true, n) => Coverage::Probed(n),
+        });
         let total = gaps.len();
         for (shown, gap) in gaps.iter().take(REGIONS_SHOWN).enumerate() {
             let parts = region_parts(c, a, gap);
@@ -99,6 +121,24 @@ pub(crate) fn lint(c: &Controller, a: &Analysis) -> Vec<Lint> {
         }
     }
     for (i, rule) in c.rules.iter().enumerate() {
+        if always_one(c, a, i) {
+            found.push(
+                Lint::new(
+                    LintCode::AlwaysFires,
+                    format!(
+                        "rule {} always fires at 1: its condition is 1 for every input",
+                        i + 1
+                    ),
+                    rule.antecedent.span(),
+                )
+                .with_primary("1 everywhere in the inputs' ranges")
+                .with_help(
+                    "its conclusion is added at full strength to every result, like a constant \
+                     bias; check the `not`s and `or`s (`x is not a or x is not b` with a, b \
+                     disjoint is always 1), or allow W0104 with a reason if a bias is meant",
+                ),
+            );
+        }
         if !can_fire(c, a, i) {
             found.push(
                 Lint::new(
@@ -117,7 +157,7 @@ pub(crate) fn lint(c: &Controller, a: &Analysis) -> Vec<Lint> {
             );
         }
     }
-    found
+    (found, coverage)
 }
 
 /// A box of the input space: per input, the groups it may be in (`None`: anywhere).
@@ -130,10 +170,13 @@ struct Search<'a> {
     order: Vec<usize>,
     assign: Vec<Option<usize>>,
     gaps: Vec<Vec<Option<usize>>>,
+    /// Leaves that classes could not decide and probes decided.
+    probed: usize,
 }
 
-/// Every gap of the rules `rules`, merged into boxes, in input order.
-fn find_gaps(c: &Controller, a: &Analysis, rules: &[usize]) -> Vec<GapBox> {
+/// Every gap of the rules `rules`, merged into boxes, in input order, and how many boxes were
+/// decided by probing.
+fn find_gaps(c: &Controller, a: &Analysis, rules: &[usize]) -> (Vec<GapBox>, usize) {
     let mut mentioned = vec![false; c.inputs.len()];
     for &r in rules {
         mark_inputs(&c.rules[r].antecedent, &mut mentioned);
@@ -145,14 +188,16 @@ fn find_gaps(c: &Controller, a: &Analysis, rules: &[usize]) -> Vec<GapBox> {
         order,
         assign: vec![None; c.inputs.len()],
         gaps: Vec::new(),
+        probed: 0,
     };
     search.run(0, rules);
+    let probed = search.probed;
     let boxes: Vec<GapBox> = search
         .gaps
         .into_iter()
         .map(|g| g.into_iter().map(|x| x.map(|g| vec![g])).collect())
         .collect();
-    merge(a, boxes)
+    (merge(a, boxes), probed)
 }
 
 fn mark_inputs(e: &Expr, mentioned: &mut [bool]) {
@@ -186,6 +231,7 @@ impl Search<'_> {
             return;
         }
         if depth == self.order.len() {
+            self.probed += 1;
             if !self.probe_fires(&next) {
                 self.gaps.push(self.assign.clone());
             }
@@ -355,8 +401,48 @@ fn can_fire(c: &Controller, a: &Analysis, r: usize) -> bool {
         order,
         assign: vec![None; c.inputs.len()],
         gaps: Vec::new(),
+        probed: 0,
     };
     fires_somewhere(&mut search, 0, r)
+}
+
+/// Whether rule `r`'s condition is 1 at every input: the same search, failing at the first box
+/// where it may be below 1. Only where classes decide it (exact terms, operators whose result
+/// classes decide), so a rule this reports is certain to be 1 everywhere.
+fn always_one(c: &Controller, a: &Analysis, r: usize) -> bool {
+    let mut mentioned = vec![false; c.inputs.len()];
+    mark_inputs(&c.rules[r].antecedent, &mut mentioned);
+    let exact = (0..c.inputs.len()).all(|i| !mentioned[i] || a.inputs[i].exact);
+    let order: Vec<usize> = (0..c.inputs.len()).filter(|&i| mentioned[i]).collect();
+    let mut search = Search {
+        c,
+        a,
+        order,
+        assign: vec![None; c.inputs.len()],
+        gaps: Vec::new(),
+        probed: 0,
+    };
+    exact && one_everywhere(&mut search, 0, r)
+}
+
+fn one_everywhere(s: &mut Search<'_>, depth: usize, r: usize) -> bool {
+    let set = classes(s.c, s.a, &s.assign, &s.c.rules[r].antecedent);
+    if set == ONE {
+        return true;
+    }
+    if set & ONE == 0 || depth == s.order.len() {
+        return false;
+    }
+    let input = s.order[depth];
+    for g in 0..s.a.inputs[input].groups.len() {
+        s.assign[input] = Some(g);
+        if !one_everywhere(s, depth + 1, r) {
+            s.assign[input] = None;
+            return false;
+        }
+    }
+    s.assign[input] = None;
+    true
 }
 
 fn fires_somewhere(s: &mut Search<'_>, depth: usize, r: usize) -> bool {

@@ -25,6 +25,42 @@ gives the region's bounds and the help a witness point where no rule fires.\n\n\
 In the example below, no rule fires for x in [4, 6]. Widen `low` or `high`, add a term for the middle, or, if the \
 default is what you want there, allow the lint with a reason."
         }
+        LintCode::AlwaysFires => {
+            "A rule whose condition is 1 for every input in the ranges: its conclusion is added at \
+full strength to every result, as a constant bias. The usual cause is an `or` of negations of \
+terms that never overlap (`x is not low or x is not high` with `low` and `high` disjoint: at \
+every x one of them is 0, so its negation is 1), or a term that is 1 across its whole range. \
+The search is the coverage search's: it is exact for piecewise-linear terms and reports only \
+rules certain to be 1 everywhere, so inputs with curved terms are not checked.\n\n\
+Fix the condition (often `and` was meant), or allow the lint with a reason if a bias rule is \
+intended."
+        }
+        LintCode::WeakDecision => {
+            "Inputs where an output is decided only by conclusions of tiny degree: the strongest \
+rule concluding it fires below a threshold (0.01 by default; `--weak-below X` on the command \
+line, 0 turns the lint off), though not at 0 (that is W0101). Curved terms are never 0, so a \
+missing table cell or an uncovered corner is not a gap but is decided by the terms' far tails: \
+the output there jumps with the slightest change of the input, and noise decides it. The degree \
+is the firing strength times the conclusion's weight.\n\n\
+The search covers a grid of each input's term breakpoints, the midpoints between them, the \
+range ends and evenly spaced points for curved terms (thinned to a fixed budget of rule \
+evaluations on large rule bases), then descends along each input from the weakest grid point. \
+The message gives the point found, so every finding is true (`fuzzc eval --trace` there shows \
+the rules' strengths); a weak spot narrower than the grid can be missed. Outputs with a W0101 \
+gap are not searched.\n\n\
+Add the missing rule or cell, widen the terms, or allow the lint with a reason."
+        }
+        LintCode::CoverageApproximate => {
+            "With `and = lukasiewicz` or `nilpotent`, or `or = bounded_sum` or `nilpotent_max`, \
+whether a rule fires can depend on the degrees and not only on which terms are 0, partial or \
+1, so the exact cell analysis of W0101 cannot decide some boxes of the input space. Those boxes \
+are probed at a few points each, and the whole space is searched as for W0105; a point found \
+where no rule fires is reported as W0101 with that point. When neither finds a gap, this note \
+says that the absence of W0101 is not a proof: a gap smaller than the probes' spacing can be \
+missed. It names how many boxes were probed and the weakest point found.\n\n\
+`and = min` and `or = max` (or any operators whose result is 0 only when an operand is) make \
+the analysis exact; otherwise allow the note with a reason once the weakest point is acceptable."
+        }
         LintCode::NeverFires => {
             "A rule whose condition is 0 for every input in the ranges: it never contributes. \
 Typical causes are `and` between two terms of one input that do not overlap, or a term that \
@@ -154,6 +190,9 @@ pub fn lint_example(code: LintCode) -> Option<&'static str> {
         LintCode::CoverageGap => include_str!("examples/W0101.fz"),
         LintCode::NeverFires => include_str!("examples/W0102.fz"),
         LintCode::ZeroWeight => include_str!("examples/W0103.fz"),
+        LintCode::AlwaysFires => include_str!("examples/W0104.fz"),
+        LintCode::WeakDecision => include_str!("examples/W0105.fz"),
+        LintCode::CoverageApproximate => include_str!("examples/N0106.fz"),
         LintCode::PartitionHole => include_str!("examples/W0201.fz"),
         LintCode::TermOutsideRange => include_str!("examples/W0202.fz"),
         LintCode::OutputTermClipped => include_str!("examples/W0203.fz"),

@@ -23,12 +23,14 @@ pub mod codes;
 mod coverage;
 pub mod explain;
 pub mod json;
+mod normal;
 mod operators;
 mod partition;
 mod repeats;
 mod rules;
 mod tables;
 mod terms;
+pub mod weak;
 
 use codespan_reporting::term::termcolor::WriteColor;
 
@@ -210,9 +212,12 @@ pub struct RegionPart {
     pub intervals: Vec<Interval>,
 }
 
-/// What the command line says about codes: `--allow`, `--deny`, `--deny warnings`.
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
+/// What the command line says about codes: `--allow`, `--deny`, `--deny warnings`, and the
+/// threshold of W0105.
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Options {
+    /// W0105's threshold (`--weak-below`); `None` is [`weak::DEFAULT_THRESHOLD`], 0 turns it off.
+    pub weak_below: Option<f64>,
     /// Codes never reported.
     pub allow: Vec<LintCode>,
     /// Codes reported as errors.
@@ -352,7 +357,7 @@ pub fn check_source(file: &SourceFile, options: &Options) -> FileReport {
     }
     let mut found = Vec::new();
     for (controller, ast) in controllers.iter().zip(&syntax.controllers) {
-        found.extend(lint_controller(controller, ast));
+        found.extend(lint_controller_with(controller, ast, options));
     }
     let lints = repeats::merge(file, allow::apply(file, &syntax, found, options));
     report(file, Vec::new(), lints)
@@ -368,9 +373,24 @@ fn report(file: &SourceFile, errors: Vec<Diagnostic>, lints: Vec<Lint>) -> FileR
 
 /// Every lint over one controller (before allow/deny), with the controller's name attached.
 pub fn lint_controller(controller: &Controller, syntax: &ast::Controller) -> Vec<Lint> {
+    lint_controller_with(controller, syntax, &Options::default())
+}
+
+/// [`lint_controller`] with the thresholds of `options`.
+pub fn lint_controller_with(
+    controller: &Controller,
+    syntax: &ast::Controller,
+    options: &Options,
+) -> Vec<Lint> {
     let mut found = Vec::new();
     let analysis = cells::Analysis::new(controller);
-    found.extend(coverage::lint(controller, &analysis));
+    let (coverage_lints, coverage) = coverage::lint(controller, &analysis);
+    found.extend(coverage_lints);
+    found.extend(weak::lint(
+        controller,
+        &coverage,
+        options.weak_below.unwrap_or(weak::DEFAULT_THRESHOLD),
+    ));
     found.extend(partition::lint(controller, &analysis));
     found.extend(terms::lint(controller));
     found.extend(rules::lint(controller));

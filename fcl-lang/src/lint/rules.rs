@@ -1,19 +1,22 @@
 //! Rules against each other: duplicates (W0401), contradictions (W0402), subsumed rules
 //! (W0403); and rules on their own: zero weights (W0103), too many rules (W0502).
 //!
-//! Conditions are compared in a canonical form: `and`/`or` chains flattened and sorted (every
-//! t-norm and s-norm of the language is commutative and associative), double `not` removed.
+//! Conditions are compared in a canonical form up to logical equivalence ([`normal`]).
 
 use std::collections::{HashMap, HashSet};
 
-use super::{Lint, LintCode, MAX_RULES};
+use super::{normal, Lint, LintCode, MAX_RULES};
 use crate::display::rule_text;
-use crate::ir::{Aggregation, Controller, Expr, Hedge, OutputId, Rule};
+use crate::ir::{Aggregation, Controller, Expr, OutputId, Rule};
 
 /// All lints of this module.
 pub(crate) fn lint(c: &Controller) -> Vec<Lint> {
     let mut found = Vec::new();
-    let keys: Vec<String> = c.rules.iter().map(|r| key(&r.antecedent)).collect();
+    let keys: Vec<String> = c
+        .rules
+        .iter()
+        .map(|r| normal::key(c, &r.antecedent))
+        .collect();
     found.extend(same_condition(c, &keys));
     if c.operators.aggregation == Aggregation::Max {
         found.extend(subsumed(c, &keys));
@@ -54,43 +57,6 @@ pub(crate) fn lint(c: &Controller) -> Vec<Lint> {
     found
 }
 
-/// The canonical text of a condition.
-fn key(e: &Expr) -> String {
-    match e {
-        Expr::Is {
-            input,
-            hedges,
-            term,
-            ..
-        } => {
-            let h: String = hedges
-                .iter()
-                .map(|h| match h {
-                    Hedge::Not => 'n',
-                    Hedge::Very => 'v',
-                    Hedge::Somewhat => 's',
-                    Hedge::Extremely => 'e',
-                })
-                .collect();
-            format!("{}.{h}.{}", input.0, term.0)
-        }
-        Expr::And(..) => chain(e, true),
-        Expr::Or(..) => chain(e, false),
-        Expr::Not(inner, _) => match &**inner {
-            Expr::Not(twice, _) => key(twice),
-            other => format!("!({})", key(other)),
-        },
-    }
-}
-
-fn chain(e: &Expr, and: bool) -> String {
-    let mut parts = Vec::new();
-    flatten(e, and, &mut parts);
-    let mut keys: Vec<String> = parts.into_iter().map(key).collect();
-    keys.sort();
-    format!("{}({})", if and { "&" } else { "|" }, keys.join(","))
-}
-
 fn flatten<'e>(e: &'e Expr, and: bool, out: &mut Vec<&'e Expr>) {
     match (e, and) {
         (Expr::And(items, _), true) | (Expr::Or(items, _), false) => {
@@ -120,6 +86,13 @@ fn same_condition(c: &Controller, keys: &[String]) -> Vec<Lint> {
                 continue;
             };
             let p = &c.rules[i].consequents[k];
+            let same_text = crate::display::expr_text(c, &rule.antecedent)
+                == crate::display::expr_text(c, &c.rules[i].antecedent);
+            let condition = if same_text {
+                "same condition"
+            } else {
+                "an equivalent condition"
+            };
             let original = described
                 .entry(i)
                 .or_insert_with(|| describe(c, i, &c.rules[i]));
@@ -135,7 +108,7 @@ fn same_condition(c: &Controller, keys: &[String]) -> Vec<Lint> {
                     ),
                     q.span,
                 )
-                .with_primary("same condition, same conclusion")
+                .with_primary(format!("{condition}, same conclusion"))
                 .with_label(p.span, "first concluded here")
                 .with_help(if c.operators.aggregation == Aggregation::Max {
                     "delete one of the two; with `aggregation = max` the copy changes nothing"
@@ -156,7 +129,7 @@ fn same_condition(c: &Controller, keys: &[String]) -> Vec<Lint> {
                     ),
                     q.span,
                 )
-                .with_primary("same condition, different term")
+                .with_primary(format!("{condition}, different term"))
                 .with_label(p.span, "the other conclusion")
                 .with_help(
                     "the output lands between the two terms; keep the one you mean, or make the \
@@ -178,10 +151,7 @@ fn conjunction(e: &Expr) -> Option<Vec<String>> {
     flatten(e, true, &mut parts);
     let mut keys = Vec::with_capacity(parts.len());
     for p in parts {
-        if !matches!(p, Expr::Is { .. }) {
-            return None;
-        }
-        keys.push(key(p));
+        keys.push(normal::atom(p)?);
     }
     keys.sort();
     keys.dedup();

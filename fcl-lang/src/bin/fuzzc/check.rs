@@ -42,14 +42,28 @@ pub struct Args {
     /// Report a lint as an error (exit 1): a code, a name, `warnings` or `notes`.
     #[arg(long, short = 'D', value_name = "CODE")]
     deny: Vec<String>,
+    /// W0105's threshold: report outputs decided only by conclusions weaker than this
+    /// somewhere (default 0.01; 0 turns W0105 off).
+    #[arg(long, value_name = "X", value_parser = parse_threshold)]
+    weak_below: Option<f64>,
     /// Output format.
     #[arg(long, value_enum, default_value = "human")]
     format: Format,
 }
 
+fn parse_threshold(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(x) if (0.0..=1.0).contains(&x) => Ok(x),
+        _ => Err(format!("`{text}` is not a degree from 0 to 1")),
+    }
+}
+
 /// Checks and lints every file, prints the findings, returns 0, 1 or 2.
 pub fn run(args: &Args) -> ExitCode {
-    let mut options = Options::default();
+    let mut options = Options {
+        weak_below: args.weak_below,
+        ..Options::default()
+    };
     for (what, add) in args
         .allow
         .iter()
