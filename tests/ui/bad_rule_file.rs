@@ -5,5 +5,7 @@ use fuzzy_macros::fuzzy_controller;
 fuzzy_controller!(Heater = "../../../../tests/ui/bad.fz");
 
 fn main() {
-    let _ = Heater::eval(&HeaterInput::default());
+    // The stub keeps the real fields, so these uses raise no errors of their own.
+    let out = Heater::eval(&HeaterInput { temperature: 20.0 });
+    let _ = out.power;
 }

@@ -451,18 +451,48 @@ pub fn compile_error(message: &str) -> TokenStream {
 /// A stub of the items the macro would have generated, emitted beside a `compile_error!` so
 /// that uses of the type do not add a cascade of "not found" errors.
 pub fn stub(type_name: &str, visibility: &TokenStream) -> TokenStream {
+    stub_with_fields(type_name, visibility, &[], &[], Float::F64)
+}
+
+/// [`stub`] whose input and output structs have the controller's fields (names that are not
+/// Rust identifiers left out), so that the uses of the type raise no errors of their own after
+/// a rule-file error.
+pub fn stub_with_fields(
+    type_name: &str,
+    visibility: &TokenStream,
+    inputs: &[&str],
+    outputs: &[&str],
+    float: Float,
+) -> TokenStream {
     let Some(ty) = syn_free_ident(type_name) else {
         return TokenStream::new();
     };
     let input_ty = format_ident!("{}Input", ty);
     let output_ty = format_ident!("{}Output", ty);
+    let float = match float {
+        Float::F64 => quote!(f64),
+        Float::F32 => quote!(f32),
+    };
+    let fields = |names: &[&str]| -> Vec<Ident> {
+        let mut seen: Vec<Ident> = Vec::new();
+        for name in names {
+            if let Some(id) = syn_free_ident(name) {
+                if !seen.contains(&id) {
+                    seen.push(id);
+                }
+            }
+        }
+        seen
+    };
+    let input_fields = fields(inputs);
+    let output_fields = fields(outputs);
     quote! {
         #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
         #visibility struct #ty;
         #[derive(Debug, Clone, Copy, PartialEq, Default)]
-        #visibility struct #input_ty;
+        #visibility struct #input_ty { #( pub #input_fields: #float, )* }
         #[derive(Debug, Clone, Copy, PartialEq, Default)]
-        #visibility struct #output_ty;
+        #visibility struct #output_ty { #( pub #output_fields: #float, )* }
         impl #ty {
             /// Stub: the rule file did not compile.
             pub fn eval(_: &#input_ty) -> #output_ty {

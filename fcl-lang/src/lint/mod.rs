@@ -363,6 +363,30 @@ pub fn check_source(file: &SourceFile, options: &Options) -> FileReport {
     report(file, Vec::new(), lints)
 }
 
+/// The lints of one controller of a file that compiles, after the file's allow/deny comments
+/// and `options`: what `fuzzy_controller!` reports for the controller it expands. Lints about
+/// the comments themselves (W09xx) are left to `fuzzc check`, which sees every controller.
+/// `None` when the file does not compile or has no such controller.
+pub fn check_controller(file: &SourceFile, name: &str, options: &Options) -> Option<Vec<Lint>> {
+    let syntax = crate::parse::parse(file).ok()?;
+    let (controllers, errors) = crate::lower::lower(&syntax);
+    if !errors.is_empty() || !crate::check::check(&controllers).is_empty() {
+        return None;
+    }
+    let (controller, ast) = controllers
+        .iter()
+        .zip(&syntax.controllers)
+        .find(|(c, _)| c.name == name)?;
+    let found = lint_controller_with(controller, ast, options);
+    let lints = repeats::merge(file, allow::apply(file, &syntax, found, options));
+    Some(
+        lints
+            .into_iter()
+            .filter(|l| l.controller.as_deref() == Some(name))
+            .collect(),
+    )
+}
+
 fn report(file: &SourceFile, errors: Vec<Diagnostic>, lints: Vec<Lint>) -> FileReport {
     FileReport {
         file: file.clone(),
