@@ -9,73 +9,73 @@ use crate::span::{SourceFile, Span};
 /// Stable codes for every error the front end reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Code {
-    /// E0001: the text does not follow the grammar.
+    /// FZE0001: the text does not follow the grammar.
     Syntax,
-    /// E0101: two controllers in one file share a name.
+    /// FZE0101: two controllers in one file share a name.
     DuplicateController,
-    /// E0102: two variables of a controller share a name.
+    /// FZE0102: two variables of a controller share a name.
     DuplicateVariable,
-    /// E0103: two terms of a variable share a name.
+    /// FZE0103: two terms of a variable share a name.
     DuplicateTerm,
-    /// E0104: a name that is not a variable of the controller.
+    /// FZE0104: a name that is not a variable of the controller.
     UnknownVariable,
-    /// E0105: a name that is not a term of the variable.
+    /// FZE0105: a name that is not a term of the variable.
     UnknownTerm,
-    /// E0106: an output used as an input or the other way round.
+    /// FZE0106: an output used as an input or the other way round.
     WrongRole,
-    /// E0107: a shape name the language does not know.
+    /// FZE0107: a shape name the language does not know.
     UnknownShape,
-    /// E0108: a shape called with the wrong number of arguments.
+    /// FZE0108: a shape called with the wrong number of arguments.
     ShapeArity,
-    /// E0109: a shape argument of the wrong kind (a point where a number belongs, ...).
+    /// FZE0109: a shape argument of the wrong kind (a point where a number belongs, ...).
     ShapeArgument,
-    /// E0110: a setting whose value is not one of its allowed names.
+    /// FZE0110: a setting whose value is not one of its allowed names.
     UnknownSettingValue,
-    /// E0111: a setting written where it does not apply, or written twice.
+    /// FZE0111: a setting written where it does not apply, or written twice.
     MisplacedSetting,
-    /// E0112: a controller without inputs or without outputs.
+    /// FZE0112: a controller without inputs or without outputs.
     MissingVariables,
-    /// E0201: an empty, inverted or non-finite range.
+    /// FZE0201: an empty, inverted or non-finite range.
     BadRange,
-    /// E0202: shape parameters out of order.
+    /// FZE0202: shape parameters out of order.
     ShapeOrder,
-    /// E0203: a degenerate shape (zero width, sigma <= 0, slope 0, ...).
+    /// FZE0203: a degenerate shape (zero width, sigma <= 0, slope 0, ...).
     DegenerateShape,
-    /// E0204: a membership degree outside [0, 1] in `points`.
+    /// FZE0204: a membership degree outside [0, 1] in `points`.
     MembershipOutOfRange,
-    /// E0205: a rule weight outside [0, 1].
+    /// FZE0205: a rule weight outside [0, 1].
     WeightOutOfRange,
-    /// E0206: a Sugeno term (constant, linear) in an output defuzzified by area or maximum.
+    /// FZE0206: a Sugeno term (constant, linear) in an output defuzzified by area or maximum.
     SugenoWithIntegralDefuzzifier,
-    /// E0207: a Mamdani term in an output defuzzified by weighted average or sum.
+    /// FZE0207: a Mamdani term in an output defuzzified by weighted average or sum.
     MamdaniWithWeightedDefuzzifier,
-    /// E0208: a singleton output term with an area or maximum defuzzifier.
+    /// FZE0208: a singleton output term with an area or maximum defuzzifier.
     SingletonWithIntegralDefuzzifier,
-    /// E0209: an output default outside the output's range.
+    /// FZE0209: an output default outside the output's range.
     DefaultOutOfRange,
-    /// E0210: a Sugeno term (constant, linear) on an input.
+    /// FZE0210: a Sugeno term (constant, linear) on an input.
     SugenoTermOnInput,
-    /// E0211: a non-finite number.
+    /// FZE0211: a non-finite number.
     NonFinite,
-    /// E0212: a `resolution` that is not a whole number from 2 to 100000.
+    /// FZE0212: a `resolution` that is not a whole number from 2 to 100000.
     BadResolution,
-    /// E0301: a table row whose cell count differs from the header's.
+    /// FZE0301: a table row whose cell count differs from the header's.
     TableShape,
-    /// E0302: a table naming the same row or column term twice.
+    /// FZE0302: a table naming the same row or column term twice.
     TableDuplicate,
-    /// E0303: a table whose row and column inputs are the same variable.
+    /// FZE0303: a table whose row and column inputs are the same variable.
     TableSameInput,
-    /// E0304: a rule concluding the same output twice.
+    /// FZE0304: a rule concluding the same output twice.
     DuplicateConsequent,
-    /// E0401: a line or token of an imported file (FLL, FCL) that its format does not allow.
+    /// FZE0401: a line or token of an imported file (FLL, FCL) that its format does not allow.
     ImportSyntax,
-    /// E0402: a construct of an imported format that the `.fz` IR cannot express.
+    /// FZE0402: a construct of an imported format that the `.fz` IR cannot express.
     ImportUnsupported,
-    /// E0403: an imported condition mixing AND and OR without parentheses (tools disagree).
+    /// FZE0403: an imported condition mixing AND and OR without parentheses (tools disagree).
     AmbiguousCondition,
-    /// E0404: an item an imported file must have (a DEFAULT, a FUZZIFY block, a RANGE).
+    /// FZE0404: an item an imported file must have (a DEFAULT, a FUZZIFY block, a RANGE).
     ImportMissing,
-    /// E0405: two places of an imported file that give one setting different values.
+    /// FZE0405: two places of an imported file that give one setting different values.
     ImportConflict,
 }
 
@@ -118,43 +118,43 @@ impl Code {
         Code::ImportConflict,
     ];
 
-    /// The stable code string, such as `E0105`.
+    /// The stable code string, such as `FZE0105`.
     pub fn as_str(self) -> &'static str {
         match self {
-            Code::Syntax => "E0001",
-            Code::DuplicateController => "E0101",
-            Code::DuplicateVariable => "E0102",
-            Code::DuplicateTerm => "E0103",
-            Code::UnknownVariable => "E0104",
-            Code::UnknownTerm => "E0105",
-            Code::WrongRole => "E0106",
-            Code::UnknownShape => "E0107",
-            Code::ShapeArity => "E0108",
-            Code::ShapeArgument => "E0109",
-            Code::UnknownSettingValue => "E0110",
-            Code::MisplacedSetting => "E0111",
-            Code::MissingVariables => "E0112",
-            Code::BadRange => "E0201",
-            Code::ShapeOrder => "E0202",
-            Code::DegenerateShape => "E0203",
-            Code::MembershipOutOfRange => "E0204",
-            Code::WeightOutOfRange => "E0205",
-            Code::SugenoWithIntegralDefuzzifier => "E0206",
-            Code::MamdaniWithWeightedDefuzzifier => "E0207",
-            Code::SingletonWithIntegralDefuzzifier => "E0208",
-            Code::DefaultOutOfRange => "E0209",
-            Code::SugenoTermOnInput => "E0210",
-            Code::NonFinite => "E0211",
-            Code::BadResolution => "E0212",
-            Code::TableShape => "E0301",
-            Code::TableDuplicate => "E0302",
-            Code::TableSameInput => "E0303",
-            Code::DuplicateConsequent => "E0304",
-            Code::ImportSyntax => "E0401",
-            Code::ImportUnsupported => "E0402",
-            Code::AmbiguousCondition => "E0403",
-            Code::ImportMissing => "E0404",
-            Code::ImportConflict => "E0405",
+            Code::Syntax => "FZE0001",
+            Code::DuplicateController => "FZE0101",
+            Code::DuplicateVariable => "FZE0102",
+            Code::DuplicateTerm => "FZE0103",
+            Code::UnknownVariable => "FZE0104",
+            Code::UnknownTerm => "FZE0105",
+            Code::WrongRole => "FZE0106",
+            Code::UnknownShape => "FZE0107",
+            Code::ShapeArity => "FZE0108",
+            Code::ShapeArgument => "FZE0109",
+            Code::UnknownSettingValue => "FZE0110",
+            Code::MisplacedSetting => "FZE0111",
+            Code::MissingVariables => "FZE0112",
+            Code::BadRange => "FZE0201",
+            Code::ShapeOrder => "FZE0202",
+            Code::DegenerateShape => "FZE0203",
+            Code::MembershipOutOfRange => "FZE0204",
+            Code::WeightOutOfRange => "FZE0205",
+            Code::SugenoWithIntegralDefuzzifier => "FZE0206",
+            Code::MamdaniWithWeightedDefuzzifier => "FZE0207",
+            Code::SingletonWithIntegralDefuzzifier => "FZE0208",
+            Code::DefaultOutOfRange => "FZE0209",
+            Code::SugenoTermOnInput => "FZE0210",
+            Code::NonFinite => "FZE0211",
+            Code::BadResolution => "FZE0212",
+            Code::TableShape => "FZE0301",
+            Code::TableDuplicate => "FZE0302",
+            Code::TableSameInput => "FZE0303",
+            Code::DuplicateConsequent => "FZE0304",
+            Code::ImportSyntax => "FZE0401",
+            Code::ImportUnsupported => "FZE0402",
+            Code::AmbiguousCondition => "FZE0403",
+            Code::ImportMissing => "FZE0404",
+            Code::ImportConflict => "FZE0405",
         }
     }
 }
@@ -299,7 +299,7 @@ impl Severity {
 pub struct Rendered<'a> {
     /// How serious it is.
     pub severity: Severity,
-    /// Its stable code, such as `E0105` or `W0101`.
+    /// Its stable code, such as `FZE0105` or `FZW0101`.
     pub code: &'a str,
     /// The one-line message.
     pub message: &'a str,

@@ -38,13 +38,13 @@ fn check_reports_errors_with_location_and_exit_code_2() {
     assert_eq!(out.status.code(), Some(2));
     let stderr = text(&out.stderr);
     assert!(
-        stderr.contains("error[E0107]: unknown term shape `triangel`"),
+        stderr.contains("error[FZE0107]: unknown term shape `triangel`"),
         "{stderr}"
     );
     assert!(stderr.contains("bad.fz:2:27"), "{stderr}");
     assert!(stderr.contains("did you mean `triangle`?"), "{stderr}");
     assert!(
-        stderr.contains("error[E0112]"),
+        stderr.contains("error[FZE0112]"),
         "collects every error: {stderr}"
     );
     std::fs::remove_dir_all(&dir).unwrap();

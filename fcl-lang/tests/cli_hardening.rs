@@ -28,7 +28,7 @@ fn text(bytes: &[u8]) -> String {
 /// One command line per subcommand that writes to standard output.
 const WRITERS: &[&[&str]] = &[
     &["explain"],
-    &["explain", "E0105"],
+    &["explain", "FZE0105"],
     &["check", "rules/tipper.fz"],
     &["check", "--format", "json", "rules/tipper.fz"],
     &[
@@ -195,7 +195,7 @@ fn a_range_whose_width_overflows_is_refused_by_check_and_plot() {
         let out = fuzzc().args(args).output().expect("runs");
         let stderr = text(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
-        assert!(stderr.contains("E0201"), "{args:?}: {stderr}");
+        assert!(stderr.contains("FZE0201"), "{args:?}: {stderr}");
         assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
     }
 }

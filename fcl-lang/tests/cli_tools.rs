@@ -351,7 +351,7 @@ fn fmt_syntax_error_is_exit_2_with_location() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let stderr = text(&out.stderr);
-    assert!(stderr.contains("error[E0001]"), "{stderr}");
+    assert!(stderr.contains("error[FZE0001]"), "{stderr}");
     assert!(stderr.contains("<stdin>:2:28"), "{stderr}");
     assert!(out.stdout.is_empty());
 }

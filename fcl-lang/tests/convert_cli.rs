@@ -138,7 +138,7 @@ fn bad_input_exits_2_with_diagnostics() {
     assert_eq!(out.status.code(), Some(2));
     let stderr = text(&out.stderr);
     assert!(
-        stderr.contains("error[E0402]: term class `Binary` cannot be expressed"),
+        stderr.contains("error[FZE0402]: term class `Binary` cannot be expressed"),
         "{stderr}"
     );
     assert!(

@@ -36,7 +36,7 @@ fn diagnostics(file: &SourceFile) -> Vec<Diagnostic> {
     }
 }
 
-/// The code named by a first line such as `// E0105: ...`, if any.
+/// The code named by a first line such as `// FZE0105: ...`, if any.
 fn announced_code(file: &SourceFile) -> Option<Code> {
     let first = file.text.lines().next()?;
     let word = first.strip_prefix("// ")?.split(':').next()?;

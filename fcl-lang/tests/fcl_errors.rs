@@ -15,13 +15,13 @@ fn load(path: &std::path::Path) -> SourceFile {
     SourceFile::new(name, std::fs::read_to_string(path).unwrap())
 }
 
-/// The `E0...` codes named on the first line.
+/// The `FZE0...` codes named on the first line.
 fn announced(file: &SourceFile) -> BTreeSet<String> {
     let first = file.text.lines().next().unwrap_or("");
     first
         .split(|c: char| !c.is_ascii_alphanumeric())
         .filter(|w| {
-            w.len() == 5 && w.starts_with('E') && w[1..].bytes().all(|b| b.is_ascii_digit())
+            w.len() == 7 && w.starts_with("FZE") && w[3..].bytes().all(|b| b.is_ascii_digit())
         })
         .map(str::to_string)
         .collect()

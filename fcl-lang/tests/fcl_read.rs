@@ -157,7 +157,7 @@ fn mixed_and_or_is_rejected_unless_a_reading_is_chosen() {
     let f = SourceFile::new("t.fcl", text);
     let e = fcl::read(&f).unwrap_err();
     assert_eq!(e.len(), 1);
-    assert_eq!(e[0].code.as_str(), "E0403");
+    assert_eq!(e[0].code.as_str(), "FZE0403");
     let with = |mixed| {
         let c = fcl::read_with(
             &f,
@@ -186,7 +186,7 @@ fn nan_default_needs_an_explicit_value() {
         RULEBLOCK AND : MIN; OR : MAX; ACT : MIN; RULE 1 : if x is a then y is b END_RULEBLOCK
         END_FUNCTION_BLOCK";
     let f = SourceFile::new("t.fcl", text);
-    assert_eq!(fcl::read(&f).unwrap_err()[0].code.as_str(), "E0402");
+    assert_eq!(fcl::read(&f).unwrap_err()[0].code.as_str(), "FZE0402");
     let c = fcl::read_with(
         &f,
         &ReadOptions {

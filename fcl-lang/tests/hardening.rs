@@ -274,7 +274,7 @@ fn a_term_touching_the_range_only_at_its_end_gives_the_default_and_the_lint_says
         .lints
         .iter()
         .find(|l| l.code == fcl_lang::lint::LintCode::OutputFlankClipped)
-        .expect("N0204 fires");
+        .expect("FZN0204 fires");
     assert!(
         n0204.message.contains("takes its default 0.25"),
         "{}",
@@ -335,10 +335,10 @@ fn an_allow_or_deny_on_one_copy_of_a_rule_applies_to_that_copy_only() {
                 output y in [0, 1] { b = triangle(0, 0.5, 1) }\n rules {\n\
                 if x is a then y is b\n\
                 if x is a then y is b\n\
-                // fuzzc: allow(W0401) kept on purpose\n\
+                // fuzzc: allow(FZW0401) kept on purpose\n\
                 if x is a then y is b\n\
                 if x is a then y is b\n\
-                // fuzzc: deny(W0401)\n\
+                // fuzzc: deny(FZW0401)\n\
                 if x is a then y is b\n\
                 if x is a then y is b\n }\n}\n";
     let file = SourceFile::new("copies.fz", text);
@@ -367,7 +367,7 @@ fn an_allow_or_deny_on_one_copy_of_a_rule_applies_to_that_copy_only() {
         .as_array()
         .unwrap()
         .iter()
-        .filter(|d| d["code"] == "W0401")
+        .filter(|d| d["code"] == "FZW0401")
         .collect();
     let first = duplicates[0];
     let lines: Vec<u64> = first["also"]
@@ -384,7 +384,7 @@ fn an_allow_or_deny_on_one_copy_of_a_rule_applies_to_that_copy_only() {
         .as_array()
         .unwrap()
         .iter()
-        .find(|r| r["ruleId"] == "W0401")
+        .find(|r| r["ruleId"] == "FZW0401")
         .unwrap();
     // The label's place first, then the copies.
     let related = &result["relatedLocations"];
@@ -431,7 +431,7 @@ fn imported_docs_with_a_lone_cr_write_valid_fz() {
 
 #[test]
 fn a_rule_concluding_one_output_twice_writes_as_rules_that_read_back_the_same() {
-    // FLL allows `then y is lo and y is hi`; `.fz` refuses it (E0304), so the writer splits it.
+    // FLL allows `then y is lo and y is hi`; `.fz` refuses it (FZE0304), so the writer splits it.
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/tests/fuzz_corpus/fll_one_output_twice.fll"

@@ -33,7 +33,7 @@ fn load(prefix: &str, path: &Path) -> SourceFile {
     SourceFile::new(format!("{prefix}/{name}"), text)
 }
 
-/// `W0101_triggers.fz` -> (W0101, true).
+/// `W0101_triggers.fz` -> (FZW0101, true).
 fn announced(path: &Path) -> (LintCode, bool) {
     let stem = path
         .file_stem()
@@ -95,6 +95,8 @@ fn corpus_has_a_triggering_and_a_clean_file_per_code() {
         .collect();
     let missing: Vec<String> = LintCode::ALL
         .iter()
+        // The files are named by the code without its `FZ` prefix (`W0101_triggers.fz`).
+        .map(|c| &c.as_str()[2..])
         .flat_map(|c| [format!("{c}_triggers"), format!("{c}_clean")])
         .filter(|name| !files.contains(name))
         .collect();
@@ -180,7 +182,7 @@ fn command_line_levels_and_file_directives() {
     assert_eq!(denied.count(Severity::Error), 2);
 
     let mut allow = deny.clone();
-    allow.allow("W0201").expect("a code");
+    allow.allow("FZW0201").expect("a code");
     allow.allow("coverage-gap").expect("a name");
     assert!(check_source(&file, &allow).lints.is_empty());
 
@@ -189,9 +191,9 @@ fn command_line_levels_and_file_directives() {
     let directed = text
         .replace(
             "    input x",
-            "    // fuzzc: allow(W0201) the middle is left to the default on purpose\n    input x",
+            "    // fuzzc: allow(FZW0201) the middle is left to the default on purpose\n    input x",
         )
-        .replace("    output y", "    // fuzzc: deny(W0101)\n    output y");
+        .replace("    output y", "    // fuzzc: deny(FZW0101)\n    output y");
     let report = check_source(&SourceFile::new("gap.fz", directed), &Options::default());
     let found: Vec<(LintCode, Severity)> =
         report.lints.iter().map(|l| (l.code, l.severity)).collect();
@@ -208,9 +210,9 @@ fn json_follows_the_documented_schema() {
     let report = check_source(&SourceFile::new("c.fz", text), &Options::default());
     let value: serde_json::Value =
         serde_json::from_str(&json::to_json(&[report])).expect("valid JSON");
-    assert_eq!(value["version"], 1);
+    assert_eq!(value["version"], 2);
     let d = &value["files"][0]["diagnostics"][0];
-    assert_eq!(d["code"], "W0402");
+    assert_eq!(d["code"], "FZW0402");
     assert_eq!(d["name"], "contradictory-rules");
     assert_eq!(d["severity"], "warning");
     assert_eq!(d["controller"], "c");
@@ -227,7 +229,7 @@ fn json_follows_the_documented_schema() {
     ))
     .expect("valid SARIF JSON");
     assert_eq!(sarif["version"], "2.1.0");
-    assert_eq!(sarif["runs"][0]["results"][0]["ruleId"], "W0402");
+    assert_eq!(sarif["runs"][0]["results"][0]["ruleId"], "FZW0402");
     assert_eq!(
         sarif["runs"][0]["results"][0]["locations"][0]["physicalLocation"]["region"]["startLine"],
         4
@@ -241,7 +243,7 @@ fn language_errors_come_without_lints() {
     assert_eq!(report.errors.len(), 1);
     assert_eq!(report.errors[0].code, Code::UnknownTerm);
     assert!(report.lints.is_empty());
-    assert!(report.render_plain().contains("error[E0105]"));
+    assert!(report.render_plain().contains("error[FZE0105]"));
 }
 
 #[test]
@@ -249,7 +251,7 @@ fn an_allow_before_a_rules_block_covers_its_rules_only() {
     let text = "controller c {
     input x in [0, 1] { t = triangle(0, 0, 1)  u = triangle(0, 1, 1) }
     output y in [0, 1] { a = triangle(0, 0, 1)  b = triangle(0, 1, 1) }
-    // fuzzc: allow(W0401) copies kept on purpose
+    // fuzzc: allow(FZW0401) copies kept on purpose
     rules {
         if x is t then y is a
         if x is u then y is b

@@ -23,7 +23,7 @@ fn stderr(out: &std::process::Output) -> String {
 fn warnings_exit_0_unless_denied() {
     let out = fuzzc().args(["check", GAP]).output().expect("runs");
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    assert!(stderr(&out).contains("warning[W0101]"));
+    assert!(stderr(&out).contains("warning[FZW0101]"));
     assert!(stderr(&out).contains("tests/lint/W0101_triggers.fz: 2 warnings"));
     assert!(
         !stderr(&out).contains('\u{1b}'),
@@ -35,17 +35,26 @@ fn warnings_exit_0_unless_denied() {
         .output()
         .expect("runs");
     assert_eq!(out.status.code(), Some(1));
-    assert!(stderr(&out).contains("error[W0101]"));
+    assert!(stderr(&out).contains("error[FZW0101]"));
 
     let out = fuzzc()
-        .args(["check", "--deny", "W0101", "--allow", "partition-hole", GAP])
+        .args([
+            "check",
+            "--deny",
+            "FZW0101",
+            "--allow",
+            "partition-hole",
+            GAP,
+        ])
         .output()
         .expect("runs");
     assert_eq!(out.status.code(), Some(1));
-    assert!(!stderr(&out).contains("W0201"));
+    assert!(!stderr(&out).contains("FZW0201"));
 
     let out = fuzzc()
-        .args(["check", "-D", "warnings", "-A", "W0101", "-A", "W0201", GAP])
+        .args([
+            "check", "-D", "warnings", "-A", "FZW0101", "-A", "FZW0201", GAP,
+        ])
         .output()
         .expect("runs");
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
@@ -68,7 +77,7 @@ fn clean_files_say_ok_and_errors_exit_2() {
         .output()
         .expect("runs");
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("error[E0103]"));
+    assert!(stderr(&out).contains("error[FZE0103]"));
 
     let out = fuzzc()
         .args(["check", "no-such-file.fz"])
@@ -81,7 +90,7 @@ fn clean_files_say_ok_and_errors_exit_2() {
 fn bad_codes_on_the_command_line_are_usage_errors() {
     for args in [
         ["--allow", "W9999"],
-        ["--deny", "E0105"],
+        ["--deny", "FZE0105"],
         ["--deny", "everything"],
     ] {
         let out = fuzzc()
@@ -108,7 +117,7 @@ fn json_and_sarif_go_to_stdout() {
     assert_eq!(out.status.code(), Some(0));
     let v: serde_json::Value = serde_json::from_str(&stdout(&out)).expect("JSON");
     assert_eq!(v["files"].as_array().map(Vec::len), Some(2));
-    assert_eq!(v["files"][0]["diagnostics"][1]["code"], "W0101");
+    assert_eq!(v["files"][0]["diagnostics"][1]["code"], "FZW0101");
     assert_eq!(v["summary"]["warnings"], 2);
     assert!(stderr(&out).is_empty());
 
@@ -123,13 +132,13 @@ fn json_and_sarif_go_to_stdout() {
 
 #[test]
 fn explain_prints_codes_and_rejects_unknown_ones() {
-    let out = fuzzc().args(["explain", "W0101"]).output().expect("runs");
+    let out = fuzzc().args(["explain", "FZW0101"]).output().expect("runs");
     assert_eq!(out.status.code(), Some(0));
     assert!(stdout(&out).contains("Example:"));
-    let out = fuzzc().args(["explain", "E0105"]).output().expect("runs");
-    assert!(stdout(&out).starts_with("E0105"));
+    let out = fuzzc().args(["explain", "FZE0105"]).output().expect("runs");
+    assert!(stdout(&out).starts_with("FZE0105"));
     let out = fuzzc().args(["explain"]).output().expect("runs");
-    assert!(stdout(&out).contains("W0903"));
+    assert!(stdout(&out).contains("FZW0903"));
     let out = fuzzc().args(["explain", "W1234"]).output().expect("runs");
     assert_eq!(out.status.code(), Some(64));
 }
@@ -145,7 +154,7 @@ fn json_witnesses_are_numbers_that_eval_confirms() {
         .as_array()
         .unwrap()
         .iter()
-        .find(|d| d["code"] == "W0101")
+        .find(|d| d["code"] == "FZW0101")
         .expect("a gap");
     let interval = &gap["region"][0]["intervals"][0];
     assert_eq!(gap["region"][0]["input"], "x");

@@ -121,7 +121,7 @@ fn has(report: &FileReport, code: LintCode) -> bool {
     report.lints.iter().any(|l| l.code == code)
 }
 
-/// The witness of every W0101, from its structured field (the help line names the same point).
+/// The witness of every FZW0101, from its structured field (the help line names the same point).
 fn witnesses(report: &FileReport, inputs: usize) -> Vec<Vec<f64>> {
     report
         .lints
@@ -339,7 +339,7 @@ fn corpus() -> Vec<String> {
         .expect("tests/lint")
         .map(|e| e.expect("an entry").path())
         .filter(|p| {
-            p.extension().is_some_and(|e| e == "fz") && !p.to_string_lossy().contains("W0502")
+            p.extension().is_some_and(|e| e == "fz") && !p.to_string_lossy().contains("FZW0502")
         })
         .collect();
     files.sort();

@@ -6,6 +6,10 @@
 //! smooth flat top (a bell) f32 puts more samples within 4 ulps of the height than f64 does, so
 //! `som`/`lom` move by a few cells.
 
+// The corpus controllers have lint findings on purpose; the macro reports them as
+// deprecation warnings, which are not what these tests are about.
+#![allow(deprecated)]
+
 use fcl_lang::{compile, Controller, Engine, SourceFile};
 use fuzzy_macros::fuzzy_controller;
 

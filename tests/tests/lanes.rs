@@ -15,6 +15,10 @@
 //!   range in f32);
 //! - `eval_lanes::<1>` and `::<3>` give bit for bit what `::<8>` gives.
 
+// The corpus controllers have lint findings on purpose; the macro reports them as
+// deprecation warnings, which are not what these tests are about.
+#![allow(deprecated)]
+
 use fcl_lang::{compile, Controller, Engine, SourceFile};
 use fuzzy_macros::fuzzy_controller;
 

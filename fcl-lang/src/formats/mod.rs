@@ -14,7 +14,7 @@ use crate::ir::{Consequent, Rule};
 /// A rule's conclusions in groups that each conclude an output at most once, in order.
 ///
 /// FLL and fuzzylite's FCL allow `y is a and y is b`; `.fz` and our FCL reader refuse it
-/// (E0304). A writer puts each group in a rule of its own with the same condition, which means
+/// (FZE0304). A writer puts each group in a rule of its own with the same condition, which means
 /// the same: every conclusion is activated and aggregated on its own either way.
 pub(crate) fn conclusion_groups(rule: &Rule) -> Vec<Vec<&Consequent>> {
     let mut groups: Vec<Vec<&Consequent>> = Vec::new();

@@ -4,9 +4,9 @@
 //! line that is not blank and not a comment (`///` docs in between are skipped): a controller,
 //! a variable, a term, a setting, a rule, a table or a table row (before a `rules {` line: every
 //! rule of the block), and to every lint whose primary span lies inside that item. Comments need no grammar, so formatters and converters keep them as they
-//! keep any comment. An allow needs a reason after the closing parenthesis (W0901 otherwise);
-//! a directive that is malformed or names an unknown code is W0902; an allow that suppresses
-//! nothing, or that is attached to no item, is W0903. A directive in the file beats the
+//! keep any comment. An allow needs a reason after the closing parenthesis (FZW0901 otherwise);
+//! a directive that is malformed or names an unknown code is FZW0902; an allow that suppresses
+//! nothing, or that is attached to no item, is FZW0903. A directive in the file beats the
 //! command line: `allow` suppresses even under `--deny`, `deny` makes an error even under
 //! `--allow`.
 
@@ -172,7 +172,7 @@ fn parse(file: &SourceFile, syntax: &ast::File, own: &mut Vec<Lint>) -> Vec<Dire
                     span,
                 )
                 .with_primary("say why after the `)`")
-                .with_help("e.g. `// fuzzc: allow(W0101) the default 0 is the safe value there`"),
+                .with_help("e.g. `// fuzzc: allow(FZW0101) the default 0 is the safe value there`"),
             );
         }
         let scope = target(&lines, n, &items, &blocks);
@@ -190,7 +190,7 @@ fn parse(file: &SourceFile, syntax: &ast::File, own: &mut Vec<Lint>) -> Vec<Dire
 fn bad(span: Span, message: String) -> Lint {
     Lint::new(LintCode::BadDirective, message, span)
         .with_primary("not understood")
-        .with_help("write `// fuzzc: allow(W0101, W0301) reason` or `// fuzzc: deny(W0101)`")
+        .with_help("write `// fuzzc: allow(FZW0101, FZW0301) reason` or `// fuzzc: deny(FZW0101)`")
 }
 
 /// `(offset, line)` for every line, without the line break.

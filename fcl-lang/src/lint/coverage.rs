@@ -1,5 +1,5 @@
-//! W0101 (inputs where no rule concluding an output fires), W0102 (rules that never fire) and
-//! W0104 (rules that always fire at 1).
+//! FZW0101 (inputs where no rule concluding an output fires), FZW0102 (rules that never fire) and
+//! FZW0104 (rules that always fire at 1).
 //!
 //! Both search the product of the inputs' cell groups ([`super::cells`]) depth first. At each
 //! node every live rule's condition is evaluated over classes (`Zero`, `Partial`, `One`) with
@@ -27,9 +27,9 @@ const PROBES: usize = 3;
 /// What the search found for one output.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Coverage {
-    /// No rule concludes it (W0303's business).
+    /// No rule concludes it (FZW0303's business).
     Unconcluded,
-    /// A gap, reported as W0101.
+    /// A gap, reported as FZW0101.
     Gap,
     /// No gap, decided by classes alone: exact.
     Covered,
@@ -37,7 +37,7 @@ pub(crate) enum Coverage {
     Probed(usize),
 }
 
-/// W0101 for every output, then W0102 and W0104 for every rule; and per output what the
+/// FZW0101 for every output, then FZW0102 and FZW0104 for every rule; and per output what the
 /// coverage search could decide.
 pub(crate) fn lint(c: &Controller, a: &Analysis) -> (Vec<Lint>, Vec<Coverage>) {
     let mut found = Vec::new();
@@ -56,7 +56,7 @@ pub(crate) fn lint(c: &Controller, a: &Analysis) -> (Vec<Lint>, Vec<Coverage>) {
             .collect();
         if rules.is_empty() {
             coverage.push(Coverage::Unconcluded);
-            continue; // W0303 (no rule concludes it) says it better.
+            continue; // FZW0303 (no rule concludes it) says it better.
         }
         let (gaps, probed) = find_gaps(c, a, &rules);
         coverage.push(match (gaps.is_empty(), probed) {
@@ -80,7 +80,7 @@ pub(crate) fn lint(c: &Controller, a: &Analysis) -> (Vec<Lint>, Vec<Coverage>) {
                 .enumerate()
                 .any(|(i, g)| g.is_some() && !a.inputs[i].exact);
             let mut help = format!(
-                "no rule fires at {}; add a rule for this region or widen a term, or allow W0101 \
+                "no rule fires at {}; add a rule for this region or widen a term, or allow FZW0101 \
                  with a reason if the default is meant",
                 list(&at)
             );
@@ -135,7 +135,7 @@ pub(crate) fn lint(c: &Controller, a: &Analysis) -> (Vec<Lint>, Vec<Coverage>) {
                 .with_help(
                     "its conclusion is added at full strength to every result, like a constant \
                      bias; check the `not`s and `or`s (`x is not a or x is not b` with a, b \
-                     disjoint is always 1), or allow W0104 with a reason if a bias is meant",
+                     disjoint is always 1), or allow FZW0104 with a reason if a bias is meant",
                 ),
             );
         }

@@ -38,7 +38,7 @@ intended."
         LintCode::WeakDecision => {
             "Inputs where an output is decided only by conclusions of tiny degree: the strongest \
 rule concluding it fires below a threshold (0.01 by default; `--weak-below X` on the command \
-line, 0 turns the lint off), though not at 0 (that is W0101). Curved terms are never 0, so a \
+line, 0 turns the lint off), though not at 0 (that is FZW0101). Curved terms are never 0, so a \
 missing table cell or an uncovered corner is not a gap but is decided by the terms' far tails: \
 the output there jumps with the slightest change of the input, and noise decides it. The degree \
 is the firing strength times the conclusion's weight.\n\n\
@@ -46,17 +46,17 @@ The search covers a grid of each input's term breakpoints, the midpoints between
 range ends and evenly spaced points for curved terms (thinned to a fixed budget of rule \
 evaluations on large rule bases), then descends along each input from the weakest grid point. \
 The message gives the point found, so every finding is true (`fuzzc eval --trace` there shows \
-the rules' strengths); a weak spot narrower than the grid can be missed. Outputs with a W0101 \
+the rules' strengths); a weak spot narrower than the grid can be missed. Outputs with a FZW0101 \
 gap are not searched.\n\n\
 Add the missing rule or cell, widen the terms, or allow the lint with a reason."
         }
         LintCode::CoverageApproximate => {
             "With `and = lukasiewicz` or `nilpotent`, or `or = bounded_sum` or `nilpotent_max`, \
 whether a rule fires can depend on the degrees and not only on which terms are 0, partial or \
-1, so the exact cell analysis of W0101 cannot decide some boxes of the input space. Those boxes \
-are probed at a few points each, and the whole space is searched as for W0105; a point found \
-where no rule fires is reported as W0101 with that point. When neither finds a gap, this note \
-says that the absence of W0101 is not a proof: a gap smaller than the probes' spacing can be \
+1, so the exact cell analysis of FZW0101 cannot decide some boxes of the input space. Those boxes \
+are probed at a few points each, and the whole space is searched as for FZW0105; a point found \
+where no rule fires is reported as FZW0101 with that point. When neither finds a gap, this note \
+says that the absence of FZW0101 is not a proof: a gap smaller than the probes' spacing can be \
 missed. It names how many boxes were probed and the weakest point found.\n\n\
 `and = min` and `or = max` (or any operators whose result is 0 only when an operand is) make \
 the analysis exact; otherwise allow the note with a reason once the weakest point is acceptable."
@@ -105,7 +105,7 @@ proportion and keep the control surface smooth."
         LintCode::WeakOverlap => {
             "A note: two neighbouring terms of an input (ordered by their peaks) are never both \
 above 0.1. Where one term hands over to the next, the output jumps. (When a hole separates \
-them, W0201 reports it instead.)"
+them, FZW0201 reports it instead.)"
         }
         LintCode::HeavyOverlap => {
             "A note: two neighbouring terms of an input are both at least 0.9 somewhere. Terms that \
@@ -114,7 +114,7 @@ are true together cannot tell inputs apart; rules on them tend to fight."
         LintCode::UnusedTerm => {
             "A term of an input that no condition mentions, or of an output that no rule \
 concludes. Either a rule is missing or the term is dead weight. (An input or output that no \
-rule uses at all is W0302 or W0303, and its terms are not listed one by one.)"
+rule uses at all is FZW0302 or FZW0303, and its terms are not listed one by one.)"
         }
         LintCode::UnusedInput => {
             "An input that no rule mentions (and no `linear` term reads). Its value never \
@@ -146,7 +146,7 @@ If it was meant as an exception, give it a different conclusion."
         LintCode::TableMissingCells => {
             "A rule table with combinations of a row term and a column term that hold no rule: \
 `-` cells, and rows or columns of the inputs' terms that the table leaves out. Whether the \
-default applies there depends on the other rules (W0101 tells), but an incomplete table is \
+default applies there depends on the other rules (FZW0101 tells), but an incomplete table is \
 worth a second look."
         }
         LintCode::TooManyRules => {
@@ -165,8 +165,8 @@ outputs have no set to sample."
             "`implication = ...` in a controller whose outputs are all weighted (Sugeno). \
 Implication clips or scales fuzzy output sets; weighted outputs combine term values directly, so \
 the setting does nothing. (The language already rejects the harder mismatches: Sugeno terms with \
-an area defuzzifier, E0206; fuzzy sets with a weighted one, E0207; singletons with an area \
-defuzzifier, E0208.)"
+an area defuzzifier, FZE0206; fuzzy sets with a weighted one, FZE0207; singletons with an area \
+defuzzifier, FZE0208.)"
         }
         LintCode::AllowWithoutReason => {
             "`// fuzzc: allow(CODE)` without a reason after the closing parenthesis. The allow \
@@ -219,40 +219,42 @@ pub fn lint_example(code: LintCode) -> Option<&'static str> {
 /// The one-line summary of a language error.
 pub fn error_summary(code: Code) -> &'static str {
     match code.as_str() {
-        "E0001" => "syntax error: the text does not follow the grammar",
-        "E0101" => "two controllers in one file share a name",
-        "E0102" => "two variables of a controller share a name",
-        "E0103" => "two terms of a variable share a name",
-        "E0104" => "a name that is not a variable of the controller",
-        "E0105" => "a name that is not a term of the variable",
-        "E0106" => "an output used as an input, or the other way round",
-        "E0107" => "a shape name the language does not know",
-        "E0108" => "a shape called with the wrong number of parameters",
-        "E0109" => "a shape parameter of the wrong kind",
-        "E0110" => "a setting whose value is not one of its allowed names",
-        "E0111" => "a setting written where it does not apply, or written twice",
-        "E0112" => "a controller without inputs or without outputs",
-        "E0201" => "an empty, inverted or non-finite range",
-        "E0202" => "shape parameters out of order",
-        "E0203" => "a degenerate shape (zero width, sigma <= 0, slope 0, ...)",
-        "E0204" => "a membership degree outside [0, 1] in `points`",
-        "E0205" => "a rule weight outside [0, 1]",
-        "E0206" => "a Sugeno term (constant, linear) with an area or maximum defuzzifier",
-        "E0207" => "a membership function with a weighted defuzzifier",
-        "E0208" => "a singleton output term with an area or maximum defuzzifier",
-        "E0209" => "a default outside the output's range",
-        "E0210" => "a Sugeno term (constant, linear) on an input",
-        "E0211" => "a non-finite number",
-        "E0212" => "a resolution that is not a whole number from 2 to 100000",
-        "E0301" => "a table row whose cell count differs from the header's",
-        "E0302" => "a table naming the same row or column term twice",
-        "E0303" => "a table whose row and column inputs are the same variable",
-        "E0304" => "a rule concluding the same output twice",
-        "E0401" => "a line or token of an imported file (FCL, FLL) that its format does not allow",
-        "E0402" => "a construct of an imported format that the `.fz` IR cannot express",
-        "E0403" => "an imported condition mixing AND and OR without parentheses",
-        "E0404" => "an item an imported file must have (a DEFAULT, a FUZZIFY block, a RANGE)",
-        "E0405" => "two places of an imported file that give one setting different values",
+        "FZE0001" => "syntax error: the text does not follow the grammar",
+        "FZE0101" => "two controllers in one file share a name",
+        "FZE0102" => "two variables of a controller share a name",
+        "FZE0103" => "two terms of a variable share a name",
+        "FZE0104" => "a name that is not a variable of the controller",
+        "FZE0105" => "a name that is not a term of the variable",
+        "FZE0106" => "an output used as an input, or the other way round",
+        "FZE0107" => "a shape name the language does not know",
+        "FZE0108" => "a shape called with the wrong number of parameters",
+        "FZE0109" => "a shape parameter of the wrong kind",
+        "FZE0110" => "a setting whose value is not one of its allowed names",
+        "FZE0111" => "a setting written where it does not apply, or written twice",
+        "FZE0112" => "a controller without inputs or without outputs",
+        "FZE0201" => "an empty, inverted or non-finite range",
+        "FZE0202" => "shape parameters out of order",
+        "FZE0203" => "a degenerate shape (zero width, sigma <= 0, slope 0, ...)",
+        "FZE0204" => "a membership degree outside [0, 1] in `points`",
+        "FZE0205" => "a rule weight outside [0, 1]",
+        "FZE0206" => "a Sugeno term (constant, linear) with an area or maximum defuzzifier",
+        "FZE0207" => "a membership function with a weighted defuzzifier",
+        "FZE0208" => "a singleton output term with an area or maximum defuzzifier",
+        "FZE0209" => "a default outside the output's range",
+        "FZE0210" => "a Sugeno term (constant, linear) on an input",
+        "FZE0211" => "a non-finite number",
+        "FZE0212" => "a resolution that is not a whole number from 2 to 100000",
+        "FZE0301" => "a table row whose cell count differs from the header's",
+        "FZE0302" => "a table naming the same row or column term twice",
+        "FZE0303" => "a table whose row and column inputs are the same variable",
+        "FZE0304" => "a rule concluding the same output twice",
+        "FZE0401" => {
+            "a line or token of an imported file (FCL, FLL) that its format does not allow"
+        }
+        "FZE0402" => "a construct of an imported format that the `.fz` IR cannot express",
+        "FZE0403" => "an imported condition mixing AND and OR without parentheses",
+        "FZE0404" => "an item an imported file must have (a DEFAULT, a FUZZIFY block, a RANGE)",
+        "FZE0405" => "two places of an imported file that give one setting different values",
         _ => "a language error (see the README's table of codes)",
     }
 }
@@ -260,35 +262,35 @@ pub fn error_summary(code: Code) -> &'static str {
 /// A file with the error, from the language's corpus of bad files (`tests/bad/`), if there is one.
 pub fn error_example(code: Code) -> Option<&'static str> {
     Some(match code.as_str() {
-        "E0001" => include_str!("../../tests/bad/syntax_missing_then.fz"),
-        "E0101" => include_str!("../../tests/bad/duplicate_controller.fz"),
-        "E0102" => include_str!("../../tests/bad/duplicate_variable.fz"),
-        "E0103" => include_str!("../../tests/bad/duplicate_term.fz"),
-        "E0104" => include_str!("../../tests/bad/unknown_variable.fz"),
-        "E0105" => include_str!("../../tests/bad/unknown_term.fz"),
-        "E0106" => include_str!("../../tests/bad/wrong_role_output_in_condition.fz"),
-        "E0107" => include_str!("../../tests/bad/unknown_shape.fz"),
-        "E0108" => include_str!("../../tests/bad/shape_arity.fz"),
-        "E0109" => include_str!("../../tests/bad/shape_argument.fz"),
-        "E0110" => include_str!("../../tests/bad/unknown_setting_value.fz"),
-        "E0111" => include_str!("../../tests/bad/misplaced_setting.fz"),
-        "E0112" => include_str!("../../tests/bad/missing_input.fz"),
-        "E0201" => include_str!("../../tests/bad/bad_range.fz"),
-        "E0202" => include_str!("../../tests/bad/shape_order.fz"),
-        "E0203" => include_str!("../../tests/bad/degenerate_shape.fz"),
-        "E0204" => include_str!("../../tests/bad/membership_out_of_range.fz"),
-        "E0205" => include_str!("../../tests/bad/weight_out_of_range.fz"),
-        "E0206" => include_str!("../../tests/bad/sugeno_with_centroid.fz"),
-        "E0207" => include_str!("../../tests/bad/mamdani_with_weighted.fz"),
-        "E0208" => include_str!("../../tests/bad/singleton_with_centroid.fz"),
-        "E0209" => include_str!("../../tests/bad/default_out_of_range.fz"),
-        "E0210" => include_str!("../../tests/bad/sugeno_on_input.fz"),
-        "E0211" => include_str!("../../tests/bad/non_finite.fz"),
-        "E0212" => include_str!("../../tests/bad/bad_resolution.fz"),
-        "E0301" => include_str!("../../tests/bad/table_shape.fz"),
-        "E0302" => include_str!("../../tests/bad/table_duplicate.fz"),
-        "E0303" => include_str!("../../tests/bad/table_same_input.fz"),
-        "E0304" => include_str!("../../tests/bad/duplicate_consequent.fz"),
+        "FZE0001" => include_str!("../../tests/bad/syntax_missing_then.fz"),
+        "FZE0101" => include_str!("../../tests/bad/duplicate_controller.fz"),
+        "FZE0102" => include_str!("../../tests/bad/duplicate_variable.fz"),
+        "FZE0103" => include_str!("../../tests/bad/duplicate_term.fz"),
+        "FZE0104" => include_str!("../../tests/bad/unknown_variable.fz"),
+        "FZE0105" => include_str!("../../tests/bad/unknown_term.fz"),
+        "FZE0106" => include_str!("../../tests/bad/wrong_role_output_in_condition.fz"),
+        "FZE0107" => include_str!("../../tests/bad/unknown_shape.fz"),
+        "FZE0108" => include_str!("../../tests/bad/shape_arity.fz"),
+        "FZE0109" => include_str!("../../tests/bad/shape_argument.fz"),
+        "FZE0110" => include_str!("../../tests/bad/unknown_setting_value.fz"),
+        "FZE0111" => include_str!("../../tests/bad/misplaced_setting.fz"),
+        "FZE0112" => include_str!("../../tests/bad/missing_input.fz"),
+        "FZE0201" => include_str!("../../tests/bad/bad_range.fz"),
+        "FZE0202" => include_str!("../../tests/bad/shape_order.fz"),
+        "FZE0203" => include_str!("../../tests/bad/degenerate_shape.fz"),
+        "FZE0204" => include_str!("../../tests/bad/membership_out_of_range.fz"),
+        "FZE0205" => include_str!("../../tests/bad/weight_out_of_range.fz"),
+        "FZE0206" => include_str!("../../tests/bad/sugeno_with_centroid.fz"),
+        "FZE0207" => include_str!("../../tests/bad/mamdani_with_weighted.fz"),
+        "FZE0208" => include_str!("../../tests/bad/singleton_with_centroid.fz"),
+        "FZE0209" => include_str!("../../tests/bad/default_out_of_range.fz"),
+        "FZE0210" => include_str!("../../tests/bad/sugeno_on_input.fz"),
+        "FZE0211" => include_str!("../../tests/bad/non_finite.fz"),
+        "FZE0212" => include_str!("../../tests/bad/bad_resolution.fz"),
+        "FZE0301" => include_str!("../../tests/bad/table_shape.fz"),
+        "FZE0302" => include_str!("../../tests/bad/table_duplicate.fz"),
+        "FZE0303" => include_str!("../../tests/bad/table_same_input.fz"),
+        "FZE0304" => include_str!("../../tests/bad/duplicate_consequent.fz"),
         _ => return None,
     })
 }
@@ -296,24 +298,24 @@ pub fn error_example(code: Code) -> Option<&'static str> {
 /// The long text for a language error: its summary and how it is usually fixed.
 pub fn error_text(code: Code) -> String {
     let fix = match code.as_str() {
-        "E0001" => {
+        "FZE0001" => {
             "The message says what was expected at the position, in words. Check for a \
 missing `{`, `}`, `,` or `then`, and for keywords used as names."
         }
-        "E0104" | "E0105" => {
+        "FZE0104" | "FZE0105" => {
             "The help line suggests the closest declared name when one is a \
 likely typo. Declare the variable or term, or fix the spelling."
         }
-        "E0206" | "E0207" | "E0208" => {
+        "FZE0206" | "FZE0207" | "FZE0208" => {
             "Area and maximum defuzzifiers (centroid, bisector, mom, \
 som, lom) need fuzzy sets; weighted ones (weighted_average, weighted_sum) need values \
 (constant, linear, singleton). Change the defuzzifier or the terms."
         }
-        "E0202" | "E0203" => {
+        "FZE0202" | "FZE0203" => {
             "Shape parameters follow fuzzylite's order; the README's shape table \
 lists the constraints (`triangle(a, b, c)` with a <= b <= c and a < c, sigma > 0, ...)."
         }
-        "E0301" | "E0302" | "E0303" => {
+        "FZE0301" | "FZE0302" | "FZE0303" => {
             "A table has a header of column terms and one row per row \
 term with one cell per column; `-` marks a cell without a rule."
         }
@@ -363,6 +365,6 @@ the line before the item, or `--allow {}` on the command line; make it an error 
     }
     Code::ALL
         .iter()
-        .find(|c| c.as_str().eq_ignore_ascii_case(code))
+        .find(|c| super::codes::same_code(c.as_str(), code))
         .map(|c| error_text(*c) + "\n")
 }

@@ -8,7 +8,7 @@ use crate::diag::{Code, Severity};
 use crate::span::{SourceFile, Span};
 
 /// The version of the JSON schema; it changes only when a field changes meaning or goes away.
-pub const SCHEMA_VERSION: u32 = 1;
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// The whole JSON report.
 #[derive(Debug, Serialize)]
@@ -46,7 +46,7 @@ pub struct Summary {
 /// One diagnostic.
 #[derive(Debug, Serialize)]
 pub struct Entry {
-    /// `E0105`, `W0101`, ...
+    /// `FZE0105`, `FZW0101`, ...
     pub code: &'static str,
     /// The lint's kebab-case name; `null` for language errors.
     pub name: Option<&'static str>,

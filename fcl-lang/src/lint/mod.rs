@@ -213,10 +213,10 @@ pub struct RegionPart {
 }
 
 /// What the command line says about codes: `--allow`, `--deny`, `--deny warnings`, and the
-/// threshold of W0105.
+/// threshold of FZW0105.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Options {
-    /// W0105's threshold (`--weak-below`); `None` is [`weak::DEFAULT_THRESHOLD`], 0 turns it off.
+    /// FZW0105's threshold (`--weak-below`); `None` is [`weak::DEFAULT_THRESHOLD`], 0 turns it off.
     pub weak_below: Option<f64>,
     /// Codes never reported.
     pub allow: Vec<LintCode>,
@@ -254,7 +254,7 @@ impl Options {
     }
 
     /// The severity of a finding, or `None` when allowed. A code named on its own beats a group
-    /// (`--allow W0101 --deny warnings` allows W0101); `--deny X` beats `--allow X`.
+    /// (`--allow FZW0101 --deny warnings` allows FZW0101); `--deny X` beats `--allow X`.
     fn level(&self, code: LintCode) -> Option<Severity> {
         if self.deny.contains(&code) {
             return Some(Severity::Error);
@@ -274,7 +274,10 @@ impl Options {
 
 fn parse_selector(what: &str) -> Result<LintCode, String> {
     LintCode::parse(what).ok_or_else(|| {
-        if what.len() == 5 && what.starts_with(['E', 'e']) {
+        if crate::diag::Code::ALL
+            .iter()
+            .any(|c| codes::same_code(c.as_str(), what))
+        {
             format!("`{what}` is a language error; errors cannot be allowed or denied")
         } else {
             format!(
@@ -469,9 +472,9 @@ mod tests {
     #[test]
     fn selectors() {
         let mut o = Options::default();
-        assert!(o.allow("W0101").is_ok());
+        assert!(o.allow("FZW0101").is_ok());
         assert!(o.deny("warnings").is_ok());
-        assert!(o.deny("E0105").unwrap_err().contains("language error"));
+        assert!(o.deny("FZE0105").unwrap_err().contains("language error"));
         assert!(o.allow("W9999").is_err());
         assert_eq!(o.level(LintCode::CoverageGap), None);
         assert_eq!(o.level(LintCode::UnusedTerm), Some(Severity::Error));

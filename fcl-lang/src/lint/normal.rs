@@ -1,5 +1,5 @@
 //! Canonical forms of conditions: two conditions with the same key have the same degree at
-//! every input, whatever the terms' shapes, so W0401/W0402 find rules equal up to logical
+//! every input, whatever the terms' shapes, so FZW0401/FZW0402 find rules equal up to logical
 //! equivalence and not only up to spelling.
 //!
 //! What is used depends on the controller's operators, because each identity holds only for

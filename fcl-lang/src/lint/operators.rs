@@ -1,4 +1,4 @@
-//! Settings the chosen defuzzifiers ignore: W0601 (`resolution`), W0602 (`implication`).
+//! Settings the chosen defuzzifiers ignore: FZW0601 (`resolution`), FZW0602 (`implication`).
 
 use super::{Lint, LintCode};
 use crate::ast;
@@ -18,7 +18,7 @@ fn controller_settings(syntax: &ast::Controller) -> impl Iterator<Item = &ast::S
     })
 }
 
-/// W0601 and W0602.
+/// FZW0601 and FZW0602.
 pub(crate) fn lint(c: &Controller, syntax: &ast::Controller) -> Vec<Lint> {
     let mut found = Vec::new();
     let variables: Vec<&ast::Variable> = syntax

@@ -1,5 +1,5 @@
-//! How an input's terms cover its range: holes (W0201) and partition quality notes
-//! (N0205 sum far from 1, N0206 weak overlap, N0207 heavy overlap).
+//! How an input's terms cover its range: holes (FZW0201) and partition quality notes
+//! (FZN0205 sum far from 1, FZN0206 weak overlap, FZN0207 heavy overlap).
 //!
 //! Holes come from the exact cell decomposition (sampled for curved terms). The quality notes
 //! read the memberships at every term vertex plus [`GRID`] evenly spaced points; between
@@ -11,13 +11,13 @@ use crate::ir::{Controller, Variable};
 
 /// Evenly spaced points for the partition quality notes.
 const GRID: usize = 1000;
-/// N0205 below this sum (where some term is positive).
+/// FZN0205 below this sum (where some term is positive).
 pub const SUM_LOW: f64 = 0.5;
-/// N0205 above this sum.
+/// FZN0205 above this sum.
 pub const SUM_HIGH: f64 = 1.5;
-/// N0206 when neighbouring terms never both reach this degree.
+/// FZN0206 when neighbouring terms never both reach this degree.
 pub const OVERLAP_LOW: f64 = 0.1;
-/// N0207 when neighbouring terms both reach this degree somewhere.
+/// FZN0207 when neighbouring terms both reach this degree somewhere.
 pub const OVERLAP_HIGH: f64 = 0.9;
 
 /// The lints of every input.
@@ -95,7 +95,7 @@ fn quality(v: &Variable, holes: &[super::Interval]) -> Vec<Lint> {
     let sums: Vec<f64> = (0..xs.len())
         .map(|i| m.iter().map(|t| t[i]).sum())
         .collect();
-    // Next to a hole the sum falls to 0 anyway; W0201 already says so.
+    // Next to a hole the sum falls to 0 anyway; FZW0201 already says so.
     let worst_low = (0..xs.len())
         .filter(|&i| holes.is_empty() && sums[i] > 0.0 && sums[i] < SUM_LOW)
         .min_by(|&i, &j| sums[i].total_cmp(&sums[j]));

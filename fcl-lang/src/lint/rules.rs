@@ -1,5 +1,5 @@
-//! Rules against each other: duplicates (W0401), contradictions (W0402), subsumed rules
-//! (W0403); and rules on their own: zero weights (W0103), too many rules (W0502).
+//! Rules against each other: duplicates (FZW0401), contradictions (FZW0402), subsumed rules
+//! (FZW0403); and rules on their own: zero weights (FZW0103), too many rules (FZW0502).
 //!
 //! Conditions are compared in a canonical form up to logical equivalence ([`normal`]).
 
@@ -50,7 +50,7 @@ pub(crate) fn lint(c: &Controller) -> Vec<Lint> {
             .with_primary("too many rules to review")
             .with_help(
                 "split it into a hierarchy of smaller controllers, use fewer terms per input, or \
-                 allow W0502 with a reason",
+                 allow FZW0502 with a reason",
             ),
         );
     }
@@ -70,7 +70,7 @@ fn describe(c: &Controller, i: usize, r: &Rule) -> String {
     format!("rule {} (`{}`)", i + 1, rule_text(c, r))
 }
 
-/// W0401 and W0402: a later rule with the same condition as an earlier one.
+/// FZW0401 and FZW0402: a later rule with the same condition as an earlier one.
 fn same_condition(c: &Controller, keys: &[String]) -> Vec<Lint> {
     let mut found = Vec::new();
     // Per condition, per output: the first rule concluding it and that conclusion. One lookup
@@ -161,7 +161,7 @@ fn conjunction(e: &Expr) -> Option<Vec<String>> {
 /// A rule's conclusions as comparable values: output, term, weight bits.
 type Conclusions = Vec<(OutputId, usize, u64)>;
 
-/// W0403: rule A whose propositions include all of rule B's and more (or all of one operand of
+/// FZW0403: rule A whose propositions include all of rule B's and more (or all of one operand of
 /// B's `or`), with B concluding at least as much. Every t-norm is at most each operand and
 /// every s-norm at least each, so A is never stronger than B, and under `aggregation = max` A
 /// never changes an output.

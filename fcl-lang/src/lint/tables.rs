@@ -1,10 +1,10 @@
-//! W0501: rule tables with cells that hold no rule (`-`, or rows and columns left out).
+//! FZW0501: rule tables with cells that hold no rule (`-`, or rows and columns left out).
 
 use super::{list, Lint, LintCode};
 use crate::ast;
 use crate::ir::Controller;
 
-/// W0501 for every table of the controller.
+/// FZW0501 for every table of the controller.
 pub(crate) fn lint(c: &Controller, syntax: &ast::Controller) -> Vec<Lint> {
     let mut found = Vec::new();
     for item in &syntax.items {
@@ -73,7 +73,7 @@ pub(crate) fn lint(c: &Controller, syntax: &ast::Controller) -> Vec<Lint> {
             "no rule"
         })
         .with_help(
-            "fill the cells, or allow W0501 with a reason if the default (or another rule) \
+            "fill the cells, or allow FZW0501 with a reason if the default (or another rule) \
              is meant there",
         );
         for span in empty_cells.iter().skip(1).take(5) {

@@ -1,13 +1,13 @@
-//! Terms against their ranges (W0202, W0203, N0204) and what no rule uses (W0301-W0303).
+//! Terms against their ranges (FZW0202, FZW0203, FZN0204) and what no rule uses (FZW0301-FZW0303).
 
 use super::{num, Lint, LintCode};
 use crate::ir::{Controller, Defuzzifier, Expr, Output, Shape, Term, Variable};
 
 /// Evenly spaced points for a term's largest degree and a clipped term's centroid.
 const GRID: usize = 2000;
-/// A curved term that never reaches this degree inside its range is reported (W0202, W0203).
+/// A curved term that never reaches this degree inside its range is reported (FZW0202, FZW0203).
 pub const CURVED_PEAK: f64 = 0.9;
-/// N0204 when an output term is at least this high at a range end.
+/// FZN0204 when an output term is at least this high at a range end.
 pub const FLANK_CUT: f64 = 0.05;
 
 /// The lints of every variable and of what the rules use.
@@ -68,7 +68,7 @@ fn full_degree(t: &Term) -> f64 {
     }
 }
 
-/// W0202 for a term that is 0 in the range or never (nearly) 1 there.
+/// FZW0202 for a term that is 0 in the range or never (nearly) 1 there.
 fn outside(v: &Variable, t: &Term, role: &str) -> Option<Lint> {
     if matches!(t.shape, Shape::Singleton { .. }) {
         return value_outside(v, t);
@@ -258,7 +258,7 @@ fn mark(e: &Expr, used: &mut [Vec<bool>]) {
     }
 }
 
-/// W0301 unused terms, W0302 unused inputs, W0303 outputs no rule concludes.
+/// FZW0301 unused terms, FZW0302 unused inputs, FZW0303 outputs no rule concludes.
 fn unused(c: &Controller) -> Vec<Lint> {
     let mut found = Vec::new();
     let mut inputs_used: Vec<Vec<bool>> = c

@@ -1,7 +1,7 @@
-//! W0105: inputs where an output is decided only by rules firing below a threshold.
+//! FZW0105: inputs where an output is decided only by rules firing below a threshold.
 //!
 //! With curved terms (a Gaussian is never 0) or a missing table cell, there can be inputs where
-//! every rule concluding an output fires at, say, 0.004: no rule is 0, so W0101 stays silent,
+//! every rule concluding an output fires at, say, 0.004: no rule is 0, so FZW0101 stays silent,
 //! but the output is decided by the tails of the terms and jumps with the smallest change of
 //! the input. The lint searches for the input where the strongest such conclusion (firing
 //! strength times weight) is weakest: a grid over each input's term breakpoints, the midpoints
@@ -24,9 +24,9 @@ const SPACED: usize = 24;
 /// Descent rounds from the weakest grid point.
 const ROUNDS: usize = 2;
 
-/// W0105 for every output that the coverage search found no gap in (a gap is weaker still,
-/// and W0101 says so). Where that search had to probe (`and = lukasiewicz`, ...), a point
-/// where nothing fires found here is reported as W0101, and otherwise N0106 says the coverage
+/// FZW0105 for every output that the coverage search found no gap in (a gap is weaker still,
+/// and FZW0101 says so). Where that search had to probe (`and = lukasiewicz`, ...), a point
+/// where nothing fires found here is reported as FZW0101, and otherwise FZN0106 says the coverage
 /// result is approximate.
 pub(crate) fn lint(c: &Controller, coverage: &[Coverage], threshold: f64) -> Vec<Lint> {
     let mut found = Vec::new();
@@ -89,7 +89,7 @@ pub(crate) fn lint(c: &Controller, coverage: &[Coverage], threshold: f64) -> Vec
                     "found by searching the input space: with {operators} whether a rule fires \
                      depends on the degrees, not only on which terms are 0 or 1, so the exact \
                      cell analysis probed {probed} boxes and the gap may be larger than this \
-                     point; add a rule, widen a term, or allow W0101 with a reason"
+                     point; add a rule, widen a term, or allow FZW0101 with a reason"
                 ))
                 .with_witness(witness),
             );

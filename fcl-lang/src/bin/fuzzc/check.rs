@@ -30,20 +30,20 @@ Exit status: 0 when no file has errors or denied lints, 1 when a lint is denied 
 `// fuzzc: deny(...)` comment), 2 when a file has language errors or cannot be read.
 
 Allow a lint for one item with a comment on the line before it (a reason is required):
-    // fuzzc: allow(W0101) the default 0 is the safe command there
+    // fuzzc: allow(FZW0101) the default 0 is the safe command there
 `fuzzc explain CODE` describes every code with an example.")]
 pub struct Args {
     /// The `.fz` files (`-` for standard input).
     #[arg(required = true)]
     files: Vec<PathBuf>,
-    /// Do not report a lint: a code (W0101), a name (coverage-gap), `warnings` or `notes`.
+    /// Do not report a lint: a code (FZW0101), a name (coverage-gap), `warnings` or `notes`.
     #[arg(long, short = 'A', value_name = "CODE")]
     allow: Vec<String>,
     /// Report a lint as an error (exit 1): a code, a name, `warnings` or `notes`.
     #[arg(long, short = 'D', value_name = "CODE")]
     deny: Vec<String>,
-    /// W0105's threshold: report outputs decided only by conclusions weaker than this
-    /// somewhere (default 0.01; 0 turns W0105 off).
+    /// FZW0105's threshold: report outputs decided only by conclusions weaker than this
+    /// somewhere (default 0.01; 0 turns FZW0105 off).
     #[arg(long, value_name = "X", value_parser = parse_threshold)]
     weak_below: Option<f64>,
     /// Output format.

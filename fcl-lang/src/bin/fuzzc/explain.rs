@@ -10,7 +10,7 @@ use crate::common::EXIT_USAGE;
 /// Arguments of `fuzzc explain`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// A code (`W0101`, `E0105`) or a lint name (`coverage-gap`); without it, list every code.
+    /// A code (`FZW0101`, `FZE0105`) or a lint name (`coverage-gap`); without it, list every code.
     code: Option<String>,
 }
 

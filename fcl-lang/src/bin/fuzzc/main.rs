@@ -49,7 +49,7 @@ struct Cli {
 enum Command {
     /// Report every language error and lint in the files (exit 0 clean, 1 denied lints, 2 errors).
     Check(check::Args),
-    /// Print the long description of a code (E0105, W0101, ...) with an example.
+    /// Print the long description of a code (FZE0105, FZW0101, ...) with an example.
     Explain(explain::Args),
     // The help of the subcommands below is on their `Args` (about, long_about, after_help).
     Eval(eval::Args),
