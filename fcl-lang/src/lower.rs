@@ -1121,4 +1121,19 @@ mod tests {
         };
         assert_eq!(c.inputs[0].terms[term.index()].name, "b");
     }
+
+    #[test]
+    fn units_are_written_as_engineers_write_them() {
+        for unit in ["1/s", "m/s^2", "%", "rad/s", "2pi.rad", "°C", "µm"] {
+            let text = format!(
+                "controller c {{
+                    input x in [0, 1] {unit} {{ a = triangle(0, 0.5, 1) }}
+                    output y in [0, 1] {{ o = triangle(0, 0.5, 1) }}
+                    rules {{ if x is a then y is o }}
+                }}"
+            );
+            let controllers = crate::compile(&SourceFile::new("t.fz", text)).expect("compiles");
+            assert_eq!(controllers[0].inputs[0].unit.as_deref(), Some(unit));
+        }
+    }
 }

@@ -3,6 +3,9 @@
 //!
 //! `cargo bench -p fuzzy-tests --bench sampled`
 
+// The corpus controller has lint findings on purpose (macro warnings).
+#![allow(deprecated)]
+
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use fcl_lang::{compile, Controller, Engine, SourceFile};
 use fuzzy_macros::fuzzy_controller;

@@ -70,7 +70,24 @@ fn pd_agrees() {
     }
 }
 
-/// The README's five lines, as a user crate writes them.
+/// The README's example program is `tests/examples/readme.rs` (built by `cargo test`), with
+/// the rule file's path as seen from this crate.
+#[test]
+fn the_readme_example_is_the_example_program() {
+    let readme = include_str!("../../README.md");
+    let start = readme
+        .find("```rust\nuse fuzzy_macros::fuzzy_controller;")
+        .expect("the example in the README")
+        + "```rust\n".len();
+    let length = readme[start..].find("```").expect("its end");
+    let example = include_str!("../examples/readme.rs");
+    assert_eq!(
+        readme[start..start + length].replace("\"rules/pd.fz\"", "\"../rules/pd.fz\""),
+        example
+    );
+}
+
+/// The README's example, as a user crate writes it.
 mod readme {
     use fuzzy_macros::fuzzy_controller;
 

@@ -4,6 +4,9 @@
 //! allocation, `f64::exp`, `f64::sqrt`) would fail to compile here. `somewhat` and `bisector`
 //! use the generator's own square root for that reason.
 #![no_std]
+// The corpus controllers of tests/fz/coverage.fz have lint findings on purpose; the macro
+// reports them as deprecation warnings.
+#![allow(deprecated)]
 
 use fuzzy_macros::fuzzy_controller;
 
