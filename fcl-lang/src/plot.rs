@@ -41,11 +41,16 @@ fn draw_error<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) ->
     PlotError::Draw(e.to_string())
 }
 
-/// One output of a two-input controller evaluated on a grid of cell centres.
+/// One output evaluated on a grid of cell centres over two inputs, the others held fixed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Surface {
     /// The output shown.
     pub output: OutputId,
+    /// The inputs along the horizontal and the vertical axis.
+    pub axes: (usize, usize),
+    /// Every input's value where it is not an axis (the axes' entries are unused), as MATLAB's
+    /// `gensurf` holds the other inputs at reference values.
+    pub at: Vec<f64>,
     /// Cell centres along the first input.
     pub xs: Vec<f64>,
     /// Cell centres along the second input.
@@ -62,20 +67,50 @@ fn centres(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 
 /// The output on a `steps` x `steps` grid, or `None` unless the controller has two inputs.
 pub fn surface(controller: &Controller, output: OutputId, steps: usize) -> Option<Surface> {
-    let [x, y] = controller.inputs.as_slice() else {
+    if controller.inputs.len() != 2 {
         return None;
-    };
+    }
+    surface_slice(controller, output, steps, (0, 1), &[f64::NAN; 2])
+}
+
+/// The middle of every input's range: the default point for the inputs a slice holds fixed.
+pub fn range_middles(controller: &Controller) -> Vec<f64> {
+    controller
+        .inputs
+        .iter()
+        .map(|v| 0.5 * (v.range.lo + v.range.hi))
+        .collect()
+}
+
+/// The output over inputs `axes` on a `steps` x `steps` grid, every other input `i` at
+/// `at[i]`; `None` when an axis is not an input, the axes are the same, or `at` has not one
+/// value per input.
+pub fn surface_slice(
+    controller: &Controller,
+    output: OutputId,
+    steps: usize,
+    axes: (usize, usize),
+    at: &[f64],
+) -> Option<Surface> {
+    let n = controller.inputs.len();
+    if axes.0 >= n || axes.1 >= n || axes.0 == axes.1 || at.len() != n {
+        return None;
+    }
+    let (x, y) = (&controller.inputs[axes.0], &controller.inputs[axes.1]);
     let steps = steps.max(1);
     let xs = centres(x.range.lo, x.range.hi, steps);
     let ys = centres(y.range.lo, y.range.hi, steps);
     let engine = Engine::new(controller);
+    let mut point = at.to_vec();
     let values = ys
         .iter()
         .map(|&yv| {
             xs.iter()
                 .map(|&xv| {
+                    point[axes.0] = xv;
+                    point[axes.1] = yv;
                     engine
-                        .eval(&[xv, yv])
+                        .eval(&point)
                         .map_or(f64::NAN, |out| out[output.index()])
                 })
                 .collect()
@@ -83,6 +118,8 @@ pub fn surface(controller: &Controller, output: OutputId, steps: usize) -> Optio
         .collect();
     Some(Surface {
         output,
+        axes,
+        at: at.to_vec(),
         xs,
         ys,
         values,
@@ -237,11 +274,27 @@ pub fn variables_svg(controller: &Controller) -> Result<String, PlotError> {
 
 /// A surface as a heat map over the two inputs, coloured on the output's range, with a scale.
 pub fn surface_svg(controller: &Controller, surface: &Surface) -> Result<String, PlotError> {
-    let [x, y] = controller.inputs.as_slice() else {
+    let (Some(x), Some(y)) = (
+        controller.inputs.get(surface.axes.0),
+        controller.inputs.get(surface.axes.1),
+    ) else {
         return Err(PlotError::Draw(format!(
-            "controller `{}` does not have two inputs",
-            controller.name
+            "controller `{}` has no inputs {} and {}",
+            controller.name, surface.axes.0, surface.axes.1
         )));
+    };
+    // The inputs held fixed, for the caption.
+    let fixed: Vec<String> = controller
+        .inputs
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| *i != surface.axes.0 && *i != surface.axes.1)
+        .map(|(i, v)| format!("{} = {}", v.name, crate::display::number(surface.at[i])))
+        .collect();
+    let fixed = if fixed.is_empty() {
+        String::new()
+    } else {
+        format!(", at {}", fixed.join(", "))
     };
     let output = &controller.outputs[surface.output.index()].variable;
     let (zlo, zhi) = (output.range.lo, output.range.hi);
@@ -259,7 +312,7 @@ pub fn surface_svg(controller: &Controller, surface: &Surface) -> Result<String,
         let mut chart = ChartBuilder::on(&main)
             .caption(
                 format!(
-                    "controller {}: {}{} over {} and {}",
+                    "controller {}: {}{} over {} and {}{fixed}",
                     controller.name,
                     output.name,
                     unit(output),
@@ -421,13 +474,29 @@ pub struct Plot {
 /// Every plot of a controller: its variables, and per output a surface on a `steps` x `steps`
 /// grid if it has two inputs, or its response at `10 steps + 1` points if it has one.
 pub fn plots(controller: &Controller, steps: usize) -> Result<Vec<Plot>, PlotError> {
+    plots_sliced(controller, steps, None)
+}
+
+/// [`plots`], and for a controller with three or more inputs a surface over the inputs
+/// `slice.0` with the others at `slice.1` (one value per input).
+pub fn plots_sliced(
+    controller: &Controller,
+    steps: usize,
+    slice: Option<((usize, usize), &[f64])>,
+) -> Result<Vec<Plot>, PlotError> {
     let mut plots = vec![Plot {
         file_name: format!("{}.svg", controller.name),
         svg: variables_svg(controller)?,
     }];
     for (k, o) in controller.outputs.iter().enumerate() {
         let id = OutputId(k as u32);
-        if let Some(s) = surface(controller, id, steps) {
+        let sliced = match slice {
+            Some((axes, at)) if controller.inputs.len() > 2 => {
+                surface_slice(controller, id, steps, axes, at)
+            }
+            _ => None,
+        };
+        if let Some(s) = sliced.or_else(|| surface(controller, id, steps)) {
             plots.push(Plot {
                 file_name: format!("{}-{}-surface.svg", controller.name, o.variable.name),
                 svg: surface_svg(controller, &s)?,

@@ -120,3 +120,38 @@ fn one_input_response_is_the_engine_at_even_points() {
         .collect();
     assert_eq!(names, ["one.svg", "one-y-response.svg"]);
 }
+
+#[test]
+fn three_input_surfaces_are_slices_with_the_other_inputs_fixed() {
+    let text = "controller c {
+        input a in [0, 1] { lo = triangle(0, 0, 1)  hi = triangle(0, 1, 1) }
+        input b in [-2, 2] { lo = triangle(-2, -2, 2)  hi = triangle(-2, 2, 2) }
+        input k in [0, 10] { lo = triangle(0, 0, 10)  hi = triangle(0, 10, 10) }
+        output y in [0, 1] { z = triangle(0, 0, 1)  o = triangle(0, 1, 1) }
+        rules {
+            if a is hi and k is hi then y is o
+            if a is lo or b is lo then y is z
+        }
+    }";
+    let c = compile(&SourceFile::new("c.fz", text)).unwrap().remove(0);
+    // Over k and a, with b at 1.5.
+    let at = [f64::NAN, 1.5, f64::NAN];
+    let s = fcl_lang::plot::surface_slice(&c, OutputId(0), 5, (2, 0), &at).unwrap();
+    let engine = Engine::new(&c);
+    for (i, j) in [(0, 0), (4, 1), (2, 3)] {
+        let expected = engine.eval(&[s.ys[j], 1.5, s.xs[i]]).unwrap()[0];
+        assert_eq!(s.values[j][i], expected);
+    }
+    let svg = surface_svg(&c, &s).unwrap();
+    assert!(
+        svg.contains("over k and a, at b = 1.5"),
+        "the caption names the fixed input"
+    );
+    // The same axis twice, or an axis out of range, is no surface.
+    assert!(fcl_lang::plot::surface_slice(&c, OutputId(0), 5, (1, 1), &at).is_none());
+    assert!(fcl_lang::plot::surface_slice(&c, OutputId(0), 5, (0, 3), &at).is_none());
+    // plots() of a 3-input controller draws the default slice (first two inputs, k at 5).
+    let middles = fcl_lang::plot::range_middles(&c);
+    let all = fcl_lang::plot::plots_sliced(&c, 4, Some(((0, 1), &middles))).unwrap();
+    assert!(all.iter().any(|p| p.file_name == "c-y-surface.svg"));
+}
