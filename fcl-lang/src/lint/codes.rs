@@ -56,6 +56,8 @@ pub enum LintCode {
     TableMissingCells,
     /// FZW0502: a controller with more rules than anyone can review.
     TooManyRules,
+    /// FZW0503 (opt-in): a table whose conclusions do not move one way along an ordered input.
+    TableNotMonotone,
     /// FZW0601: `resolution` on an output whose defuzzifier ignores it.
     ResolutionIgnored,
     /// FZW0602: `implication` set in a controller whose outputs are all Sugeno.
@@ -74,7 +76,7 @@ pub const MAX_RULES: usize = 1000;
 
 impl LintCode {
     /// Every lint code, in code order.
-    pub const ALL: [LintCode; 26] = [
+    pub const ALL: [LintCode; 27] = [
         LintCode::CoverageGap,
         LintCode::NeverFires,
         LintCode::ZeroWeight,
@@ -96,6 +98,7 @@ impl LintCode {
         LintCode::SubsumedRule,
         LintCode::TableMissingCells,
         LintCode::TooManyRules,
+        LintCode::TableNotMonotone,
         LintCode::ResolutionIgnored,
         LintCode::ImplicationIgnored,
         LintCode::AllowWithoutReason,
@@ -125,6 +128,12 @@ impl LintCode {
         } else {
             Severity::Warning
         }
+    }
+
+    /// Whether the lint is off unless asked for (`--warn CODE`, `--deny CODE`, or a
+    /// `// fuzzc: deny(CODE)` comment): a matter of design rather than a likely mistake.
+    pub fn opt_in(self) -> bool {
+        matches!(self, LintCode::TableNotMonotone)
     }
 
     /// The code with this string (`FZW0101` or the older `W0101`, any case) or name
@@ -233,6 +242,11 @@ impl LintCode {
                 "FZW0502",
                 "too-many-rules",
                 "a controller with more than 1000 rules",
+            ),
+            LintCode::TableNotMonotone => (
+                "FZW0503",
+                "table-not-monotone",
+                "a rule table whose conclusions do not move one way along an input (opt-in)",
             ),
             LintCode::ResolutionIgnored => (
                 "FZW0601",

@@ -61,6 +61,19 @@ missed. It names how many boxes were probed and the weakest point found.\n\n\
 `and = min` and `or = max` (or any operators whose result is 0 only when an operand is) make \
 the analysis exact; otherwise allow the note with a reason once the weakest point is acceptable."
         }
+        LintCode::TableNotMonotone => {
+            "Opt-in (`--warn FZW0503`, `--deny FZW0503` or `// fuzzc: deny(FZW0503)`): a rule table \
+whose conclusions do not move one way along an input. With each input's terms and the output's \
+terms in the order of their peaks (a singleton's or constant's value), a monotone controller \
+(a PD law, most tracking controllers) has a table that rises, or falls, along every row and \
+every column; a cell that goes against the table's trend is often a typo, and makes the \
+control surface fold back. Each row's and each column's neighbouring filled cells are \
+compared; the trend along an input is the sign of the sum of all its steps, and the first \
+step against it is reported with the count. Tables with a linear Sugeno term are not \
+checked.\n\n\
+Fix the cell, or allow the lint with a reason where the surface is meant to turn (a \
+non-monotone law, such as a dead band that pulls back)."
+        }
         LintCode::NeverFires => {
             "A rule whose condition is 0 for every input in the ranges: it never contributes. \
 Typical causes are `and` between two terms of one input that do not overlap, or a term that \
@@ -213,6 +226,7 @@ pub fn lint_example(code: LintCode) -> Option<&'static str> {
         LintCode::BadDirective => include_str!("examples/W0902.fz"),
         LintCode::UnusedAllow => include_str!("examples/W0903.fz"),
         LintCode::TooManyRules => return None,
+        LintCode::TableNotMonotone => include_str!("examples/W0503.fz"),
     })
 }
 

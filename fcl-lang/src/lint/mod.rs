@@ -222,6 +222,8 @@ pub struct Options {
     pub allow: Vec<LintCode>,
     /// Codes reported as errors.
     pub deny: Vec<LintCode>,
+    /// Opt-in codes reported at their default severity (`--warn`).
+    pub warn: Vec<LintCode>,
     /// Every warning is an error.
     pub deny_warnings: bool,
     /// Every note is an error.
@@ -243,6 +245,12 @@ impl Options {
         Ok(())
     }
 
+    /// Adds `--warn CODE`: turns on an opt-in lint (or undoes `--allow` of one).
+    pub fn warn(&mut self, what: &str) -> Result<(), String> {
+        self.warn.push(parse_selector(what)?);
+        Ok(())
+    }
+
     /// Adds `--deny WHAT` (a code, a name, `warnings` or `notes`); `Err` names what is unknown.
     pub fn deny(&mut self, what: &str) -> Result<(), String> {
         match what {
@@ -259,7 +267,9 @@ impl Options {
         if self.deny.contains(&code) {
             return Some(Severity::Error);
         }
-        if self.allow.contains(&code) {
+        // `--warn X` turns on an opt-in lint and beats `--allow X`; groups still apply.
+        let warned = self.warn.contains(&code);
+        if !warned && (self.allow.contains(&code) || code.opt_in()) {
             return None;
         }
         match code.default_severity() {
@@ -481,6 +491,13 @@ mod tests {
         assert_eq!(o.level(LintCode::PartitionSum), Some(Severity::Note));
         assert!(o.deny("coverage-gap").is_ok());
         assert_eq!(o.level(LintCode::CoverageGap), Some(Severity::Error));
+        // An opt-in lint is off, even under --deny warnings, until named.
+        assert_eq!(o.level(LintCode::TableNotMonotone), None);
+        assert!(o.warn("table-not-monotone").is_ok());
+        assert_eq!(o.level(LintCode::TableNotMonotone), Some(Severity::Error));
+        let mut plain = Options::default();
+        plain.warn("W0503").expect("an old-style code");
+        assert_eq!(plain.level(LintCode::TableNotMonotone), Some(Severity::Warning));
     }
 
     #[test]

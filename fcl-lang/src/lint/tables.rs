@@ -1,8 +1,11 @@
-//! FZW0501: rule tables with cells that hold no rule (`-`, or rows and columns left out).
+//! FZW0501: rule tables with cells that hold no rule (`-`, or rows and columns left out);
+//! FZW0503 (opt-in): tables whose conclusions do not rise or fall steadily with the ordered
+//! terms of their inputs.
 
 use super::{list, Lint, LintCode};
 use crate::ast;
-use crate::ir::Controller;
+use crate::ir::{Controller, Shape, Variable};
+use crate::span::Span;
 
 /// FZW0501 for every table of the controller.
 pub(crate) fn lint(c: &Controller, syntax: &ast::Controller) -> Vec<Lint> {
@@ -46,6 +49,7 @@ pub(crate) fn lint(c: &Controller, syntax: &ast::Controller) -> Vec<Lint> {
                     .map(move |(_, ct)| format!("{}/{}", rt.name, ct.name))
             })
             .collect();
+        found.extend(monotone(c, t, rows, columns));
         if missing.is_empty() {
             continue;
         }
@@ -82,4 +86,181 @@ pub(crate) fn lint(c: &Controller, syntax: &ast::Controller) -> Vec<Lint> {
         found.push(lint);
     }
     found
+}
+
+/// Where a term sits on its variable's axis: the middle of the points where it is highest
+/// (its value for a singleton or constant); `None` for a linear Sugeno term.
+fn centre(shape: &Shape, v: &Variable) -> Option<f64> {
+    match shape {
+        Shape::Singleton { x } => return Some(*x),
+        Shape::Constant { value } => return Some(*value),
+        Shape::Linear { .. } => return None,
+        _ => {}
+    }
+    let (lo, hi) = (v.range.lo, v.range.hi);
+    let mut xs: Vec<f64> = (0..=400)
+        .map(|i| lo + (hi - lo) * i as f64 / 400.0)
+        .collect();
+    xs.extend(
+        shape
+            .breakpoints()
+            .into_iter()
+            .filter(|x| (lo..=hi).contains(x)),
+    );
+    xs.sort_by(f64::total_cmp);
+    let top = xs.iter().map(|&x| shape.membership(x)).fold(0.0, f64::max);
+    let high: Vec<f64> = xs
+        .into_iter()
+        .filter(|&x| top > 0.0 && shape.membership(x) >= top)
+        .collect();
+    Some(0.5 * (high.first()? + high.last()?))
+}
+
+/// Each term's rank along its variable (0 the leftmost), or `None` if some term has no place.
+fn ranks(v: &Variable) -> Option<Vec<usize>> {
+    let centres: Vec<f64> = v
+        .terms
+        .iter()
+        .map(|t| centre(&t.shape, v))
+        .collect::<Option<_>>()?;
+    let mut order: Vec<usize> = (0..centres.len()).collect();
+    order.sort_by(|&a, &b| centres[a].total_cmp(&centres[b]));
+    let mut rank = vec![0; centres.len()];
+    for (r, &t) in order.iter().enumerate() {
+        rank[t] = r;
+    }
+    Some(rank)
+}
+
+/// A filled cell: the output term's rank, its name and where it is written.
+type Filled<'t> = (usize, &'t str, Span);
+
+/// One step between neighbouring filled cells of a row or a column, in rank order.
+struct Step {
+    /// +1 rising, -1 falling.
+    sign: i32,
+    /// The cell the step ends at.
+    span: Span,
+    /// The two cells' output terms and the input terms the step goes between.
+    text: String,
+}
+
+/// FZW0503: along each input, the conclusions of a table move one way (rising or falling)
+/// in every row and every column, with the terms of the inputs and of the output each in
+/// the order of their peaks.
+fn monotone(c: &Controller, t: &ast::Table, rows: &Variable, columns: &Variable) -> Option<Lint> {
+    let output = c
+        .outputs
+        .iter()
+        .find(|o| o.variable.name == t.output.text)?;
+    let (row_rank, column_rank, output_rank) =
+        (ranks(rows)?, ranks(columns)?, ranks(&output.variable)?);
+    // grid[row rank][column rank] = (output rank, output term, cell span)
+    let mut grid: Vec<Vec<Option<Filled<'_>>>> =
+        vec![vec![None; columns.terms.len()]; rows.terms.len()];
+    for row in &t.rows {
+        let r = row_rank[rows.term(&row.label.text)?.index()];
+        for (cell, column) in row.cells.iter().zip(&t.columns) {
+            let ast::Cell::Term(name) = cell else {
+                continue;
+            };
+            let k = column_rank[columns.term(&column.text)?.index()];
+            let o = output.variable.term(&name.text)?;
+            grid[r][k] = Some((output_rank[o.index()], name.text.as_str(), name.span));
+        }
+    }
+    let rank_name = |v: &Variable, ranks: &[usize], r: usize| -> String {
+        let t = ranks.iter().position(|&x| x == r).unwrap_or(0);
+        v.terms[t].name.clone()
+    };
+    // Steps along the columns (within a row), then along the rows (within a column).
+    let mut along: [(Vec<Step>, &Variable); 2] = [(Vec::new(), columns), (Vec::new(), rows)];
+    for (r, line) in grid.iter().enumerate() {
+        let filled: Vec<(usize, &Filled<'_>)> = line
+            .iter()
+            .enumerate()
+            .filter_map(|(k, cell)| cell.as_ref().map(|x| (k, x)))
+            .collect();
+        for pair in filled.windows(2) {
+            let ((k0, a), (k1, b)) = (pair[0], pair[1]);
+            if a.0 != b.0 {
+                along[0].0.push(Step {
+                    sign: if b.0 > a.0 { 1 } else { -1 },
+                    span: b.2,
+                    text: format!(
+                        "from `{}` to `{}` where `{}` goes from `{}` to `{}` (row `{}`)",
+                        a.1,
+                        b.1,
+                        columns.name,
+                        rank_name(columns, &column_rank, k0),
+                        rank_name(columns, &column_rank, k1),
+                        rank_name(rows, &row_rank, r)
+                    ),
+                });
+            }
+        }
+    }
+    for k in 0..columns.terms.len() {
+        let filled: Vec<(usize, &Filled<'_>)> = grid
+            .iter()
+            .enumerate()
+            .filter_map(|(r, line)| line[k].as_ref().map(|x| (r, x)))
+            .collect();
+        for pair in filled.windows(2) {
+            let ((r0, a), (r1, b)) = (pair[0], pair[1]);
+            if a.0 != b.0 {
+                along[1].0.push(Step {
+                    sign: if b.0 > a.0 { 1 } else { -1 },
+                    span: b.2,
+                    text: format!(
+                        "from `{}` to `{}` where `{}` goes from `{}` to `{}` (column `{}`)",
+                        a.1,
+                        b.1,
+                        rows.name,
+                        rank_name(rows, &row_rank, r0),
+                        rank_name(rows, &row_rank, r1),
+                        rank_name(columns, &column_rank, k)
+                    ),
+                });
+            }
+        }
+    }
+    for (steps, v) in &along {
+        let trend: i32 = steps.iter().map(|s| s.sign).sum();
+        let direction = if trend >= 0 { 1 } else { -1 };
+        let against: Vec<&Step> = steps.iter().filter(|s| s.sign != direction).collect();
+        let Some(first) = against.first() else {
+            continue;
+        };
+        let (with, word) = if direction > 0 {
+            ("rises", "falls")
+        } else {
+            ("falls", "rises")
+        };
+        return Some(
+            Lint::new(
+                LintCode::TableNotMonotone,
+                format!(
+                    "table `{}({}, {})` is not monotone in `{}`: it {with} with `{}` elsewhere, \
+                     but {word} {} ({} such step{})",
+                    t.output.text,
+                    t.row_input.text,
+                    t.column_input.text,
+                    v.name,
+                    v.name,
+                    first.text,
+                    against.len(),
+                    if against.len() == 1 { "" } else { "s" }
+                ),
+                first.span,
+            )
+            .with_primary(format!("{word} against the table's trend"))
+            .with_help(
+                "with the terms in the order of their peaks, a monotone controller's table \
+                 changes one way along each input; check this cell, or allow FZW0503 with a \
+                 reason if the surface is meant to turn there",
+            ),
+        );
+    }
+    None
 }

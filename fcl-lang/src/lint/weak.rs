@@ -6,8 +6,8 @@
 //! the input. The lint searches for the input where the strongest such conclusion (firing
 //! strength times weight) is weakest: a grid over each input's term breakpoints, the midpoints
 //! between them and the range ends (evenly spaced points for curved terms), thinned to a fixed
-//! budget of rule evaluations, then a few rounds of descent along each input from the weakest
-//! grid point. It reports the point it found, so every finding is true (`fuzzc eval --trace`
+//! budget of rule evaluations, then (unless every grid point is decided at 0.25 or more) a few
+//! rounds of descent along each input from the weakest grid point. It reports the point it found, so every finding is true (`fuzzc eval --trace`
 //! there shows it); a narrower weak spot than the grid can be missed.
 
 use super::cells::strength;
@@ -23,6 +23,8 @@ const BUDGET: usize = 300_000;
 const SPACED: usize = 24;
 /// Descent rounds from the weakest grid point.
 const ROUNDS: usize = 2;
+/// No descent when the weakest grid point is at least this strong.
+const FIRM: f64 = 0.25;
 
 /// FZW0105 for every output that the coverage search found no gap in (a gap is weaker still,
 /// and FZW0101 says so). Where that search had to probe (`and = lukasiewicz`, ...), a point
@@ -281,7 +283,12 @@ fn search(c: &Controller, rules: &[(usize, f64)]) -> (Vec<f64>, f64) {
             k += 1;
         }
     }
-    // Descent along each input in turn, over its candidates and evenly spaced points.
+    // Descent along each input in turn, over its candidates and evenly spaced points; not when
+    // every grid point is firmly decided (a full table of crossing triangles: 0.5 everywhere),
+    // which keeps the search to the grid for well-covered rule bases.
+    if best.1 >= FIRM {
+        return best;
+    }
     for _ in 0..ROUNDS {
         let before = best.1;
         for i in 0..n {

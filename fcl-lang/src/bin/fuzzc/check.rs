@@ -42,6 +42,9 @@ pub struct Args {
     /// Report a lint as an error (exit 1): a code, a name, `warnings` or `notes`.
     #[arg(long, short = 'D', value_name = "CODE")]
     deny: Vec<String>,
+    /// Turn on an opt-in lint (FZW0503 table-not-monotone), or undo an --allow of a code.
+    #[arg(long, short = 'W', value_name = "CODE")]
+    warn: Vec<String>,
     /// FZW0105's threshold: report outputs decided only by conclusions weaker than this
     /// somewhere (default 0.01; 0 turns FZW0105 off).
     #[arg(long, value_name = "X", value_parser = parse_threshold)]
@@ -77,6 +80,12 @@ pub fn run(args: &Args) -> ExitCode {
             (
                 d,
                 Options::deny as fn(&mut Options, &str) -> Result<(), String>,
+            )
+        }))
+        .chain(args.warn.iter().map(|w| {
+            (
+                w,
+                Options::warn as fn(&mut Options, &str) -> Result<(), String>,
             )
         }))
     {
