@@ -210,29 +210,7 @@ impl<'c> Engine<'c> {
     }
 
     fn strength(&self, e: &Expr, memberships: &[Vec<f64>]) -> f64 {
-        let ops = self.controller.operators;
-        match e {
-            Expr::Is {
-                input,
-                hedges,
-                term,
-                ..
-            } => hedges
-                .iter()
-                .rev()
-                .fold(memberships[input.index()][term.index()], |m, h| h.apply(m)),
-            Expr::And(items, _) => items
-                .iter()
-                .map(|i| self.strength(i, memberships))
-                .reduce(|a, b| ops.and.apply(a, b))
-                .unwrap_or(0.0),
-            Expr::Or(items, _) => items
-                .iter()
-                .map(|i| self.strength(i, memberships))
-                .reduce(|a, b| ops.or.apply(a, b))
-                .unwrap_or(0.0),
-            Expr::Not(inner, _) => 1.0 - self.strength(inner, memberships),
-        }
+        degree(self.controller, e, memberships)
     }
 
     fn output(
@@ -367,4 +345,32 @@ fn weighted(o: &Output, term_weights: &[f64], inputs: &[f64]) -> Option<f64> {
         Defuzzifier::WeightedSum => weighted_sum,
         _ => weighted_sum / weight_sum,
     })
+}
+
+/// A condition's degree from every input term's membership (`memberships[input][term]`):
+/// hedges, then the controller's `and`, `or` and `not`.
+pub(crate) fn degree(controller: &Controller, e: &Expr, memberships: &[Vec<f64>]) -> f64 {
+    let ops = controller.operators;
+    match e {
+        Expr::Is {
+            input,
+            hedges,
+            term,
+            ..
+        } => hedges
+            .iter()
+            .rev()
+            .fold(memberships[input.index()][term.index()], |m, h| h.apply(m)),
+        Expr::And(items, _) => items
+            .iter()
+            .map(|i| degree(controller, i, memberships))
+            .reduce(|a, b| ops.and.apply(a, b))
+            .unwrap_or(0.0),
+        Expr::Or(items, _) => items
+            .iter()
+            .map(|i| degree(controller, i, memberships))
+            .reduce(|a, b| ops.or.apply(a, b))
+            .unwrap_or(0.0),
+        Expr::Not(inner, _) => 1.0 - degree(controller, inner, memberships),
+    }
 }

@@ -177,19 +177,7 @@ struct Search<'a> {
 /// Every gap of the rules `rules`, merged into boxes, in input order, and how many boxes were
 /// decided by probing.
 fn find_gaps(c: &Controller, a: &Analysis, rules: &[usize]) -> (Vec<GapBox>, usize) {
-    let mut mentioned = vec![false; c.inputs.len()];
-    for &r in rules {
-        mark_inputs(&c.rules[r].antecedent, &mut mentioned);
-    }
-    let order: Vec<usize> = (0..c.inputs.len()).filter(|&i| mentioned[i]).collect();
-    let mut search = Search {
-        c,
-        a,
-        order,
-        assign: vec![None; c.inputs.len()],
-        gaps: Vec::new(),
-        probed: 0,
-    };
+    let mut search = Search::over(c, a, rules);
     search.run(0, rules);
     let probed = search.probed;
     let boxes: Vec<GapBox> = search
@@ -210,7 +198,23 @@ fn mark_inputs(e: &Expr, mentioned: &mut [bool]) {
     }
 }
 
-impl Search<'_> {
+impl<'a> Search<'a> {
+    /// A search over the inputs that the rules `rules` mention, nothing assigned yet.
+    fn over(c: &'a Controller, a: &'a Analysis, rules: &[usize]) -> Self {
+        let mut mentioned = vec![false; c.inputs.len()];
+        for &r in rules {
+            mark_inputs(&c.rules[r].antecedent, &mut mentioned);
+        }
+        Search {
+            c,
+            a,
+            order: (0..c.inputs.len()).filter(|&i| mentioned[i]).collect(),
+            assign: vec![None; c.inputs.len()],
+            gaps: Vec::new(),
+            probed: 0,
+        }
+    }
+
     fn run(&mut self, depth: usize, alive: &[usize]) {
         if self.gaps.len() >= MAX_BOXES {
             return;
@@ -392,17 +396,7 @@ fn or_pair(s: SNorm, x: u8, y: u8) -> u8 {
 
 /// Whether rule `r` fires anywhere: the same search with one rule, stopping at the first hit.
 fn can_fire(c: &Controller, a: &Analysis, r: usize) -> bool {
-    let mut mentioned = vec![false; c.inputs.len()];
-    mark_inputs(&c.rules[r].antecedent, &mut mentioned);
-    let order: Vec<usize> = (0..c.inputs.len()).filter(|&i| mentioned[i]).collect();
-    let mut search = Search {
-        c,
-        a,
-        order,
-        assign: vec![None; c.inputs.len()],
-        gaps: Vec::new(),
-        probed: 0,
-    };
+    let mut search = Search::over(c, a, &[r]);
     fires_somewhere(&mut search, 0, r)
 }
 
@@ -410,18 +404,8 @@ fn can_fire(c: &Controller, a: &Analysis, r: usize) -> bool {
 /// where it may be below 1. Only where classes decide it (exact terms, operators whose result
 /// classes decide), so a rule this reports is certain to be 1 everywhere.
 fn always_one(c: &Controller, a: &Analysis, r: usize) -> bool {
-    let mut mentioned = vec![false; c.inputs.len()];
-    mark_inputs(&c.rules[r].antecedent, &mut mentioned);
-    let exact = (0..c.inputs.len()).all(|i| !mentioned[i] || a.inputs[i].exact);
-    let order: Vec<usize> = (0..c.inputs.len()).filter(|&i| mentioned[i]).collect();
-    let mut search = Search {
-        c,
-        a,
-        order,
-        assign: vec![None; c.inputs.len()],
-        gaps: Vec::new(),
-        probed: 0,
-    };
+    let mut search = Search::over(c, a, &[r]);
+    let exact = search.order.iter().all(|&i| a.inputs[i].exact);
     exact && one_everywhere(&mut search, 0, r)
 }
 

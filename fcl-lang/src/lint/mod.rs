@@ -497,7 +497,10 @@ mod tests {
         assert_eq!(o.level(LintCode::TableNotMonotone), Some(Severity::Error));
         let mut plain = Options::default();
         plain.warn("W0503").expect("an old-style code");
-        assert_eq!(plain.level(LintCode::TableNotMonotone), Some(Severity::Warning));
+        assert_eq!(
+            plain.level(LintCode::TableNotMonotone),
+            Some(Severity::Warning)
+        );
     }
 
     #[test]

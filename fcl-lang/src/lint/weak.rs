@@ -13,7 +13,7 @@
 use super::cells::strength;
 use super::coverage::Coverage;
 use super::{exact, num, Lint, LintCode};
-use crate::ir::{Controller, Expr};
+use crate::ir::Controller;
 
 /// The default threshold: outputs whose strongest conclusion is weaker than this somewhere.
 pub const DEFAULT_THRESHOLD: f64 = 0.01;
@@ -176,34 +176,8 @@ fn decided(c: &Controller, rules: &[(usize, f64)], x: &[f64]) -> f64 {
         .collect();
     rules
         .iter()
-        .map(|&(r, w)| degree(c, &c.rules[r].antecedent, &memberships) * w)
+        .map(|&(r, w)| crate::engine::degree(c, &c.rules[r].antecedent, &memberships) * w)
         .fold(0.0, f64::max)
-}
-
-/// A condition's degree from the terms' memberships, as [`strength`] computes it.
-fn degree(c: &Controller, e: &Expr, m: &[Vec<f64>]) -> f64 {
-    match e {
-        Expr::Is {
-            input,
-            hedges,
-            term,
-            ..
-        } => hedges
-            .iter()
-            .rev()
-            .fold(m[input.index()][term.index()], |m, h| h.apply(m)),
-        Expr::And(items, _) => items
-            .iter()
-            .map(|i| degree(c, i, m))
-            .reduce(|a, b| c.operators.and.apply(a, b))
-            .unwrap_or(0.0),
-        Expr::Or(items, _) => items
-            .iter()
-            .map(|i| degree(c, i, m))
-            .reduce(|a, b| c.operators.or.apply(a, b))
-            .unwrap_or(0.0),
-        Expr::Not(inner, _) => 1.0 - degree(c, inner, m),
-    }
 }
 
 /// Candidate values of one input: the range ends, term breakpoints inside, the midpoints
