@@ -202,3 +202,51 @@ fn sarif_reports_an_unreadable_file_as_a_failed_invocation() {
         result["ruleId"]
     );
 }
+
+#[test]
+fn fcl_and_fll_files_are_checked_and_evaluated_directly() {
+    let out = fuzzc()
+        .args(["check", "--format", "json", "tests/fcl/iec_valve.fcl"])
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&out)).expect("JSON");
+    let gap = &v["files"][0]["diagnostics"][0];
+    assert_eq!(gap["code"], "FZW0101");
+    // The location is in the FCL file as written: the output's declaration.
+    assert_eq!(gap["primary"]["line"], 11);
+    // fuzzylite's answer for the fixture's first row (tests/fll/mamdani_linear.csv).
+    let out = fuzzc()
+        .args([
+            "eval",
+            "tests/fll/mamdani_linear.fll",
+            "-i",
+            "level=5",
+            "-i",
+            "trend=0",
+        ])
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let valve: f64 = stdout(&out)
+        .lines()
+        .find_map(|l| l.strip_prefix("valve = "))
+        .expect("valve")
+        .parse()
+        .expect("a number");
+    assert!(
+        (valve - 50.000_000_000_000_07).abs() <= 1e-9 * 100.0,
+        "{valve}"
+    );
+    // An imported file with an error points into it.
+    let out = fuzzc()
+        .args(["check", "tests/fcl/bad/accu_nsum.fcl"])
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("tests/fcl/bad/accu_nsum.fcl:"),
+        "{}",
+        stderr(&out)
+    );
+}

@@ -6,7 +6,8 @@
 //! fuzzy_controller!(pub Many = "rules/pd.fz", lanes);             // with eval_lanes::<N> too
 //! ```
 //!
-//! Paths are relative to the invoking crate's `CARGO_MANIFEST_DIR`. All the work is done by
+//! Paths are relative to the invoking crate's `CARGO_MANIFEST_DIR`; `.fcl` and `.fll` files are
+//! imported (IEC 61131-7 FCL, fuzzylite's FLL) like `fuzzc convert` does. All the work is done by
 //! `fcl_lang::codegen`; this crate parses the invocation and reports errors.
 
 use proc_macro::TokenStream;
@@ -199,7 +200,8 @@ fn expand(
         f.float = float;
         f
     };
-    let controllers = fcl_lang::compile(&file).map_err(|errors| {
+    // `.fz`, or FCL and FLL by the file's extension.
+    let controllers = fcl_lang::formats::read_any(&file).map_err(|errors| {
         failure(
             inv.path.span(),
             fcl_lang::diag::render_all_plain(&errors, &file),

@@ -108,3 +108,61 @@ mod readme {
         assert_eq!(strengths.len(), Pd::RULE_COUNT);
     }
 }
+
+/// `fuzzy_controller!` on FCL and FLL files directly, against fuzzylite's own outputs for the
+/// FLL fixture and against the engine on the FCL import. The fixtures have coverage gaps on
+/// purpose, which the macro reports as warnings; the module allows them.
+#[allow(deprecated)]
+mod imported {
+    use fcl_lang::{formats, Engine, SourceFile};
+    use fuzzy_macros::fuzzy_controller;
+
+    fuzzy_controller!(FromFll = "../fcl-lang/tests/fll/mamdani_linear.fll");
+    fuzzy_controller!(FromFcl = "../fcl-lang/tests/fcl/iec_valve.fcl");
+
+    #[test]
+    fn an_fll_file_compiles_to_fuzzylites_answers() {
+        let csv = include_str!("../../fcl-lang/tests/fll/mamdani_linear.csv");
+        let mut rows = 0;
+        for line in csv.lines().skip(1) {
+            let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+            let out: [f64; 2] = FromFll::eval(&FromFllInput::from([v[0], v[1]])).into();
+            let ranges = FromFll::OUTPUT_RANGES;
+            for k in 0..2 {
+                let tolerance = 1e-9 * (ranges[k].1 - ranges[k].0);
+                assert!(
+                    (out[k] - v[2 + k]).abs() <= tolerance,
+                    "{line}: output {k} is {} (fuzzylite {})",
+                    out[k],
+                    v[2 + k]
+                );
+            }
+            rows += 1;
+        }
+        assert!(rows > 10);
+    }
+
+    #[test]
+    fn an_fcl_file_compiles_to_the_engines_answers() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../fcl-lang/tests/fcl/iec_valve.fcl"
+        );
+        let file = SourceFile::new("iec_valve.fcl", std::fs::read_to_string(path).unwrap());
+        let controllers = formats::read_any(&file).expect("imports");
+        let engine = Engine::new(&controllers[0]);
+        let ranges = FromFcl::INPUT_RANGES;
+        for i in 0..=20 {
+            let t = i as f64 / 20.0;
+            let x: Vec<f64> = ranges.iter().map(|(lo, hi)| lo + t * (hi - lo)).collect();
+            let mut input = [0.0; FromFcl::INPUT_COUNT];
+            input.copy_from_slice(&x);
+            let got: [f64; FromFcl::OUTPUT_COUNT] =
+                FromFcl::eval(&FromFclInput::from(input)).into();
+            let want = engine.eval(&x).unwrap();
+            for (g, w) in got.iter().zip(&want) {
+                assert!((g - w).abs() <= 1e-12 * 100.0, "{x:?}: {g} vs {w}");
+            }
+        }
+    }
+}

@@ -356,8 +356,26 @@ impl FileReport {
     }
 }
 
-/// Compiles a file and lints it: language errors, or the lints left after allow/deny.
+/// Compiles a file and lints it: language errors, or the lints left after allow/deny. FCL and
+/// FLL files (by extension) are imported and linted the same way, without `// fuzzc:` comments.
 pub fn check_source(file: &SourceFile, options: &Options) -> FileReport {
+    if crate::formats::Format::of(file) != crate::formats::Format::Fz {
+        return match crate::formats::read_any(file) {
+            Ok(controllers) => {
+                let found = controllers
+                    .iter()
+                    .flat_map(|c| lint_imported(c, options))
+                    .collect();
+                let mut lints = repeats::merge(file, found);
+                lints.sort_by_key(|l| (l.span.start, l.code));
+                report(file, Vec::new(), lints)
+            }
+            Err(mut errors) => {
+                errors.sort_by_key(|d| (d.span.start, d.code));
+                report(file, errors, Vec::new())
+            }
+        };
+    }
     let syntax = match crate::parse::parse(file) {
         Ok(syntax) => syntax,
         Err(d) => return report(file, vec![d], Vec::new()),
@@ -381,6 +399,11 @@ pub fn check_source(file: &SourceFile, options: &Options) -> FileReport {
 /// the comments themselves (W09xx) are left to `fuzzc check`, which sees every controller.
 /// `None` when the file does not compile or has no such controller.
 pub fn check_controller(file: &SourceFile, name: &str, options: &Options) -> Option<Vec<Lint>> {
+    if crate::formats::Format::of(file) != crate::formats::Format::Fz {
+        let controllers = crate::formats::read_any(file).ok()?;
+        let controller = controllers.iter().find(|c| c.name == name)?;
+        return Some(repeats::merge(file, lint_imported(controller, options)));
+    }
     let syntax = crate::parse::parse(file).ok()?;
     let (controllers, errors) = crate::lower::lower(&syntax);
     if !errors.is_empty() || !crate::check::check(&controllers).is_empty() {
@@ -398,6 +421,27 @@ pub fn check_controller(file: &SourceFile, name: &str, options: &Options) -> Opt
             .filter(|l| l.controller.as_deref() == Some(name))
             .collect(),
     )
+}
+
+/// The lints of a controller imported from FCL or FLL: no `.fz` syntax (so no table or
+/// setting lints, which need it), the command line's levels only.
+fn lint_imported(controller: &Controller, options: &Options) -> Vec<Lint> {
+    let syntax = ast::Controller {
+        doc: Vec::new(),
+        name: ast::Name {
+            text: controller.name.clone(),
+            span: controller.name_span,
+        },
+        items: Vec::new(),
+        span: controller.name_span,
+    };
+    lint_controller_with(controller, &syntax, options)
+        .into_iter()
+        .filter_map(|mut lint| {
+            lint.severity = options.level(lint.code)?;
+            Some(lint)
+        })
+        .collect()
 }
 
 fn report(file: &SourceFile, errors: Vec<Diagnostic>, lints: Vec<Lint>) -> FileReport {

@@ -137,7 +137,7 @@ fn print_human(reports: &[FileReport]) {
 }
 
 fn controller_names(r: &FileReport) -> String {
-    fcl_lang::compile(&r.file)
+    fcl_lang::formats::read_any(&r.file)
         .map(|cs| {
             cs.iter()
                 .map(|c| c.name.clone())

@@ -5,7 +5,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use codespan_reporting::term::termcolor::{BufferedStandardStream, ColorChoice};
-use fcl_lang::{compile, Controller, Diagnostic, SourceFile};
+use fcl_lang::{Controller, Diagnostic, SourceFile};
 
 /// Exit code for language errors in an input file, or a file that cannot be read.
 pub const EXIT_ERRORS: u8 = 2;
@@ -93,10 +93,11 @@ pub fn report(file: &SourceFile, diagnostics: &[Diagnostic]) {
     errln!("{}: {n} error{}", file.name, if n == 1 { "" } else { "s" });
 }
 
-/// Compiles a file, printing its diagnostics; `None` if it cannot be read or has errors.
+/// Compiles a file (`.fz`, or FCL and FLL by extension), printing its diagnostics; `None` if
+/// it cannot be read or has errors.
 pub fn load(path: &Path) -> Option<Vec<Controller>> {
     let file = read(path).ok()?;
-    match compile(&file) {
+    match fcl_lang::formats::read_any(&file) {
         Ok(controllers) => Some(controllers),
         Err(diagnostics) => {
             report(&file, &diagnostics);
