@@ -135,8 +135,13 @@ fn witnesses(report: &FileReport, inputs: usize) -> Vec<Vec<f64>> {
                     .parse()
                     .expect("an input index");
                 x[i] = *value;
+                // The help names it (the exact analysis) or the message does (a search).
                 let help = l.help.as_deref().expect("a help line");
-                assert!(help.contains(&format!("{name} = {value}")), "{help}");
+                let named = format!("{name} = {value}");
+                assert!(
+                    help.contains(&named) || l.message.contains(&named),
+                    "{help}"
+                );
             }
             x
         })

@@ -148,3 +148,24 @@ fn an_output_decided_by_gaussian_tails_is_reported_with_its_weakest_point() {
             .all(|l| l.code != LintCode::WeakDecision));
     }
 }
+
+#[test]
+fn the_weak_decision_search_stays_within_its_budget_on_many_inputs() {
+    // 16 curved inputs: a full grid would be 49^16 points; the search thins it to its budget.
+    let inputs: String = (0..16)
+        .map(|i| format!("input x{i} in [0, 1] {{ a = gauss(0, 0.3)  b = gauss(1, 0.3) }}\n"))
+        .collect();
+    let rules: String = (0..16)
+        .map(|i| format!("if x{i} is a then y is lo\n"))
+        .collect();
+    let text = format!(
+        "controller c {{ {inputs} output y in [0, 1] {{ lo = triangle(0, 0, 1)  hi = triangle(0, 1, 1) }}
+         rules {{ {rules} if x0 is b then y is hi }} }}"
+    );
+    let (found, _) = lints(&text);
+    // Every x at 1 leaves only `x0 is b` strong, so nothing is weak; the check ends.
+    assert!(
+        found.iter().all(|l| l.code != LintCode::CoverageGap),
+        "{found:#?}"
+    );
+}

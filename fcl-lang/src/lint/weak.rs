@@ -90,8 +90,9 @@ pub(crate) fn lint(c: &Controller, coverage: &[Coverage], threshold: f64) -> Vec
                 .with_help(format!(
                     "found by searching the input space: with {operators} whether a rule fires \
                      depends on the degrees, not only on which terms are 0 or 1, so the exact \
-                     cell analysis probed {probed} boxes and the gap may be larger than this \
-                     point; add a rule, widen a term, or allow FZW0101 with a reason"
+                     cell analysis probed {probed} {} and the gap may be larger than this \
+                     point; add a rule, widen a term, or allow FZW0101 with a reason",
+                    if probed == 1 { "box" } else { "boxes" }
                 ))
                 .with_witness(witness),
             );
@@ -180,6 +181,17 @@ fn decided(c: &Controller, rules: &[(usize, f64)], x: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// Marks the inputs a condition names.
+fn mark(e: &crate::ir::Expr, named: &mut [bool]) {
+    match e {
+        crate::ir::Expr::Is { input, .. } => named[input.index()] = true,
+        crate::ir::Expr::And(items, _) | crate::ir::Expr::Or(items, _) => {
+            items.iter().for_each(|i| mark(i, named))
+        }
+        crate::ir::Expr::Not(inner, _) => mark(inner, named),
+    }
+}
+
 /// Candidate values of one input: the range ends, term breakpoints inside, the midpoints
 /// between them, and evenly spaced points when a term is curved.
 fn candidates(c: &Controller, input: usize) -> Vec<f64> {
@@ -223,12 +235,41 @@ fn thin(xs: &[f64], keep: usize) -> Vec<f64> {
 /// The weakest point found and its strongest conclusion.
 fn search(c: &Controller, rules: &[(usize, f64)]) -> (Vec<f64>, f64) {
     let n = c.inputs.len();
-    let mut axes: Vec<Vec<f64>> = (0..n).map(|i| candidates(c, i)).collect();
-    let points = (BUDGET / rules.len()).max(16);
-    let total: f64 = axes.iter().map(|a| a.len() as f64).product();
-    if total > points as f64 {
-        let keep = ((points as f64).powf(1.0 / n as f64).floor() as usize).max(2);
-        axes = axes.iter().map(|a| thin(a, keep)).collect();
+    // Inputs no such rule names are held at their middles; the others get their candidates.
+    let mut named = vec![false; n];
+    for &(r, _) in rules {
+        mark(&c.rules[r].antecedent, &mut named);
+    }
+    let middle = |i: usize| 0.5 * (c.inputs[i].range.lo + c.inputs[i].range.hi);
+    let mut axes: Vec<Vec<f64>> = (0..n)
+        .map(|i| {
+            if named[i] {
+                candidates(c, i)
+            } else {
+                vec![middle(i)]
+            }
+        })
+        .collect();
+    // Halve the longest axis until the grid fits the budget (a long axis last becomes its
+    // middle alone, so any number of inputs fits).
+    let points = (BUDGET / rules.len()).max(16) as f64;
+    while axes.iter().map(|a| a.len() as f64).product::<f64>() > points {
+        let Some((i, len)) = axes
+            .iter()
+            .map(Vec::len)
+            .enumerate()
+            .max_by_key(|&(_, l)| l)
+        else {
+            break;
+        };
+        if len <= 1 {
+            break;
+        }
+        axes[i] = if len / 2 >= 2 {
+            thin(&axes[i], len / 2)
+        } else {
+            vec![middle(i)]
+        };
     }
     let mut index = vec![0usize; n];
     let mut x: Vec<f64> = axes.iter().map(|a| a[0]).collect();
@@ -265,7 +306,7 @@ fn search(c: &Controller, rules: &[(usize, f64)]) -> (Vec<f64>, f64) {
     }
     for _ in 0..ROUNDS {
         let before = best.1;
-        for i in 0..n {
+        for i in (0..n).filter(|&i| named[i]) {
             let v = &c.inputs[i];
             let (lo, hi) = (v.range.lo, v.range.hi);
             let mut scan = candidates(c, i);
