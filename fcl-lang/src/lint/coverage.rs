@@ -188,7 +188,8 @@ fn find_gaps(c: &Controller, a: &Analysis, rules: &[usize]) -> (Vec<GapBox>, usi
     (merge(a, boxes), probed)
 }
 
-fn mark_inputs(e: &Expr, mentioned: &mut [bool]) {
+/// Marks the inputs a condition names.
+pub(crate) fn mark_inputs(e: &Expr, mentioned: &mut [bool]) {
     match e {
         Expr::Is { input, .. } => mentioned[input.index()] = true,
         Expr::And(items, _) | Expr::Or(items, _) => {

@@ -145,6 +145,23 @@ struct Step {
     text: String,
 }
 
+/// The steps between neighbouring filled cells of one row or column (in rank order) whose
+/// output terms differ; `between(i, j)` says where the step is, by the cells' ranks.
+fn steps(filled: &[(usize, &Filled<'_>)], between: impl Fn(usize, usize) -> String) -> Vec<Step> {
+    filled
+        .windows(2)
+        .filter(|pair| pair[0].1 .0 != pair[1].1 .0)
+        .map(|pair| {
+            let ((i, a), (j, b)) = (pair[0], pair[1]);
+            Step {
+                sign: if b.0 > a.0 { 1 } else { -1 },
+                span: b.2,
+                text: format!("from `{}` to `{}` where {}", a.1, b.1, between(i, j)),
+            }
+        })
+        .collect()
+}
+
 /// FZW0503: along each input, the conclusions of a table move one way (rising or falling)
 /// in every row and every column, with the terms of the inputs and of the output each in
 /// the order of their peaks.
@@ -181,24 +198,15 @@ fn monotone(c: &Controller, t: &ast::Table, rows: &Variable, columns: &Variable)
             .enumerate()
             .filter_map(|(k, cell)| cell.as_ref().map(|x| (k, x)))
             .collect();
-        for pair in filled.windows(2) {
-            let ((k0, a), (k1, b)) = (pair[0], pair[1]);
-            if a.0 != b.0 {
-                along[0].0.push(Step {
-                    sign: if b.0 > a.0 { 1 } else { -1 },
-                    span: b.2,
-                    text: format!(
-                        "from `{}` to `{}` where `{}` goes from `{}` to `{}` (row `{}`)",
-                        a.1,
-                        b.1,
-                        columns.name,
-                        rank_name(columns, &column_rank, k0),
-                        rank_name(columns, &column_rank, k1),
-                        rank_name(rows, &row_rank, r)
-                    ),
-                });
-            }
-        }
+        along[0].0.extend(steps(&filled, |k0, k1| {
+            format!(
+                "`{}` goes from `{}` to `{}` (row `{}`)",
+                columns.name,
+                rank_name(columns, &column_rank, k0),
+                rank_name(columns, &column_rank, k1),
+                rank_name(rows, &row_rank, r)
+            )
+        }));
     }
     for k in 0..columns.terms.len() {
         let filled: Vec<(usize, &Filled<'_>)> = grid
@@ -206,24 +214,15 @@ fn monotone(c: &Controller, t: &ast::Table, rows: &Variable, columns: &Variable)
             .enumerate()
             .filter_map(|(r, line)| line[k].as_ref().map(|x| (r, x)))
             .collect();
-        for pair in filled.windows(2) {
-            let ((r0, a), (r1, b)) = (pair[0], pair[1]);
-            if a.0 != b.0 {
-                along[1].0.push(Step {
-                    sign: if b.0 > a.0 { 1 } else { -1 },
-                    span: b.2,
-                    text: format!(
-                        "from `{}` to `{}` where `{}` goes from `{}` to `{}` (column `{}`)",
-                        a.1,
-                        b.1,
-                        rows.name,
-                        rank_name(rows, &row_rank, r0),
-                        rank_name(rows, &row_rank, r1),
-                        rank_name(columns, &column_rank, k)
-                    ),
-                });
-            }
-        }
+        along[1].0.extend(steps(&filled, |r0, r1| {
+            format!(
+                "`{}` goes from `{}` to `{}` (column `{}`)",
+                rows.name,
+                rank_name(rows, &row_rank, r0),
+                rank_name(rows, &row_rank, r1),
+                rank_name(columns, &column_rank, k)
+            )
+        }));
     }
     for (steps, v) in &along {
         let trend: i32 = steps.iter().map(|s| s.sign).sum();

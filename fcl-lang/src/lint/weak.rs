@@ -181,17 +181,6 @@ fn decided(c: &Controller, rules: &[(usize, f64)], x: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Marks the inputs a condition names.
-fn mark(e: &crate::ir::Expr, named: &mut [bool]) {
-    match e {
-        crate::ir::Expr::Is { input, .. } => named[input.index()] = true,
-        crate::ir::Expr::And(items, _) | crate::ir::Expr::Or(items, _) => {
-            items.iter().for_each(|i| mark(i, named))
-        }
-        crate::ir::Expr::Not(inner, _) => mark(inner, named),
-    }
-}
-
 /// Candidate values of one input: the range ends, term breakpoints inside, the midpoints
 /// between them, and evenly spaced points when a term is curved.
 fn candidates(c: &Controller, input: usize) -> Vec<f64> {
@@ -238,7 +227,7 @@ fn search(c: &Controller, rules: &[(usize, f64)]) -> (Vec<f64>, f64) {
     // Inputs no such rule names are held at their middles; the others get their candidates.
     let mut named = vec![false; n];
     for &(r, _) in rules {
-        mark(&c.rules[r].antecedent, &mut named);
+        super::coverage::mark_inputs(&c.rules[r].antecedent, &mut named);
     }
     let middle = |i: usize| 0.5 * (c.inputs[i].range.lo + c.inputs[i].range.hi);
     let mut axes: Vec<Vec<f64>> = (0..n)
