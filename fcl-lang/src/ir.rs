@@ -141,9 +141,24 @@ pub struct Output {
     pub defuzzifier_span: Option<Span>,
     /// Where `default = ...` was written, if it was.
     pub default_span: Option<Span>,
-    /// `resolution = N`: the aggregated set is sampled at N cell midpoints instead of being
-    /// integrated exactly (area and maximum defuzzifiers; no effect on weighted ones).
+    /// `resolution = N` or `samples = N`: the aggregated set is sampled at N points instead of
+    /// being integrated exactly (area and maximum defuzzifiers; no effect on weighted ones).
     pub resolution: Option<u32>,
+    /// Where those N points lie, when `resolution` is set.
+    pub grid: Grid,
+}
+
+/// The sample points of an output that is not integrated exactly.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Grid {
+    /// `resolution = N`: N cell midpoints `lo + (i + 1/2) h`, `h = (hi - lo) / N`, each cell
+    /// taken as constant (fuzzylite's grid).
+    #[default]
+    Midpoints,
+    /// `samples = N`: N points `lo + i h`, `h = (hi - lo) / (N - 1)`, both ends included,
+    /// integrated by the trapezoid rule; the maxima are all samples equal to the largest
+    /// (MATLAB's and Octave's grid, 101 points by default there).
+    Endpoints,
 }
 
 /// A named membership function.

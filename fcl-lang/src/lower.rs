@@ -248,33 +248,39 @@ impl Lowerer<'_> {
                     out.operators.aggregation = self.named(s, AGGREGATIONS).unwrap_or_default()
                 }
                 "defuzzify" => out.defuzzifier = self.named(s, DEFUZZIFIERS).map(|d| (d, s.span)),
-                "resolution" => out.resolution = self.resolution(s),
+                "resolution" | "samples" => out.resolution = self.resolution(s),
                 _ => out.default = self.number(s).map(|v| (v, s.span)),
             }
         }
         out
     }
 
-    /// Records a setting key; reports and returns false when it was already set in this block.
+    /// Records a setting key; reports and returns false when it was already set in this block
+    /// (`samples` and `resolution` are one setting: the grid of a sampled output).
     fn first_setting<'s>(
         &mut self,
         seen: &mut BTreeMap<&'s str, Span>,
         s: &'s ast::Setting,
     ) -> bool {
-        if let Some(first) = seen.get(s.key.text.as_str()) {
+        let key = match s.key.text.as_str() {
+            "samples" => "resolution",
+            key => key,
+        };
+        if let Some(first) = seen.get(key) {
+            let message = if key == s.key.text {
+                format!("`{}` is set twice", s.key.text)
+            } else {
+                "`samples` and `resolution` are both set".to_string()
+            };
             self.error(
-                Diagnostic::new(
-                    Code::MisplacedSetting,
-                    format!("`{}` is set twice", s.key.text),
-                    s.span,
-                )
-                .with_primary("second setting")
-                .with_label(*first, "first set here")
-                .with_help("keep one of the two settings"),
+                Diagnostic::new(Code::MisplacedSetting, message, s.span)
+                    .with_primary("second setting")
+                    .with_label(*first, "first set here")
+                    .with_help("keep one of the two settings"),
             );
             return false;
         }
-        seen.insert(&s.key.text, s.span);
+        seen.insert(key, s.span);
         true
     }
 
@@ -317,23 +323,33 @@ impl Lowerer<'_> {
         None
     }
 
-    /// The value of `resolution = N`, a whole number of samples from 2 to 100000.
-    fn resolution(&mut self, s: &ast::Setting) -> Option<u32> {
+    /// The value of `resolution = N` (midpoints) or `samples = N` (both ends included), a whole
+    /// number of samples from 2 to 100000, with its grid.
+    fn resolution(&mut self, s: &ast::Setting) -> Option<(u32, Grid)> {
         let value = self.number(s)?;
+        let grid = match s.key.text.as_str() {
+            "samples" => Grid::Endpoints,
+            _ => Grid::Midpoints,
+        };
         if value.fract() == 0.0 && (2.0..=100_000.0).contains(&value) {
-            return Some(value as u32);
+            return Some((value as u32, grid));
         }
+        let help = match grid {
+            Grid::Midpoints => "`resolution = N` samples the output at N cell midpoints; 1000 is fuzzylite's default",
+            Grid::Endpoints => "`samples = N` samples the output at N points including both ends; 101 is MATLAB's default",
+        };
         self.error(
             Diagnostic::new(
                 Code::BadResolution,
                 format!(
-                    "resolution {} is not a whole number from 2 to 100000",
+                    "{} {} is not a whole number from 2 to 100000",
+                    s.key.text,
                     crate::display::Num(value)
                 ),
                 s.span,
             )
-            .with_primary("bad resolution")
-            .with_help("`resolution = N` samples the output at N cell midpoints; 1000 is fuzzylite's default"),
+            .with_primary(format!("bad {}", s.key.text))
+            .with_help(help),
         );
         None
     }
@@ -437,7 +453,7 @@ impl Lowerer<'_> {
                         .or(defuzzifier)
                 }
                 "default" => default = self.number(s).map(|d| (d, s.span)).or(default),
-                "resolution" => resolution = self.resolution(s).or(resolution),
+                "resolution" | "samples" => resolution = self.resolution(s).or(resolution),
                 key => self.error(
                     Diagnostic::new(
                         Code::MisplacedSetting,
@@ -460,7 +476,8 @@ impl Lowerer<'_> {
             defuzzifier_span: defuzzifier.map(|d| d.1),
             default: default.map_or(implicit_default, |d| d.0),
             default_span: default.map(|d| d.1),
-            resolution,
+            resolution: resolution.map(|r| r.0),
+            grid: resolution.map_or(Grid::default(), |r| r.1),
             variable,
         }
     }
@@ -1085,7 +1102,7 @@ struct ControllerSettings {
     operators: Operators,
     defuzzifier: Option<(Defuzzifier, Span)>,
     default: Option<(f64, Span)>,
-    resolution: Option<u32>,
+    resolution: Option<(u32, Grid)>,
 }
 
 fn plural(n: usize) -> &'static str {

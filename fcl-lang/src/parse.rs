@@ -481,7 +481,7 @@ fn describe(rule: Rule) -> &'static str {
 }
 
 /// The words of the language, which cannot be names.
-pub const KEYWORDS: [&str; 21] = [
+pub const KEYWORDS: [&str; 22] = [
     "controller",
     "input",
     "output",
@@ -503,6 +503,7 @@ pub const KEYWORDS: [&str; 21] = [
     "defuzzify",
     "default",
     "resolution",
+    "samples",
 ];
 
 /// Whether a rule pest reports starts an item of a `{ ... }` block, so that `}` is also valid there.
@@ -627,7 +628,7 @@ fn help_for(positives: &[Rule], found: &str, after: &str) -> Option<String> {
             "a term is written `name = shape(parameters)`, for example `cold = triangle(0, 10, 20)`"
         } else {
             "a term is written `name = shape(parameters)`, for example `cold = triangle(0, 10, 20)`; \
-             the settings are `and`, `or`, `implication`, `aggregation`, `defuzzify`, `default` and `resolution`"
+             the settings are `and`, `or`, `implication`, `aggregation`, `defuzzify`, `default`, `resolution` and `samples`"
         }
     } else if positives.contains(&Rule::add_op) {
         "shape parameters are numbers separated by commas, as in `triangle(0, 5, 10)`"

@@ -360,6 +360,7 @@ fn controller() -> impl Strategy<Value = Controller> {
                         defuzzifier_span: None,
                         default_span: None,
                         resolution: None,
+                        grid: Default::default(),
                     }],
                     operators: Operators {
                         and: tnorms[ops.0],

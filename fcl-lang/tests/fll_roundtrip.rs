@@ -390,6 +390,7 @@ fn controller(negations: bool) -> impl Strategy<Value = Controller> {
                         defuzzifier_span: None,
                         default_span: None,
                         resolution: (!weighted).then_some(resolution),
+                        grid: Default::default(),
                     })
             })
             .collect();

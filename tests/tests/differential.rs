@@ -197,6 +197,7 @@ differential!(curved_sugeno_f32: "fz/coverage.fz" :: curved_sugeno, f32);
 differential!(sampled_min_probsum: "fz/coverage.fz" :: sampled_min_probsum);
 differential!(sampled_prod_max: "fz/coverage.fz" :: sampled_prod_max);
 differential!(sampled_min_sum: "fz/coverage.fz" :: sampled_min_sum);
+differential!(sampled_endpoints: "fz/coverage.fz" :: sampled_endpoints);
 differential!(valley: "fz/coverage.fz" :: valley);
 differential!(valley_f32: "fz/coverage.fz" :: valley, f32);
 differential!(fll_shapes: "fz/fll_shapes.fz" :: fll_shapes);

@@ -5,7 +5,7 @@ use quote::{format_ident, quote};
 
 use super::emit::{Emitter, Slot};
 use super::CodegenError;
-use crate::ir::{Aggregation, Controller, Defuzzifier, Implication, Output, Shape};
+use crate::ir::{Aggregation, Controller, Defuzzifier, Grid, Implication, Output, Shape};
 
 /// One term's membership on a cut `[p, q]`, where it is linear: its values at both ends.
 #[derive(Debug, Clone, Copy)]
@@ -617,7 +617,20 @@ fn sampled(
         e.lit(0.5),
     );
     let n_lit = proc_macro2::Literal::u32_unsuffixed(n);
-    let h = e.lit((range.hi - range.lo) / f64::from(n));
+    let grid = o.grid;
+    let (h, point) = match grid {
+        Grid::Midpoints => {
+            let h = e.lit((range.hi - range.lo) / f64::from(n));
+            (h.clone(), quote!(#lo + (i as #ty + #half) * #h))
+        }
+        Grid::Endpoints => {
+            let h = e.lit((range.hi - range.lo) / f64::from(n - 1));
+            (
+                h.clone(),
+                quote!(select(i + 1 == #n_lit, #hi, #lo + i as #ty * #h)),
+            )
+        }
+    };
     // The aggregated membership at `x`, folded in rule order as the engine does. Each step is
     // a `let`: `probsum` names both operands twice, and folding the expressions themselves
     // doubled the code with every rule (one 500-sample output expanded to 10 MB of Rust).
@@ -649,10 +662,11 @@ fn sampled(
                     let name = e.fresh_item("SAMPLED_MEMBERSHIP");
                     // The engine's own table on the loops' grid (in f64: the f32 table is the
                     // f64 membership rounded once).
-                    let values: Vec<TokenStream> = crate::engine::sampled::table(range, shape, n)
-                        .into_iter()
-                        .map(|m| e.lit(m))
-                        .collect();
+                    let values: Vec<TokenStream> =
+                        crate::engine::sampled::table(range, shape, n, grid)
+                            .into_iter()
+                            .map(|m| e.lit(m))
+                            .collect();
                     e.statements
                         .push(quote!(const #name: [#ty; #n_lit] = [#(#values),*];));
                     tables.push((*t, name.clone()));
@@ -670,7 +684,12 @@ fn sampled(
         steps.push(quote!(let #implied_k: #ty = #implied; let #value_k: #ty = #combined;));
         value = quote!(#value_k);
     }
-    let at = quote!({ let x: #ty = #lo + (i as #ty + #half) * #h; #(#steps)* #value });
+    let at = quote!({ let x: #ty = #point; #(#steps)* #value });
+    if grid == Grid::Endpoints {
+        let result = endpoint_defuzzified(e, o, &point, &at, n_lit);
+        let value = e.bind(result);
+        return e.bind(quote!(#value.at_least(#lo).at_most(#hi)));
+    }
     let result = match o.defuzzifier {
         Defuzzifier::Centroid => {
             let (area, moment) = (e.bind(quote!(#zero)), e.bind(quote!(#zero)));
@@ -738,4 +757,77 @@ fn sampled(
     };
     let value = e.bind(result);
     e.bind(quote!(#value.at_least(#lo).at_most(#hi)))
+}
+
+/// The defuzzified value of an output with `samples = N`, as `crate::engine::sampled` defines it
+/// on the grid with both ends: the trapezoid rule, the first sample past half the total, and all
+/// samples within 4 ulps of the largest.
+fn endpoint_defuzzified(
+    e: &mut Emitter,
+    o: &Output,
+    point: &TokenStream,
+    at: &TokenStream,
+    n_lit: proc_macro2::Literal,
+) -> TokenStream {
+    let ty = e.float_type();
+    let (default, zero, half, one) = (e.lit(o.default), e.lit(0.0), e.lit(0.5), e.lit(1.0));
+    match o.defuzzifier {
+        Defuzzifier::Centroid => {
+            let (area, moment) = (e.bind(quote!(#zero)), e.bind(quote!(#zero)));
+            e.statements.push(quote!(
+                for i in 0..#n_lit {
+                    let x: #ty = #point;
+                    let m: #ty = #at;
+                    let w: #ty = select(i == 0 || i + 1 == #n_lit, #half, #one);
+                    #area = #area + w * m;
+                    #moment = #moment + w * x * m;
+                }
+            ));
+            let centroid = e.bind(quote!(#moment / #area));
+            quote!(select(#area > #zero, #centroid, #default))
+        }
+        Defuzzifier::Bisector => {
+            let total = e.bind(quote!(#zero));
+            e.statements
+                .push(quote!(for i in 0..#n_lit { #total = #total + #at; }));
+            let first = e.bind(quote!(#ty::INFINITY));
+            e.statements.push(quote!({
+                let mut running: #ty = #zero;
+                for i in 0..#n_lit {
+                    let x: #ty = #point;
+                    running = running + #at;
+                    #first = #first.at_most(select(running >= #total * #half, x, #ty::INFINITY));
+                }
+            }));
+            quote!(select(#total > #zero, #first, #default))
+        }
+        _ => {
+            let height = e.bind(quote!(#zero));
+            e.statements
+                .push(quote!(for i in 0..#n_lit { #height = #height.at_least(#at); }));
+            let four = e.lit(4.0);
+            let threshold = e.bind(quote!(#height * (1.0 - #four * #ty::EPSILON)));
+            let smallest = e.bind(quote!(#ty::INFINITY));
+            let largest = e.bind(quote!(#ty::NEG_INFINITY));
+            let (count, sum) = (e.bind(quote!(#zero)), e.bind(quote!(#zero)));
+            e.statements.push(quote!(
+                for i in 0..#n_lit {
+                    let x: #ty = #point;
+                    let m: #ty = #at;
+                    let top = m >= #threshold;
+                    #smallest = #smallest.at_most(select(top, x, #ty::INFINITY));
+                    #largest = #largest.at_least(select(top, x, #ty::NEG_INFINITY));
+                    #count = #count + select(top, #one, #zero);
+                    #sum = #sum + select(top, x, #zero);
+                }
+            ));
+            let value = match o.defuzzifier {
+                Defuzzifier::SmallestOfMaximum => quote!(#smallest),
+                Defuzzifier::LargestOfMaximum => quote!(#largest),
+                _ => quote!(#sum / #count),
+            };
+            let value = e.bind(value);
+            quote!(select(#height > #zero, #value, #default))
+        }
+    }
 }

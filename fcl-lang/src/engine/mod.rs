@@ -240,7 +240,7 @@ impl<'c> Engine<'c> {
                     if terms.len() * n as usize > MAX_TABULATED {
                         return Vec::new();
                     }
-                    let table = |t: &crate::ir::Term| sampled::table(range, &t.shape, n);
+                    let table = |t: &crate::ir::Term| sampled::table(range, &t.shape, n, o.grid);
                     terms.iter().map(table).collect()
                 });
                 // Each activation's term, found by its shape's address in the output.
@@ -259,6 +259,7 @@ impl<'c> Engine<'c> {
                         ops.aggregation,
                         o.defuzzifier,
                         n,
+                        o.grid,
                     ),
                     None => sampled::defuzzify(
                         range,
@@ -267,6 +268,7 @@ impl<'c> Engine<'c> {
                         ops.aggregation,
                         o.defuzzifier,
                         n,
+                        o.grid,
                     ),
                 }
             } else if piecewise_linear {

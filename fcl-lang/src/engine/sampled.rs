@@ -1,15 +1,24 @@
-//! Defuzzification of an output that states `resolution = N`: the aggregated set at N midpoints.
+//! Defuzzification of an output that states `resolution = N` or `samples = N`: the aggregated set
+//! at N points.
 //!
-//! The set is read at `x_i = lo + (i + 1/2) h`, `h = (hi - lo) / N`, and each cell is taken as
+//! With `resolution = N` ([`Grid::Midpoints`]) the set is read at `x_i = lo + (i + 1/2) h`, `h = (hi - lo) / N`, and each cell is taken as
 //! constant: the centroid is `lo + sum((x_i - lo) m_i) / sum(m_i)`, the bisector the midpoint of
 //! two sweeps over the cells (as in [`super::exact::bisector`]), and the maxima are the smallest
 //! and largest midpoints within 4 ulps of the largest sample. This is what fuzzylite computes at
 //! the same resolution, and what the code generator emits for outputs it cannot integrate
 //! exactly; its error against the exact value is of order `h` for the maxima and `h^2` times the
 //! set's curvature for the centroid.
+//!
+//! With `samples = N` ([`Grid::Endpoints`]) the set is read at `x_i = lo + i h`,
+//! `h = (hi - lo) / (N - 1)`, both ends included, as MATLAB's and Octave's `evalfis` read it
+//! (`linspace(lo, hi, N)`, N = 101 there): the centroid is the trapezoid rule's
+//! `trapz(x, x y) / trapz(x, y)`, the bisector the first sample where the running sum of the
+//! samples reaches half their total (MATLAB's `defuzz`), the mean of maxima the mean of every
+//! sample equal to the largest (within 4 ulps), and the smallest and largest of maxima the least and greatest of
+//! them (signed, as the Octave toolkit and fuzzylite take them).
 
 use super::Activation;
-use crate::ir::{Aggregation, Defuzzifier, Implication, Range};
+use crate::ir::{Aggregation, Defuzzifier, Grid, Implication, Range};
 
 /// The defuzzified value, or `None` when every sample is 0.
 pub fn defuzzify(
@@ -19,10 +28,11 @@ pub fn defuzzify(
     aggregation: Aggregation,
     defuzzifier: Defuzzifier,
     resolution: u32,
+    grid: Grid,
 ) -> Option<f64> {
     let tables: Vec<Vec<f64>> = activations
         .iter()
-        .map(|a| table(range, a.shape, resolution))
+        .map(|a| table(range, a.shape, resolution, grid))
         .collect();
     let degrees: Vec<(f64, &[f64])> = activations
         .iter()
@@ -36,6 +46,7 @@ pub fn defuzzify(
         aggregation,
         defuzzifier,
         resolution,
+        grid,
     )
 }
 
@@ -49,6 +60,7 @@ pub fn defuzzify_tabulated(
     aggregation: Aggregation,
     defuzzifier: Defuzzifier,
     resolution: u32,
+    grid: Grid,
 ) -> Option<f64> {
     let samples: Vec<f64> = (0..resolution as usize)
         .map(|i| {
@@ -58,20 +70,97 @@ pub fn defuzzify_tabulated(
                 .fold(0.0, |acc, m| aggregation.apply(acc, m))
         })
         .collect();
-    from_samples(range, &samples, defuzzifier, resolution)
+    match grid {
+        Grid::Midpoints => from_samples(range, &samples, defuzzifier, resolution),
+        Grid::Endpoints => from_endpoint_samples(range, &samples, defuzzifier),
+    }
 }
 
-/// A term's membership at the `resolution` sample points.
-pub fn table(range: Range, shape: &crate::ir::Shape, resolution: u32) -> Vec<f64> {
+/// A term's membership at the `resolution` sample points of the grid.
+pub fn table(range: Range, shape: &crate::ir::Shape, resolution: u32, grid: Grid) -> Vec<f64> {
     (0..resolution as usize)
-        .map(|i| shape.membership(sample_point(range, resolution, i)))
+        .map(|i| shape.membership(grid_point(range, resolution, grid, i)))
         .collect()
+}
+
+/// Sample point `i` of the grid.
+pub fn grid_point(range: Range, resolution: u32, grid: Grid, i: usize) -> f64 {
+    match grid {
+        Grid::Midpoints => sample_point(range, resolution, i),
+        Grid::Endpoints => endpoint(range, resolution, i),
+    }
 }
 
 /// The midpoint of cell `i`: `lo + (i + 1/2) h`.
 fn sample_point(range: Range, resolution: u32, i: usize) -> f64 {
     let h = (range.hi - range.lo) / resolution as f64;
     range.lo + (i as f64 + 0.5) * h
+}
+
+/// Point `i` of `linspace(lo, hi, n)`: `lo + i h`, and `hi` itself last (as Octave sets it).
+fn endpoint(range: Range, n: u32, i: usize) -> f64 {
+    if i + 1 == n as usize {
+        return range.hi;
+    }
+    let h = (range.hi - range.lo) / f64::from(n - 1);
+    range.lo + i as f64 * h
+}
+
+/// The defuzzified value of samples on [`Grid::Endpoints`], or `None` when every sample is 0.
+fn from_endpoint_samples(range: Range, samples: &[f64], defuzzifier: Defuzzifier) -> Option<f64> {
+    let n = samples.len() as u32;
+    let x = |i: usize| endpoint(range, n, i);
+    let last = samples.len().saturating_sub(1);
+    match defuzzifier {
+        Defuzzifier::Centroid => {
+            // The trapezoid rule on a uniform grid: end samples count half; `h` cancels.
+            let (mut area, mut moment) = (0.0, 0.0);
+            for (i, m) in samples.iter().enumerate() {
+                let w = if i == 0 || i == last { 0.5 } else { 1.0 };
+                area += w * m;
+                moment += w * x(i) * m;
+            }
+            (area > 0.0).then(|| moment / area)
+        }
+        Defuzzifier::Bisector => {
+            let total: f64 = samples.iter().sum();
+            if total <= 0.0 {
+                return None;
+            }
+            let mut running = 0.0;
+            let k = samples.iter().position(|m| {
+                running += m;
+                running >= total / 2.0
+            })?;
+            Some(x(k))
+        }
+        Defuzzifier::SmallestOfMaximum
+        | Defuzzifier::LargestOfMaximum
+        | Defuzzifier::MeanOfMaximum => {
+            let height = samples.iter().copied().fold(0.0, f64::max);
+            if height <= 0.0 {
+                return None;
+            }
+            // Within 4 ulps, as on midpoints: a clipped plateau is exact either way, and the
+            // generated code's memberships may round differently in the last place.
+            let threshold = height * (1.0 - 4.0 * f64::EPSILON);
+            let maxima = samples.iter().enumerate().filter(|(_, m)| **m >= threshold);
+            let (mut count, mut sum) = (0.0, 0.0);
+            let (mut smallest, mut largest) = (f64::INFINITY, f64::NEG_INFINITY);
+            for (i, _) in maxima {
+                count += 1.0;
+                sum += x(i);
+                smallest = smallest.min(x(i));
+                largest = largest.max(x(i));
+            }
+            Some(match defuzzifier {
+                Defuzzifier::SmallestOfMaximum => smallest,
+                Defuzzifier::LargestOfMaximum => largest,
+                _ => sum / count,
+            })
+        }
+        Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum => None,
+    }
 }
 
 /// The defuzzified value of the samples, or `None` when every sample is 0.
@@ -166,6 +255,7 @@ mod tests {
             Aggregation::Max,
             Defuzzifier::Centroid,
             4000,
+            Grid::Midpoints,
         )
         .unwrap();
         // Exact 5/3; the midpoint rule errs by O(h^2) only at the kink.
@@ -177,6 +267,7 @@ mod tests {
             Aggregation::Max,
             Defuzzifier::SmallestOfMaximum,
             4,
+            Grid::Midpoints,
         )
         .unwrap();
         // Midpoints 0.5, 1.5, 2.5, 3.5 have memberships 0.5, 5/6, 1/2, 1/6: the peak cell is 1.5.

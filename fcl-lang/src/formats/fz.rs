@@ -23,8 +23,10 @@ pub fn write(controller: &Controller) -> String {
             format!("defuzzify = {}", defuzzifier(o.defuzzifier)),
             format!("default = {}", number(o.default)),
         ];
-        if let Some(n) = o.resolution {
-            settings.push(format!("resolution = {n}"));
+        match (o.resolution, o.grid) {
+            (Some(n), crate::ir::Grid::Midpoints) => settings.push(format!("resolution = {n}")),
+            (Some(n), crate::ir::Grid::Endpoints) => settings.push(format!("samples = {n}")),
+            (None, _) => {}
         }
         variable(&mut out, "output", &o.variable, &inputs, &settings);
     }

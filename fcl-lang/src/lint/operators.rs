@@ -1,4 +1,4 @@
-//! Settings the chosen defuzzifiers ignore: FZW0601 (`resolution`), FZW0602 (`implication`).
+//! Settings the chosen defuzzifiers ignore: FZW0601 (`resolution`, `samples`), FZW0602 (`implication`).
 
 use super::{Lint, LintCode};
 use crate::ast;
@@ -36,16 +36,16 @@ pub(crate) fn lint(c: &Controller, syntax: &ast::Controller) -> Vec<Lint> {
         let own = variables
             .iter()
             .find(|v| v.name.text == o.variable.name)
-            .and_then(|v| setting(&v.settings, "resolution"));
-        let Some(s) = own.or_else(|| setting(controller_settings(syntax), "resolution")) else {
+            .and_then(|v| sampling(&v.settings));
+        let Some(s) = own.or_else(|| sampling(controller_settings(syntax))) else {
             continue;
         };
         found.push(
             Lint::new(
                 LintCode::ResolutionIgnored,
                 format!(
-                    "`resolution` has no effect on `{}`, a weighted (Sugeno) output",
-                    o.variable.name
+                    "`{}` has no effect on `{}`, a weighted (Sugeno) output",
+                    s.key.text, o.variable.name
                 ),
                 s.span,
             )
@@ -55,7 +55,7 @@ pub(crate) fn lint(c: &Controller, syntax: &ast::Controller) -> Vec<Lint> {
                 "defuzzified by a weighted mean or sum",
             )
             .with_help(
-                "resolution only changes how area and maximum defuzzifiers sample; delete it",
+                "resolution and samples only change how area and maximum defuzzifiers sample; delete it",
             ),
         );
     }
@@ -78,4 +78,11 @@ pub(crate) fn lint(c: &Controller, syntax: &ast::Controller) -> Vec<Lint> {
         }
     }
     found
+}
+
+/// The `resolution` or `samples` setting among these.
+fn sampling<'a>(settings: impl IntoIterator<Item = &'a ast::Setting>) -> Option<&'a ast::Setting> {
+    settings
+        .into_iter()
+        .find(|s| matches!(s.key.text.as_str(), "resolution" | "samples"))
 }

@@ -185,6 +185,7 @@ impl Builder {
             defuzzifier_span: None,
             default_span: default.map(|d| d.1),
             resolution,
+            grid: Grid::Midpoints,
             variable,
         }
     }

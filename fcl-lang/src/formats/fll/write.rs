@@ -172,6 +172,9 @@ fn terms(out: &mut String, v: &Variable, weighted: bool) -> Result<(), ExportErr
 
 fn defuzzifier(o: &Output, options: WriteOptions) -> Result<String, String> {
     let name = o.variable.name.as_str();
+    if o.resolution.is_some() && o.grid == Grid::Endpoints && !o.defuzzifier.is_weighted() {
+        return Err(format!("output `{name}` is sampled at points including both ends (`samples = N`, MATLAB's grid), which fuzzylite cannot do: it samples at cell midpoints (`resolution = N`)"));
+    }
     let resolution = || {
         o.resolution.or(options.resolution).ok_or_else(|| {
             format!("output `{name}` is integrated exactly, which fuzzylite cannot do: set `resolution = N` on it (fuzzylite samples at N midpoints, as ours then does) or give the export one (`fuzzc convert --resolution N`)")
