@@ -3,14 +3,57 @@
 //! - [`fcl`]: IEC 61131-7 Fuzzy Control Language (`.fcl`) and the dialects of jFuzzyLogic and
 //!   fuzzylite, read and written;
 //! - [`fll`]: fuzzylite's FuzzyLite Language (`.fll`), read and written;
+//! - [`fis`]: MATLAB's and Octave's fuzzy inference systems (`.fis`), read and written;
 //! - [`fz`]: the IR written back as `.fz` text, so that any import can be saved in our language.
 
 pub mod fcl;
+pub mod fis;
 pub mod fll;
 pub mod fz;
 
+use crate::diag::{Rendered, Severity};
 use crate::ir::{Consequent, Controller, Rule};
+use crate::span::Span;
 use crate::{Diagnostic, SourceFile};
+
+/// What an import gives: the controllers and what to know about their meaning.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Import {
+    /// The controllers read (FLL and `.fis` hold one per file).
+    pub controllers: Vec<Controller>,
+    /// Where the other tool's meaning and ours differ in a way the file touches.
+    pub notes: Vec<Note>,
+}
+
+/// A difference in meaning between the imported file and its `.fz` reading.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Note {
+    /// Where in the imported file.
+    pub span: Span,
+    /// What differs.
+    pub message: String,
+    /// The format the note is about, `fll` or `fis` (its code when rendered).
+    pub format: &'static str,
+}
+
+impl Note {
+    /// The note as a coded `note[fll]` (or `note[fis]`) diagnostic, for rendering like the errors.
+    pub fn rendered(&self) -> Rendered<'_> {
+        Rendered {
+            severity: Severity::Note,
+            code: self.format,
+            message: &self.message,
+            span: self.span,
+            primary_label: match self.format {
+                "fis" => "MATLAB means something else here",
+                _ => "fuzzylite means something else here",
+            },
+            labels: &[],
+            help: None,
+            note: None,
+        }
+    }
+}
 
 /// A rule-file format, told by the file's extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -21,6 +64,8 @@ pub enum Format {
     Fcl,
     /// fuzzylite's FLL, `.fll`.
     Fll,
+    /// MATLAB's and Octave's `.fis`.
+    Fis,
 }
 
 impl Format {
@@ -31,6 +76,7 @@ impl Format {
             "fz" => Some(Format::Fz),
             "fcl" => Some(Format::Fcl),
             "fll" => Some(Format::Fll),
+            "fis" => Some(Format::Fis),
             _ => None,
         }
     }
@@ -41,17 +87,18 @@ impl Format {
     }
 }
 
-/// A file's controllers in its format: `.fz` compiled, FCL and FLL imported (diagnostics point
+/// A file's controllers in its format: `.fz` compiled, FCL, FLL and `.fis` imported (diagnostics point
 /// into the file as written).
 pub fn read(file: &SourceFile, format: Format) -> Result<Vec<Controller>, Vec<Diagnostic>> {
     match format {
         Format::Fz => crate::compile(file),
         Format::Fcl => fcl::read(file),
         Format::Fll => fll::read(file),
+        Format::Fis => fis::read(file),
     }
 }
 
-/// [`read`] in the format the file's name says (`.fz` unless `.fcl` or `.fll`).
+/// [`read`] in the format the file's name says (`.fz` unless `.fcl`, `.fll` or `.fis`).
 pub fn read_any(file: &SourceFile) -> Result<Vec<Controller>, Vec<Diagnostic>> {
     read(file, Format::of(file))
 }

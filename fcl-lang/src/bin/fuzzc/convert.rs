@@ -1,9 +1,9 @@
-//! `fuzzc convert`: between `.fz`, FCL and FLL, never changing a meaning silently.
+//! `fuzzc convert`: between `.fz`, FCL, FLL and `.fis`, never changing a meaning silently.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use fcl_lang::formats::{fcl, fll, fz};
+use fcl_lang::formats::{fcl, fis, fll, fz};
 use fcl_lang::{compile, Controller, SourceFile, Span};
 
 use crate::common::{read, report, select, stderr_stream, EXIT_ERRORS, EXIT_USAGE};
@@ -17,6 +17,8 @@ pub enum Format {
     Fcl,
     /// fuzzylite's FuzzyLite Language.
     Fll,
+    /// MATLAB's and Octave's fuzzy inference system.
+    Fis,
 }
 
 /// The FCL dialects `fuzzc convert` writes.
@@ -44,7 +46,7 @@ pub struct Args {
     /// The output's format (default: from its extension).
     #[arg(long, value_enum)]
     to: Option<Format>,
-    /// The controller to write when the input has several and the target holds one (FLL).
+    /// The controller to write when the input has several and the target holds one (FLL, `.fis`).
     #[arg(long, short)]
     controller: Option<String>,
     /// The FCL dialect to write.
@@ -68,9 +70,10 @@ fn format_of(path: &Path, flag: Option<Format>, role: &str) -> Result<Format, Ex
         Some("fz") => Ok(Format::Fz),
         Some("fcl") => Ok(Format::Fcl),
         Some("fll") => Ok(Format::Fll),
+        Some("fis") => Ok(Format::Fis),
         _ => {
             errln!(
-                "error: cannot tell the format of {} from its extension; name it with --{role} fz|fcl|fll",
+                "error: cannot tell the format of {} from its extension; name it with --{role} fz|fcl|fll|fis",
                 path.display()
             );
             Err(ExitCode::from(EXIT_USAGE))
@@ -91,7 +94,7 @@ fn convert(args: &Args) -> Result<(), ExitCode> {
     let stdout = Path::new("-");
     let target = args.output.as_deref().unwrap_or(stdout);
     let to = if target == stdout && args.to.is_none() {
-        errln!("error: writing to standard output needs --to fz|fcl|fll");
+        errln!("error: writing to standard output needs --to fz|fcl|fll|fis");
         return Err(ExitCode::from(EXIT_USAGE));
     } else {
         format_of(target, args.to, "to")?
@@ -107,6 +110,10 @@ fn convert(args: &Args) -> Result<(), ExitCode> {
             };
             fll::write_with(c, options)
                 .map_err(|e| export_error(&file, "FLL", &e.message, e.span))?
+        }
+        Format::Fis => {
+            let c = select(&args.input, &controllers, args.controller.as_deref())?;
+            fis::write(c).map_err(|e| export_error(&file, ".fis", &e.message, e.span))?
         }
         Format::Fcl => {
             let dialect = match args.dialect {
@@ -143,7 +150,11 @@ fn convert(args: &Args) -> Result<(), ExitCode> {
 fn import(file: &SourceFile, from: Format) -> Result<Vec<Controller>, ExitCode> {
     let result = match from {
         Format::Fz => compile(file),
-        Format::Fll => fll::read_with_notes(file).map(|import| {
+        Format::Fll | Format::Fis => match from {
+            Format::Fll => fll::read_with_notes(file),
+            _ => fis::read_with_notes(file),
+        }
+        .map(|import| {
             let mut stderr = stderr_stream();
             for note in &import.notes {
                 crate::out::check(

@@ -49,45 +49,13 @@ mod rule;
 mod terms;
 mod write;
 
-use crate::diag::{Diagnostic, Rendered, Severity};
+use crate::diag::Diagnostic;
 use crate::ir::Controller;
-use crate::span::{SourceFile, Span};
+use crate::span::SourceFile;
 
 pub use write::{write, write_with, ExportError, WriteOptions};
 
-/// What an import gives: the controllers and what to know about their meaning.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Import {
-    /// The controllers read (FLL holds one engine per file).
-    pub controllers: Vec<Controller>,
-    /// Where fuzzylite's meaning and ours differ in a way the file touches.
-    pub notes: Vec<Note>,
-}
-
-/// A difference in meaning between the imported file and its `.fz` reading.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Note {
-    /// Where in the imported file.
-    pub span: Span,
-    /// What differs.
-    pub message: String,
-}
-
-impl Note {
-    /// The note as a coded `note[fll]` diagnostic, for rendering like the errors.
-    pub fn rendered(&self) -> Rendered<'_> {
-        Rendered {
-            severity: Severity::Note,
-            code: "fll",
-            message: &self.message,
-            span: self.span,
-            primary_label: "fuzzylite means something else here",
-            labels: &[],
-            help: None,
-            note: None,
-        }
-    }
-}
+pub use super::{Import, Note};
 
 /// Reads an FLL file: its one controller, or every error found (sorted by position).
 pub fn read(file: &SourceFile) -> Result<Vec<Controller>, Vec<Diagnostic>> {

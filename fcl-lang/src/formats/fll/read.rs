@@ -164,7 +164,7 @@ pub(super) fn read(file: &SourceFile) -> Result<Import, Vec<Diagnostic>> {
 }
 
 /// A controller name from the file name, for engines without one (`Engine:` left empty).
-fn stem_name(path: &str) -> String {
+pub(crate) fn stem_name(path: &str) -> String {
     let stem = std::path::Path::new(path)
         .file_stem()
         .and_then(|s| s.to_str())
@@ -267,7 +267,11 @@ impl Builder {
     }
 
     pub(super) fn note(&mut self, span: Span, message: String) {
-        self.notes.push(Note { span, message });
+        self.notes.push(Note {
+            span,
+            message,
+            format: "fll",
+        });
     }
 
     /// A variable, term or engine name, checked to be a `.fz` name.

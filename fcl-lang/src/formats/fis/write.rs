@@ -1,0 +1,295 @@
+//! The `.fis` text of a controller, or why it cannot be written without changing its meaning.
+
+use std::fmt::Write as _;
+
+use super::{AGGREGATIONS, DEFUZZIFIERS, IMPLICATIONS, SAMPLES, SNORMS, TNORMS};
+use crate::display::number;
+use crate::ir::*;
+use crate::span::Span;
+
+/// Why a controller cannot be written as `.fis` without changing its meaning.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{message}")]
+pub struct ExportError {
+    /// What cannot be written, naming the construct.
+    pub message: String,
+    /// Where the construct was written, when it was.
+    pub span: Option<Span>,
+}
+
+fn fail<T>(message: String, span: Option<Span>) -> Result<T, ExportError> {
+    Err(ExportError { message, span })
+}
+
+/// The first MATLAB name of a method in a table.
+fn name_of<T: PartialEq>(table: &[(&'static str, T)], value: &T) -> Option<&'static str> {
+    table.iter().find(|(_, v)| v == value).map(|(n, _)| *n)
+}
+
+/// The `.fis` text of a controller.
+pub fn write(c: &Controller) -> Result<String, ExportError> {
+    let sugeno = c
+        .outputs
+        .first()
+        .is_some_and(|o| o.defuzzifier.is_weighted());
+    let defuzzifier = c
+        .outputs
+        .first()
+        .map_or(Defuzzifier::Centroid, |o| o.defuzzifier);
+    for o in &c.outputs {
+        let name = &o.variable.name;
+        if o.defuzzifier != defuzzifier {
+            return fail(
+                format!("output `{name}` is defuzzified by another method than the first output: a .fis system has one `DefuzzMethod`"),
+                o.defuzzifier_span,
+            );
+        }
+        let middle = 0.5 * (o.variable.range.lo + o.variable.range.hi);
+        if o.default != middle {
+            return fail(
+                format!("output `{name}` defaults to {}, but MATLAB answers the middle of the range ({}) where no rule fires: set `default = {}`", number(o.default), number(middle), number(middle)),
+                o.default_span,
+            );
+        }
+        if !sugeno && (o.resolution != Some(SAMPLES) || o.grid != Grid::Endpoints) {
+            return fail(
+                format!("output `{name}` is not sampled as MATLAB samples it: set `samples = {SAMPLES}` on it (101 points with both ends, the trapezoid rule)"),
+                o.defuzzifier_span,
+            );
+        }
+    }
+    let ops = c.operators;
+    if sugeno && ops.aggregation != Aggregation::Sum && concludes_a_term_twice(c) {
+        return fail(
+            "a weighted output concludes one term in several rules under an aggregation other than `sum`; MATLAB weighs every rule on its own: set `aggregation = sum`".into(),
+            None,
+        );
+    }
+    let and = name_of(TNORMS, &ops.and);
+    let or = name_of(SNORMS, &ops.or);
+    let (Some(and), Some(or)) = (and, or) else {
+        return fail(
+            "the `and` or `or` operator has no .fis name (MATLAB and Octave's toolkit have min, prod, lukasiewicz, einstein, hamacher, drastic and their duals)".into(),
+            None,
+        );
+    };
+    let (imp, agg) = if sugeno {
+        ("prod", "sum")
+    } else {
+        (
+            name_of(IMPLICATIONS, &ops.implication).unwrap_or("min"),
+            name_of(AGGREGATIONS, &ops.aggregation).unwrap_or("max"),
+        )
+    };
+    let defuzz = name_of(DEFUZZIFIERS, &defuzzifier).unwrap_or("centroid");
+    let rules = rules(c)?;
+    let mut out = String::new();
+    for line in crate::formats::doc_lines(&c.doc) {
+        let _ = writeln!(out, "% {line}");
+    }
+    let _ = writeln!(out, "[System]");
+    let _ = writeln!(out, "Name='{}'", c.name);
+    let _ = writeln!(out, "Type='{}'", if sugeno { "sugeno" } else { "mamdani" });
+    let _ = writeln!(out, "Version=2.0");
+    let _ = writeln!(out, "NumInputs={}", c.inputs.len());
+    let _ = writeln!(out, "NumOutputs={}", c.outputs.len());
+    let _ = writeln!(out, "NumRules={}", rules.len());
+    let _ = writeln!(out, "AndMethod='{and}'");
+    let _ = writeln!(out, "OrMethod='{or}'");
+    let _ = writeln!(out, "ImpMethod='{imp}'");
+    let _ = writeln!(out, "AggMethod='{agg}'");
+    let _ = writeln!(out, "DefuzzMethod='{defuzz}'");
+    for (k, v) in c.inputs.iter().enumerate() {
+        variable(&mut out, &format!("Input{}", k + 1), v, c.inputs.len())?;
+    }
+    for (k, o) in c.outputs.iter().enumerate() {
+        variable(
+            &mut out,
+            &format!("Output{}", k + 1),
+            &o.variable,
+            c.inputs.len(),
+        )?;
+    }
+    let _ = writeln!(out, "\n[Rules]");
+    for r in rules {
+        let _ = writeln!(out, "{r}");
+    }
+    Ok(out)
+}
+
+fn concludes_a_term_twice(c: &Controller) -> bool {
+    let mut seen = std::collections::BTreeSet::new();
+    c.rules
+        .iter()
+        .flat_map(|r| &r.consequents)
+        .any(|q| !seen.insert((q.output, q.term)))
+}
+
+fn variable(
+    out: &mut String,
+    header: &str,
+    v: &Variable,
+    inputs: usize,
+) -> Result<(), ExportError> {
+    let _ = writeln!(out, "\n[{header}]");
+    let _ = writeln!(out, "Name='{}'", v.name);
+    let _ = writeln!(out, "Range=[{} {}]", number(v.range.lo), number(v.range.hi));
+    let _ = writeln!(out, "NumMFs={}", v.terms.len());
+    for (k, t) in v.terms.iter().enumerate() {
+        let (kind, params) = mf(t, v, inputs)?;
+        let params: Vec<String> = params.into_iter().map(number).collect();
+        let _ = writeln!(
+            out,
+            "MF{}='{}':'{kind}',[{}]",
+            k + 1,
+            t.name,
+            params.join(" ")
+        );
+    }
+    Ok(())
+}
+
+fn mf(t: &Term, v: &Variable, inputs: usize) -> Result<(&'static str, Vec<f64>), ExportError> {
+    Ok(match t.shape.clone() {
+        Shape::Triangle { a, b, c } => ("trimf", vec![a, b, c]),
+        Shape::Trapezoid { a, b, c, d } => ("trapmf", vec![a, b, c, d]),
+        Shape::Gauss { mean, sigma } => ("gaussmf", vec![sigma, mean]),
+        Shape::Gauss2 {
+            mean1,
+            sigma1,
+            mean2,
+            sigma2,
+        } => ("gauss2mf", vec![sigma1, mean1, sigma2, mean2]),
+        Shape::Bell {
+            center,
+            width,
+            slope,
+        } => ("gbellmf", vec![width, slope, center]),
+        Shape::Sigmoid { inflection, slope } => ("sigmf", vec![slope, inflection]),
+        Shape::PSigmoid {
+            left,
+            rising,
+            falling,
+            right,
+        } => ("psigmf", vec![rising, left, falling, right]),
+        Shape::DSigmoid {
+            left,
+            rising,
+            falling,
+            right,
+        } => {
+            let sig = |x: f64, c: f64, a: f64| 1.0 / (1.0 + (-a * (x - c)).exp());
+            let crosses = (0..=10_000).any(|i| {
+                let x = v.range.lo + v.range.width() * f64::from(i) / 10_000.0;
+                sig(x, left, rising) < sig(x, right, falling)
+            });
+            if crosses {
+                return fail(
+                    format!("term `{}`: MATLAB's dsigmf is max(0, s1 - s2), not |s1 - s2|, and the second sigmoid is the larger somewhere in the range", t.name),
+                    Some(t.shape_span),
+                );
+            }
+            ("dsigmf", vec![rising, left, falling, right])
+        }
+        Shape::S { start, end } => ("smf", vec![start, end]),
+        Shape::Z { start, end } => ("zmf", vec![start, end]),
+        Shape::Pi { a, b, c, d } => ("pimf", vec![a, b, c, d]),
+        Shape::Ramp { start, end } if start < end => ("linsmf", vec![start, end]),
+        Shape::Ramp { start, end } => ("linzmf", vec![end, start]),
+        Shape::Constant { value } => ("constant", vec![value]),
+        Shape::Linear {
+            mut coefficients,
+            constant,
+        } => {
+            coefficients.resize(inputs, 0.0);
+            coefficients.push(constant);
+            ("linear", coefficients)
+        }
+        other => {
+            return fail(
+                format!(
+                    "term `{}`: `{}` has no .fis membership function",
+                    t.name,
+                    other.keyword()
+                ),
+                Some(t.shape_span),
+            )
+        }
+    })
+}
+
+/// One `.fis` rule line per rule (or per group of conclusions of one weight).
+fn rules(c: &Controller) -> Result<Vec<String>, ExportError> {
+    let mut lines = Vec::new();
+    for r in &c.rules {
+        let (indices, connection) = condition(c, &r.antecedent).ok_or_else(|| ExportError {
+            message: "a condition .fis cannot write: it is one `and` or one `or` of propositions, each input at most once, hedged only by `not`, `very`, `somewhat`".into(),
+            span: Some(r.antecedent.span()),
+        })?;
+        let mut groups: Vec<(f64, Vec<Option<&Consequent>>)> = Vec::new();
+        for q in &r.consequents {
+            let slot = groups
+                .iter_mut()
+                .find(|(w, g)| *w == q.weight && g[q.output.index()].is_none());
+            match slot {
+                Some((_, g)) => g[q.output.index()] = Some(q),
+                None => {
+                    let mut g = vec![None; c.outputs.len()];
+                    g[q.output.index()] = Some(q);
+                    groups.push((q.weight, g));
+                }
+            }
+        }
+        for (weight, group) in groups {
+            let outs: Vec<String> = group
+                .iter()
+                .map(|q| q.map_or(0, |q| q.term.index() + 1).to_string())
+                .collect();
+            lines.push(format!(
+                "{}, {} ({}) : {connection}",
+                indices.join(" "),
+                outs.join(" "),
+                number(weight)
+            ));
+        }
+    }
+    Ok(lines)
+}
+
+/// The input indices (with `-` and hedge suffixes) and the connection (1 and, 2 or).
+fn condition(c: &Controller, e: &Expr) -> Option<(Vec<String>, u8)> {
+    let (parts, connection) = match e {
+        Expr::And(parts, _) => (parts.as_slice(), 1),
+        Expr::Or(parts, _) => (parts.as_slice(), 2),
+        Expr::Is { .. } => (std::slice::from_ref(e), 1),
+        Expr::Not(..) => return None,
+    };
+    let mut indices = vec!["0".to_string(); c.inputs.len()];
+    for p in parts {
+        let Expr::Is {
+            input,
+            hedges,
+            term,
+            ..
+        } = p
+        else {
+            return None;
+        };
+        if indices[input.index()] != "0" {
+            return None;
+        }
+        let (not, rest) = match hedges.as_slice() {
+            [Hedge::Not, rest @ ..] => (true, rest),
+            rest => (false, rest),
+        };
+        let suffix = match rest {
+            [] => "",
+            [Hedge::Very] => ".2",
+            [Hedge::Somewhat] => ".05",
+            _ => return None,
+        };
+        indices[input.index()] =
+            format!("{}{}{suffix}", if not { "-" } else { "" }, term.index() + 1);
+    }
+    Some((indices, connection))
+}
