@@ -146,6 +146,9 @@ pub struct Output {
     pub resolution: Option<u32>,
     /// Where those N points lie, when `resolution` is set.
     pub grid: Grid,
+    /// Whether the value is clamped to the range (the default; `clamp = false` lets a weighted
+    /// output leave it, as MATLAB's Sugeno systems and fuzzylite's `lock-range: false` do).
+    pub clamp: bool,
 }
 
 /// The sample points of an output that is not integrated exactly.

@@ -441,6 +441,7 @@ impl Lowerer<'_> {
         let mut default = settings.default;
         let mut resolution = settings.resolution;
         let mut seen = BTreeMap::new();
+        let mut clamp = true;
         for s in &v.settings {
             if !self.first_setting(&mut seen, s) {
                 continue;
@@ -454,6 +455,11 @@ impl Lowerer<'_> {
                 }
                 "default" => default = self.number(s).map(|d| (d, s.span)).or(default),
                 "resolution" | "samples" => resolution = self.resolution(s).or(resolution),
+                "clamp" => {
+                    clamp = self
+                        .named(s, &[("true", true), ("false", false)])
+                        .unwrap_or(true)
+                }
                 key => self.error(
                     Diagnostic::new(
                         Code::MisplacedSetting,
@@ -478,6 +484,7 @@ impl Lowerer<'_> {
             default_span: default.map(|d| d.1),
             resolution: resolution.map(|r| r.0),
             grid: resolution.map_or(Grid::default(), |r| r.1),
+            clamp,
             variable,
         }
     }

@@ -481,7 +481,7 @@ fn describe(rule: Rule) -> &'static str {
 }
 
 /// The words of the language, which cannot be names.
-pub const KEYWORDS: [&str; 22] = [
+pub const KEYWORDS: [&str; 23] = [
     "controller",
     "input",
     "output",
@@ -504,6 +504,7 @@ pub const KEYWORDS: [&str; 22] = [
     "default",
     "resolution",
     "samples",
+    "clamp",
 ];
 
 /// Whether a rule pest reports starts an item of a `{ ... }` block, so that `}` is also valid there.
@@ -628,7 +629,7 @@ fn help_for(positives: &[Rule], found: &str, after: &str) -> Option<String> {
             "a term is written `name = shape(parameters)`, for example `cold = triangle(0, 10, 20)`"
         } else {
             "a term is written `name = shape(parameters)`, for example `cold = triangle(0, 10, 20)`; \
-             the settings are `and`, `or`, `implication`, `aggregation`, `defuzzify`, `default`, `resolution` and `samples`"
+             the settings are `and`, `or`, `implication`, `aggregation`, `defuzzify`, `default`, `resolution`, `samples` and `clamp`"
         }
     } else if positives.contains(&Rule::add_op) {
         "shape parameters are numbers separated by commas, as in `triangle(0, 5, 10)`"

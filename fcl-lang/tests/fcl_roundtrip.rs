@@ -361,6 +361,7 @@ fn controller() -> impl Strategy<Value = Controller> {
                         default_span: None,
                         resolution: None,
                         grid: Default::default(),
+                        clamp: true,
                     }],
                     operators: Operators {
                         and: tnorms[ops.0],

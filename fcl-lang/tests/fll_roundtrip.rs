@@ -146,7 +146,8 @@ fn shipped_controllers_survive_fll_or_say_why_not() {
                         "not (...)",
                         "singleton",
                         "different weights",
-                        "fuzzylite adds"
+                        "fuzzylite adds",
+                        "MATLAB's grid"
                     ]
                     .iter()
                     .any(|k| e.message.contains(k)),
@@ -391,6 +392,7 @@ fn controller(negations: bool) -> impl Strategy<Value = Controller> {
                         default_span: None,
                         resolution: (!weighted).then_some(resolution),
                         grid: Default::default(),
+                        clamp: true,
                     })
             })
             .collect();

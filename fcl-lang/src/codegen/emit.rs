@@ -370,6 +370,9 @@ impl Emitter {
             _ => quote!(#weighted / #weight_sum),
         };
         let result = self.bind(result);
+        if !o.clamp {
+            return self.bind(quote!(select(#weight_sum > #zero, #result, #default)));
+        }
         self.bind(quote!(select(#weight_sum > #zero, #result.at_least(#lo).at_most(#hi), #default)))
     }
 }

@@ -761,7 +761,7 @@ fn sampled(
 
 /// The defuzzified value of an output with `samples = N`, as `crate::engine::sampled` defines it
 /// on the grid with both ends: the trapezoid rule, the first sample past half the total, and all
-/// samples within 4 ulps of the largest.
+/// samples equal to the largest.
 fn endpoint_defuzzified(
     e: &mut Emitter,
     o: &Output,
@@ -805,8 +805,6 @@ fn endpoint_defuzzified(
             let height = e.bind(quote!(#zero));
             e.statements
                 .push(quote!(for i in 0..#n_lit { #height = #height.at_least(#at); }));
-            let four = e.lit(4.0);
-            let threshold = e.bind(quote!(#height * (1.0 - #four * #ty::EPSILON)));
             let smallest = e.bind(quote!(#ty::INFINITY));
             let largest = e.bind(quote!(#ty::NEG_INFINITY));
             let (count, sum) = (e.bind(quote!(#zero)), e.bind(quote!(#zero)));
@@ -814,7 +812,7 @@ fn endpoint_defuzzified(
                 for i in 0..#n_lit {
                     let x: #ty = #point;
                     let m: #ty = #at;
-                    let top = m >= #threshold;
+                    let top = m == #height;
                     #smallest = #smallest.at_most(select(top, x, #ty::INFINITY));
                     #largest = #largest.at_least(select(top, x, #ty::NEG_INFINITY));
                     #count = #count + select(top, #one, #zero);

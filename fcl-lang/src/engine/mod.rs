@@ -290,6 +290,7 @@ impl<'c> Engine<'c> {
             }
         };
         match value {
+            Some(v) if !o.clamp && !v.is_nan() => v,
             Some(v) if v.is_finite() => range.clamp(v),
             // An infinite Takagi-Sugeno conclusion lies out of range like any large one, on a
             // known side: clamped. NaN has no side and stays the default.

@@ -14,7 +14,7 @@
 //! (`linspace(lo, hi, N)`, N = 101 there): the centroid is the trapezoid rule's
 //! `trapz(x, x y) / trapz(x, y)`, the bisector the first sample where the running sum of the
 //! samples reaches half their total (MATLAB's `defuzz`), the mean of maxima the mean of every
-//! sample equal to the largest (within 4 ulps), and the smallest and largest of maxima the least and greatest of
+//! sample equal to the largest (exactly, as there), and the smallest and largest of maxima the least and greatest of
 //! them (signed, as the Octave toolkit and fuzzylite take them).
 
 use super::Activation;
@@ -141,10 +141,9 @@ fn from_endpoint_samples(range: Range, samples: &[f64], defuzzifier: Defuzzifier
             if height <= 0.0 {
                 return None;
             }
-            // Within 4 ulps, as on midpoints: a clipped plateau is exact either way, and the
-            // generated code's memberships may round differently in the last place.
-            let threshold = height * (1.0 - 4.0 * f64::EPSILON);
-            let maxima = samples.iter().enumerate().filter(|(_, m)| **m >= threshold);
+            // Exactly equal, as MATLAB and Octave compare: samples a few ulps apart are
+            // different maxima there, and a flat top that is not clipped is rarely exact.
+            let maxima = samples.iter().enumerate().filter(|(_, m)| **m == height);
             let (mut count, mut sum) = (0.0, 0.0);
             let (mut smallest, mut largest) = (f64::INFINITY, f64::NEG_INFINITY);
             for (i, _) in maxima {

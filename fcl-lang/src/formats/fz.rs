@@ -28,6 +28,9 @@ pub fn write(controller: &Controller) -> String {
             (Some(n), crate::ir::Grid::Endpoints) => settings.push(format!("samples = {n}")),
             (None, _) => {}
         }
+        if !o.clamp {
+            settings.push("clamp = false".to_string());
+        }
         variable(&mut out, "output", &o.variable, &inputs, &settings);
     }
     let ops = controller.operators;

@@ -177,6 +177,8 @@ pub(super) fn read(file: &SourceFile) -> Result<Import, Vec<Diagnostic>> {
                 default_span: None,
                 resolution: sampled.then_some(SAMPLES),
                 grid: Grid::Endpoints,
+                // MATLAB leaves a Sugeno value where the rules put it, in range or not.
+                clamp: !sugeno,
             }
         })
         .collect();

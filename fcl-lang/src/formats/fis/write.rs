@@ -51,6 +51,12 @@ pub fn write(c: &Controller) -> Result<String, ExportError> {
                 o.default_span,
             );
         }
+        if o.clamp == sugeno {
+            return fail(
+                format!("output `{name}` is {}clamped to its range, and MATLAB clamps mamdani outputs only: {}", if o.clamp { "" } else { "not " }, if sugeno { "set `clamp = false` on it" } else { "remove `clamp = false`" }),
+                o.defuzzifier_span,
+            );
+        }
         if !sugeno && (o.resolution != Some(SAMPLES) || o.grid != Grid::Endpoints) {
             return fail(
                 format!("output `{name}` is not sampled as MATLAB samples it: set `samples = {SAMPLES}` on it (101 points with both ends, the trapezoid rule)"),

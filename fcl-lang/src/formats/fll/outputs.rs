@@ -186,6 +186,7 @@ impl Builder {
             default_span: default.map(|d| d.1),
             resolution,
             grid: Grid::Midpoints,
+            clamp: true,
             variable,
         }
     }

@@ -1,0 +1,181 @@
+//! Our own `.fis` systems (tests/fis/*.fis) against the outputs Octave's fuzzy-logic-toolkit
+//! 0.4.6 computed for them, their round trip through the writer, and the toolkit quirks we
+//! do not follow.
+//!
+//! Each `NAME.fis` has a `NAME.csv` without a header: the inputs (21 points per input over the
+//! ranges) and the toolkit's outputs there (`scripts/conformance-fis --update-fixtures`, sugeno
+//! systems with `AggMethod='sum'`, MATLAB's rule). Tolerance: 1e-9 x the output's range
+//! (measured worst: 9e-16).
+
+use std::path::{Path, PathBuf};
+
+use fcl_lang::formats::{fis, fz};
+use fcl_lang::{Engine, SourceFile};
+
+fn fixtures() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fis");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .expect("tests/fis exists")
+        .map(|e| e.expect("readable entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "fis"))
+        .collect();
+    files.sort();
+    files
+}
+
+fn read(path: &Path) -> fcl_lang::Controller {
+    let text = std::fs::read_to_string(path).expect("readable fixture");
+    let file = SourceFile::new(path.display().to_string(), text);
+    let mut controllers = fis::read(&file)
+        .unwrap_or_else(|d| panic!("{}", fcl_lang::diag::render_all_plain(&d, &file)));
+    controllers.remove(0)
+}
+
+#[test]
+fn fixtures_match_the_octave_toolkit() {
+    let files = fixtures();
+    assert!(files.len() >= 7, "only {} fixtures", files.len());
+    let mut checked = 0;
+    for path in &files {
+        let c = read(path);
+        let text = std::fs::read_to_string(path.with_extension("csv")).expect("a csv");
+        let engine = Engine::new(&c);
+        let n = c.inputs.len();
+        for (r, line) in text.lines().enumerate() {
+            let row: Vec<f64> = line
+                .split(',')
+                .map(|v| v.parse().expect("a number"))
+                .collect();
+            assert_eq!(
+                row.len(),
+                n + c.outputs.len(),
+                "{} row {}",
+                path.display(),
+                r + 1
+            );
+            let ours = engine.eval(&row[..n]).expect("one value per input");
+            for (k, o) in c.outputs.iter().enumerate() {
+                let theirs = row[n + k];
+                let diff = (ours[k] - theirs).abs() / o.variable.range.width();
+                assert!(
+                    diff <= 1e-9,
+                    "{} row {} {:?} output {}: toolkit {theirs}, ours {}",
+                    path.display(),
+                    r + 1,
+                    &row[..n],
+                    o.variable.name,
+                    ours[k]
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 3000, "only {checked} values compared");
+}
+
+#[test]
+fn written_fis_reads_back_to_the_same_controller() {
+    for path in fixtures() {
+        let c = read(&path);
+        let text = fis::write(&c).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let back = fis::read(&SourceFile::new("back.fis", text.clone()))
+            .unwrap_or_else(|d| panic!("{}: {d:?}\n{text}", path.display()));
+        assert_eq!(
+            fz::write_all(&back),
+            fz::write_all(std::slice::from_ref(&c)),
+            "{}",
+            path.display()
+        );
+    }
+}
+
+const ONE_RULE: &str = "[System]
+Name='one-rule'
+Type='mamdani'
+NumInputs=1
+NumOutputs=1
+NumRules=1
+AndMethod='min'
+OrMethod='max'
+ImpMethod='min'
+AggMethod='max'
+DefuzzMethod='centroid'
+
+[Input1]
+Name='x'
+Range=[0 1]
+NumMFs=1
+MF1='any':'trapmf',[-1 0 1 2]
+
+[Output1]
+Name='y'
+Range=[0 10]
+NumMFs=1
+MF1='low':'trimf',[0 2 4]
+
+[Rules]
+1, 1 (1) : 1
+";
+
+/// The toolkit's `max` of a single rule's row collapses the set to its height, so it answers the
+/// middle of the range (5); MATLAB aggregates one set into itself: the triangle's centroid, 2.
+#[test]
+fn a_one_rule_system_has_the_centroid_of_its_one_set() {
+    let c = fis::read(&SourceFile::new("one.fis", ONE_RULE)).expect("reads");
+    let y = Engine::new(&c[0]).eval(&[0.5]).expect("evaluates")[0];
+    assert!((y - 2.0).abs() < 1e-12, "{y}");
+}
+
+/// Where no rule fires MATLAB answers the middle of the output's range (the toolkit NaN).
+#[test]
+fn no_rule_firing_gives_the_middle_of_the_range() {
+    let text = ONE_RULE.replace("[-1 0 1 2]", "[0.5 0.6 0.7 0.8]");
+    let c = fis::read(&SourceFile::new("one.fis", text)).expect("reads");
+    let y = Engine::new(&c[0]).eval(&[0.1]).expect("evaluates")[0];
+    assert_eq!(y, 5.0);
+}
+
+/// Names `.fz` cannot write are rewritten, each with a note; the meaning is unchanged.
+#[test]
+fn names_are_mapped_with_one_note_each() {
+    let import = fis::read_with_notes(&SourceFile::new("one.fis", ONE_RULE)).expect("reads");
+    let c = &import.controllers[0];
+    assert_eq!(c.name, "one_rule");
+    let renames: Vec<&str> = import
+        .notes
+        .iter()
+        .filter(|n| n.message.contains("is not a .fz name"))
+        .map(|n| n.message.as_str())
+        .collect();
+    assert_eq!(renames.len(), 1, "{renames:?}");
+    assert!(renames[0].contains("`one-rule`") && renames[0].contains("`one_rule`"));
+}
+
+/// A hedged conclusion and an unknown method are one error each, naming the line.
+#[test]
+fn unreadable_constructs_are_one_error_each() {
+    let text = ONE_RULE
+        .replace("1, 1 (1) : 1", "1, -1 (1) : 1")
+        .replace("ImpMethod='min'", "ImpMethod='einstein_product'");
+    let file = SourceFile::new("bad.fis", text);
+    let errors = fis::read(&file).expect_err("refused");
+    assert_eq!(errors.len(), 2, "{errors:?}");
+    let rendered = fcl_lang::diag::render_all_plain(&errors, &file);
+    assert!(rendered.contains("bad.fis:9:"), "{rendered}");
+    assert!(
+        rendered.contains("hedged or negated conclusion"),
+        "{rendered}"
+    );
+}
+
+/// Sugeno values are not clamped to the output range, as in MATLAB.
+#[test]
+fn sugeno_values_may_leave_the_range() {
+    let text = ONE_RULE
+        .replace("Type='mamdani'", "Type='sugeno'")
+        .replace("DefuzzMethod='centroid'", "DefuzzMethod='wtaver'")
+        .replace("MF1='low':'trimf',[0 2 4]", "MF1='far':'linear',[30 0]");
+    let c = fis::read(&SourceFile::new("s.fis", text)).expect("reads");
+    let y = Engine::new(&c[0]).eval(&[0.5]).expect("evaluates")[0];
+    assert_eq!(y, 15.0);
+}
