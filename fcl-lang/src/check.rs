@@ -115,7 +115,7 @@ fn check_output(o: &Output, errors: &mut Vec<Diagnostic>) {
         errors.push(defuzz_label(d));
     }
     let r = v.range;
-    if r.lo < r.hi && !(r.lo..=r.hi).contains(&o.default) {
+    if r.lo < r.hi && !o.default.is_nan() && !(r.lo..=r.hi).contains(&o.default) {
         let span = o.default_span.unwrap_or(v.name_span);
         errors.push(
             Diagnostic::new(

@@ -357,6 +357,10 @@ impl Lowerer<'_> {
     fn number(&mut self, s: &ast::Setting) -> Option<f64> {
         match &s.value {
             ast::SettingValue::Number(n) => Some(n.value),
+            // `default = nan`: the output is NaN where no rule fires, as fuzzylite's may be.
+            ast::SettingValue::Name(n) if s.key.text == "default" && n.text == "nan" => {
+                Some(f64::NAN)
+            }
             ast::SettingValue::Name(n) => {
                 self.error(
                     Diagnostic::new(
@@ -365,7 +369,7 @@ impl Lowerer<'_> {
                         n.span,
                     )
                     .with_primary("a name here")
-                    .with_help("write the value the output takes when no rule fires, such as `default = 0`"),
+                    .with_help("write the value the output takes when no rule fires, such as `default = 0` (or `default = nan`)"),
                 );
                 None
             }

@@ -74,12 +74,9 @@ fn fll_to_fz_prints_notes_where_meanings_differ() {
         .expect("runs");
     assert!(out.status.success(), "{}", text(&out.stderr));
     let stderr = text(&out.stderr);
-    assert!(
-        stderr.contains("note[fll]")
-            && stderr.contains("fcl-lang/tests/fll/nilpotent.fll:22:12")
-            && stderr.contains("NaN"),
-        "{stderr}"
-    );
+    // `default: nan` reads exactly now: no note, and the .fz says `default = nan`.
+    assert!(!stderr.contains("NaN"), "{stderr}");
+    assert!(text(&out.stdout).contains("default = nan"));
     let fz = text(&out.stdout);
     let c = compile(&SourceFile::new("n.fz", fz.clone())).unwrap_or_else(|_| panic!("{fz}"));
     assert_eq!(c[0].operators.and, fcl_lang::ir::TNorm::Nilpotent);

@@ -179,14 +179,16 @@ fn mixed_and_or_is_rejected_unless_a_reading_is_chosen() {
 }
 
 #[test]
-fn nan_default_needs_an_explicit_value() {
+fn nan_default_is_nan_unless_a_value_is_given() {
     let text = "FUNCTION_BLOCK t VAR_INPUT x : REAL; END_VAR VAR_OUTPUT y : REAL; END_VAR
         FUZZIFY x RANGE := (0 .. 1); TERM a := Ramp 0 1; END_FUZZIFY
         DEFUZZIFY y RANGE := (0 .. 1); TERM b := Ramp 0 1; METHOD : COG; ACCU : MAX; DEFAULT := nan; END_DEFUZZIFY
         RULEBLOCK AND : MIN; OR : MAX; ACT : MIN; RULE 1 : if x is a then y is b END_RULEBLOCK
         END_FUNCTION_BLOCK";
     let f = SourceFile::new("t.fcl", text);
-    assert_eq!(fcl::read(&f).unwrap_err()[0].code.as_str(), "FZE0402");
+    let nan = fcl::read(&f).expect("reads").remove(0);
+    assert!(nan.outputs[0].default.is_nan());
+    assert!(Engine::new(&nan).eval(&[0.0]).unwrap()[0].is_nan());
     let c = fcl::read_with(
         &f,
         &ReadOptions {

@@ -68,23 +68,20 @@ RuleBlock: r
 fn differences_in_meaning_are_notes() {
     let import = fll::read_with_notes(&SourceFile::new("clean.fll", CLEAN)).expect("reads");
     let messages: Vec<&str> = import.notes.iter().map(|n| n.message.as_str()).collect();
-    assert_eq!(messages.len(), 4, "{messages:#?}");
+    assert_eq!(messages.len(), 2, "{messages:#?}");
+    // `default: nan` is read exactly, as `default = nan`.
+    assert!(import.controllers[0].outputs[0].default.is_nan());
     assert!(messages
         .iter()
         .any(|m| m.contains("input `x`") && m.contains("clamped")));
-    assert!(messages
-        .iter()
-        .any(|m| m.contains("output `y`") && m.contains("unclamped")));
+    // An output's `lock-range: false` is read exactly, as `clamp = false`.
+    assert!(!import.controllers[0].outputs[0].clamp);
     assert!(messages.iter().any(|m| m.contains("Bisector")));
-    assert!(messages
-        .iter()
-        .any(|m| m.contains("NaN") && m.contains("gives 0")));
     let c = &import.controllers[0];
     // fuzzylite 5's names: `activation` was the implication, `accumulation` the aggregation;
     // a defuzzifier without a resolution samples at fuzzylite's default, 100.
     assert_eq!(c.operators.implication, fcl_lang::ir::Implication::Prod);
     assert_eq!(c.operators.aggregation, fcl_lang::ir::Aggregation::Max);
     assert_eq!(c.outputs[0].resolution, Some(100));
-    assert_eq!(c.outputs[0].default, 0.0);
     assert_eq!(c.rules[0].consequents[0].weight, 0.5);
 }

@@ -47,6 +47,10 @@ fn normalize(c: &Controller) -> Controller {
         strip_variable(&mut o.variable);
         o.defuzzifier_span = None;
         o.default_span = None;
+        // NaN is unequal to itself: a `default = nan` compares as a marker.
+        if o.default.is_nan() {
+            o.default = f64::MAX;
+        }
         if o.defuzzifier.is_weighted() {
             o.resolution = None;
             // FLL writes a weighted output's singleton as the Constant it stands for.

@@ -452,6 +452,11 @@ fn a_rule_concluding_one_output_twice_writes_as_rules_that_read_back_the_same() 
     );
     for i in 0..=20 {
         let x = f64::from(i) / 20.0;
-        assert_eq!(a.eval(&[x]).unwrap(), b.eval(&[x]).unwrap(), "x = {x}");
+        let (ya, yb) = (a.eval(&[x]).unwrap()[0], b.eval(&[x]).unwrap()[0]);
+        // `default: nan`: NaN where no rule fires, in both readings.
+        assert!(
+            ya == yb || (ya.is_nan() && yb.is_nan()),
+            "x = {x}: {ya} vs {yb}"
+        );
     }
 }

@@ -104,7 +104,13 @@ fn compare(
         let want = engine.eval(&x).unwrap();
         let got = generated(&x);
         for ((o, g), w) in c.outputs.iter().zip(&got).zip(&want) {
-            let relative = (g - w).abs() / o.variable.range.width();
+            // Both NaN (a `default = nan` where no rule fires) or the same infinity agree.
+            let same = g == w || (g.is_nan() && w.is_nan());
+            let relative = if same {
+                0.0
+            } else {
+                (g - w).abs() / o.variable.range.width()
+            };
             if relative.is_nan() || relative > tolerance {
                 failures.push(format!(
                     "{}.{} at {x:?}: generated {g}, engine {w}",
@@ -198,6 +204,7 @@ differential!(sampled_min_probsum: "fz/coverage.fz" :: sampled_min_probsum);
 differential!(sampled_prod_max: "fz/coverage.fz" :: sampled_prod_max);
 differential!(sampled_min_sum: "fz/coverage.fz" :: sampled_min_sum);
 differential!(sampled_endpoints: "fz/coverage.fz" :: sampled_endpoints);
+differential!(unclamped_nan_default: "fz/coverage.fz" :: unclamped_nan_default);
 differential!(valley: "fz/coverage.fz" :: valley);
 differential!(valley_f32: "fz/coverage.fz" :: valley, f32);
 differential!(fll_shapes: "fz/fll_shapes.fz" :: fll_shapes);

@@ -68,6 +68,9 @@ impl Emitter {
     /// A typed literal.
     pub fn lit(&self, value: f64) -> TokenStream {
         let ty = self.float_type();
+        if value.is_nan() {
+            return quote!(#ty::NAN);
+        }
         if value.is_infinite() {
             return if value > 0.0 {
                 quote!(#ty::INFINITY)

@@ -204,7 +204,7 @@ pub(super) fn generate(
         _ => maxima(e, &pieces, o.defuzzifier, &default),
     };
     let value = e.bind(value);
-    Ok(e.bind(quote!(#value.at_least(#lo_v).at_most(#hi_v))))
+    Ok(clamped(e, o, value))
 }
 
 /// Cut points known at compile time: the range's ends and the used terms' vertices inside it.
@@ -688,7 +688,7 @@ fn sampled(
     if grid == Grid::Endpoints {
         let result = endpoint_defuzzified(e, o, &point, &at, n_lit);
         let value = e.bind(result);
-        return e.bind(quote!(#value.at_least(#lo).at_most(#hi)));
+        return clamped(e, o, value);
     }
     let result = match o.defuzzifier {
         Defuzzifier::Centroid => {
@@ -756,6 +756,16 @@ fn sampled(
         }
     };
     let value = e.bind(result);
+    clamped(e, o, value)
+}
+
+/// A sampled output's value clamped to the range against rounding; a NaN default stays NaN
+/// (`f64::max` and `maxsd` would turn it into `lo`).
+fn clamped(e: &mut Emitter, o: &Output, value: Slot) -> Slot {
+    let (lo, hi) = (e.lit(o.variable.range.lo), e.lit(o.variable.range.hi));
+    if o.default.is_nan() {
+        return e.bind(quote!(select(#value != #value, #value, #value.at_least(#lo).at_most(#hi))));
+    }
     e.bind(quote!(#value.at_least(#lo).at_most(#hi)))
 }
 

@@ -13,7 +13,9 @@
 //!   controller's aggregation) as the weight of the term's value; the result is clamped to the
 //!   output range;
 //! - when no rule fires for an output (every activation is 0, or the aggregated set has no area),
-//!   the output takes its default. No input, finite or not, makes an output NaN or infinite.
+//!   the output takes its default. No input, finite or not, makes an output NaN or infinite,
+//!   unless the file says so: a `default = nan` is NaN where no rule fires, and a weighted output
+//!   with `clamp = false` is left where the rules put it.
 
 pub mod exact;
 pub mod numeric;

@@ -21,7 +21,10 @@ pub fn write(controller: &Controller) -> String {
     for o in &controller.outputs {
         let mut settings = vec![
             format!("defuzzify = {}", defuzzifier(o.defuzzifier)),
-            format!("default = {}", number(o.default)),
+            match o.default.is_nan() {
+                true => "default = nan".to_string(),
+                false => format!("default = {}", number(o.default)),
+            },
         ];
         match (o.resolution, o.grid) {
             (Some(n), crate::ir::Grid::Midpoints) => settings.push(format!("resolution = {n}")),

@@ -408,7 +408,13 @@ pub fn exercise(reader: Reader, text: &str, rng: &mut Rng) -> Outcome {
                 })
                 .collect();
             let values = engine.eval(&x).expect("one value per input");
-            outcome.non_finite += values.iter().filter(|v| !v.is_finite()).count();
+            // Only an output whose file says so (`default = nan`, `clamp = false`) may be.
+            let may_be_non_finite = |o: &fcl_lang::ir::Output| o.default.is_nan() || !o.clamp;
+            outcome.non_finite += values
+                .iter()
+                .zip(&c.outputs)
+                .filter(|(v, o)| !v.is_finite() && !may_be_non_finite(o))
+                .count();
         }
         let text = fz::write(c);
         if compile(&SourceFile::new("back.fz", text)).is_err() {

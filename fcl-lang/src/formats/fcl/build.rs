@@ -429,19 +429,8 @@ impl Builder<'_> {
             return None;
         };
         let value = if n.value.is_nan() {
-            match self.options.nan_default {
-                Some(v) => v,
-                None => {
-                    self.errors.push(unsupported(
-                        "DEFAULT := nan is not supported".into(),
-                        n.span,
-                        "no value when no rule fires",
-                        "fuzzylite returns NaN when no rule fires; the engine always returns a \
-                         number: write a value, or read with `ReadOptions::nan_default`",
-                    ));
-                    return None;
-                }
-            }
+            // `default = nan`, as fuzzylite means it, unless the caller asks for a number.
+            self.options.nan_default.unwrap_or(f64::NAN)
         } else {
             n.value
         };

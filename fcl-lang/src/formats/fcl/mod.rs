@@ -21,7 +21,7 @@
 //! | `ACCU` MAX, SUM, BSUM, PROBOR/ASUM (missing: SUM, as jFuzzyLogic) | `aggregation` max, sum, bounded_sum, probsum |
 //! | `ACCU : NSUM` | error: IEC's global normalisation and jFuzzyLogic's pointwise BSUM differ |
 //! | `METHOD` COG, COA/BIS, LM/SOM, RM/LOM, MM/MOM, COGS, COGSS (missing: COG) | `defuzzify` centroid, bisector, som, lom, mom, weighted_average, weighted_sum |
-//! | `DEFAULT := v` | `default = v`; missing, `NC` or `nan`: error (see [`ReadOptions::nan_default`]) |
+//! | `DEFAULT := v` | `default = v`; `nan` is `default = nan` (or [`ReadOptions::nan_default`]); missing or `NC`: error |
 //! | `RANGE := (a .. b)` (missing: the terms' extent, as jFuzzyLogic estimates it) | `in [a, b]` |
 //! | `(x, y) ...` / a number | `points(...)` / `singleton(x)` |
 //! | `TRIAN a b c`, `TRAPE a b c d`, `GAUSS m s`, `GAUSS2 m1 s1 m2 s2` | `triangle`, `trapezoid`, `gauss`, `gauss2` |
@@ -74,8 +74,8 @@ pub enum MixedAndOr {
 pub struct ReadOptions {
     /// Conditions mixing `AND` and `OR` without parentheses (default: an error).
     pub mixed_and_or: MixedAndOr,
-    /// The value to use for fuzzylite's `DEFAULT := nan` (default `None`: an error, because the
-    /// engine always returns a number).
+    /// A number to read fuzzylite's `DEFAULT := nan` as (default `None`: `default = nan`, NaN
+    /// where no rule fires).
     pub nan_default: Option<f64>,
 }
 

@@ -15,9 +15,10 @@
 //! | `Bisector N`, `MeanOfMaximum N` | `bisector`/`mom`, `resolution = N` | read with a [`Note`]: fuzzylite's bisector sweeps from both ends by turns, its mean of maxima averages the first plateau only; writing them is an [`ExportError`] |
 //! | `WeightedAverage`/`WeightedSum` `TakagiSugeno` or `Automatic` | `weighted_average`/`weighted_sum` | fuzzylite adds every conclusion's activation whatever the output's aggregation: we read it as `aggregation = sum`, or as the Mamdani outputs' aggregation when no weighted term is concluded twice (the same numbers) |
 //! | `Tsukamoto` | - | error |
-//! | `default: nan` | the implicit default (0 clamped into the range), with a [`Note`] | fuzzylite outputs NaN when no rule fires; a `.fz` output never does |
+//! | `default: nan` (or no `default:`) | `default = nan` | the same: NaN where no rule fires |
 //! | `lock-range: false` on an input | inputs are always clamped, with a [`Note`] | the same inside the range |
-//! | `lock-range: true` on an output | outputs are always clamped | the same; `false` is read with a [`Note`] (only weighted outputs can leave the range) |
+//! | `lock-range: true` on an output | outputs are clamped (the default) | the same |
+//! | `lock-range: false` on an output | `clamp = false` | the same: a weighted output's value is left outside the range |
 //! | `lock-previous: true` | - | error: a `.fz` controller has no memory |
 //! | `enabled: false` | - | error |
 //! | rule `with W` | every conclusion of the rule `with W` | the same product `W x strength` |

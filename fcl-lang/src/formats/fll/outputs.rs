@@ -16,8 +16,6 @@ impl Builder {
         let mut defuzzifier = None;
         let mut resolution = None;
         let mut default = None;
-        // Where `default: nan` was written, for the note.
-        let mut nan_at = None;
         let mut aggregation = None;
         // Where `aggregation: none` was written, or the section when no aggregation was.
         let mut aggregation_span = Some(s.name.span);
@@ -113,7 +111,6 @@ impl Builder {
                     }
                 }
                 "default" => match number(value.text) {
-                    Some(d) if d.is_nan() => nan_at = Some(value.span),
                     Some(d) => default = Some((d, value.span)),
                     None => self.error(terms::not_a_number(*value)),
                 },
@@ -158,16 +155,14 @@ impl Builder {
                 aggregation_span,
             );
         };
-        if default.is_none() {
-            let range = variable.range;
-            let value = 0.0_f64.max(range.lo).min(range.hi);
-            self.note(
-                nan_at.unwrap_or(s.name.span),
-                format!("output `{name}`: fuzzylite gives NaN when no rule fires (default: nan); ours gives {value}, the implicit default"),
-            );
-        }
+        // fuzzylite's default when none is written is NaN too.
+        let default = default.or(Some((f64::NAN, s.name.span)));
         let mut out = self.plain_output(variable, defuzzifier, default, resolution);
         out.defuzzifier_span = Some(defuzzifier_span);
+        out.clamp = !s.entries.iter().any(|(key, value)| {
+            matches!(key.text, "lock-range" | "lock-valueInRange")
+                && self.flag(*value) == Some(false)
+        });
         (out, aggregation, aggregation_span)
     }
 

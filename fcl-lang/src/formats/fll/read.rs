@@ -398,13 +398,9 @@ impl Builder {
                     range_written = true;
                     range = self.range(*value);
                 }
-                "lock-range" | "lock-valueInRange" if off => {
-                    let message = if s.kind.text == "InputVariable" {
-                        format!("input `{name}`: fuzzylite evaluates values outside the range as they are (lock-range: false); ours are clamped to the range first")
-                    } else {
-                        format!("output `{name}`: fuzzylite leaves a value outside the range unclamped (lock-range: false); ours clamps it (only weighted outputs can leave the range)")
-                    };
-                    self.note(value.span, message);
+                // An output's `lock-range: false` is `clamp = false` (see `output`).
+                "lock-range" | "lock-valueInRange" if off && s.kind.text == "InputVariable" => {
+                    self.note(value.span, format!("input `{name}`: fuzzylite evaluates values outside the range as they are (lock-range: false); ours are clamped to the range first"));
                 }
                 _ => {}
             }

@@ -42,12 +42,12 @@ pub fn write_with(controller: &Controller, options: WriteOptions) -> Result<Stri
     comments(&mut out, "", &c.doc);
     let _ = writeln!(out, "Engine: {}", c.name);
     for v in &c.inputs {
-        header(&mut out, "InputVariable", v);
+        header(&mut out, "InputVariable", v, true);
         terms(&mut out, v, false)?;
     }
     for o in &c.outputs {
         let v = &o.variable;
-        header(&mut out, "OutputVariable", v);
+        header(&mut out, "OutputVariable", v, o.clamp);
         let defuzzifier = match defuzzifier(o, options) {
             Ok(d) => d,
             Err(message) => return fail(message, o.defuzzifier_span.or(Some(v.name_span))),
@@ -59,7 +59,11 @@ pub fn write_with(controller: &Controller, options: WriteOptions) -> Result<Stri
         let aggregation = aggregation(c.operators.aggregation);
         let _ = writeln!(out, "  aggregation: {aggregation}");
         let _ = writeln!(out, "  defuzzifier: {defuzzifier}");
-        let _ = writeln!(out, "  default: {}", number(o.default));
+        let default = match o.default.is_nan() {
+            true => "nan".to_string(),
+            false => number(o.default),
+        };
+        let _ = writeln!(out, "  default: {default}");
         out.push_str("  lock-previous: false\n");
         terms(&mut out, v, o.defuzzifier.is_weighted())?;
     }
@@ -129,7 +133,7 @@ fn comments(out: &mut String, indent: &str, lines: &[String]) {
     }
 }
 
-fn header(out: &mut String, kind: &str, v: &Variable) {
+fn header(out: &mut String, kind: &str, v: &Variable, lock: bool) {
     comments(out, "", &v.doc);
     let _ = writeln!(out, "{kind}: {}", v.name);
     if let Some(unit) = &v.unit {
@@ -142,8 +146,9 @@ fn header(out: &mut String, kind: &str, v: &Variable) {
         number(v.range.lo),
         number(v.range.hi)
     );
-    // Ours clamps inputs and outputs to their ranges; so does fuzzylite with lock-range.
-    out.push_str("  lock-range: true\n");
+    // Ours clamps inputs to their ranges, and outputs unless `clamp = false`; so does
+    // fuzzylite with lock-range.
+    let _ = writeln!(out, "  lock-range: {lock}");
 }
 
 fn terms(out: &mut String, v: &Variable, weighted: bool) -> Result<(), ExportError> {
