@@ -7,7 +7,8 @@
 //! conformance_eval exact FILE INPUTS PEER       # the same with every output integrated exactly
 //! ```
 //! FILE is `.fll` (read with `fcl_lang::formats::fll`) or `.fz`. Rows where the peer gives NaN
-//! (fuzzylite's `default: nan` when no rule fires) are counted apart and must get our default;
+//! (fuzzylite's `default: nan` when no rule fires) are counted apart and must get our default (NaN
+//! when the file says `default: nan`);
 //! so are rows where the peer's value lies outside the output's range (fuzzylite's
 //! `lock-range: false`) and ours is that value clamped to the range.
 
@@ -164,7 +165,10 @@ fn compare(c: &Controller, inputs: &str, peer: &str) -> Result<String, String> {
             let out = &c.outputs[o];
             if peer_row[k].is_nan() {
                 nan_rows += 1;
-                if ours[o] != out.default {
+                // Our default, NaN itself when the file says `default: nan`.
+                let at_default =
+                    ours[o] == out.default || (ours[o].is_nan() && out.default.is_nan());
+                if !at_default {
                     nan_bad += 1;
                 }
                 continue;

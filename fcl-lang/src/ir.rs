@@ -452,7 +452,8 @@ impl SNorm {
     ];
 }
 
-/// How a rule's activation shapes its output term, set with `implication = ...`.
+/// How a rule's activation shapes its output term, set with `implication = ...`: any t-norm
+/// of the activation and the term's membership.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Implication {
     /// `min`: clip the term at the activation (Mamdani; default).
@@ -460,6 +461,37 @@ pub enum Implication {
     Min,
     /// `prod`: scale the term by the activation (Larsen).
     Prod,
+    /// `lukasiewicz`: `max(0, d + m - 1)`.
+    Lukasiewicz,
+    /// `drastic`: the drastic product of activation and membership.
+    Drastic,
+    /// `einstein`: the Einstein product.
+    Einstein,
+    /// `hamacher`: the Hamacher product.
+    Hamacher,
+    /// `nilpotent`: the nilpotent minimum.
+    Nilpotent,
+}
+
+impl Implication {
+    /// The t-norm it applies to (activation, membership).
+    pub fn tnorm(self) -> TNorm {
+        match self {
+            Implication::Min => TNorm::Min,
+            Implication::Prod => TNorm::Prod,
+            Implication::Lukasiewicz => TNorm::Lukasiewicz,
+            Implication::Drastic => TNorm::Drastic,
+            Implication::Einstein => TNorm::Einstein,
+            Implication::Hamacher => TNorm::Hamacher,
+            Implication::Nilpotent => TNorm::Nilpotent,
+        }
+    }
+
+    /// Whether an implied piecewise-linear term stays piecewise linear (`min`, `prod`), so that
+    /// the engine integrates it in closed form and the code generator compiles it exactly.
+    pub fn is_closed_form(self) -> bool {
+        matches!(self, Implication::Min | Implication::Prod)
+    }
 }
 
 /// How the implied sets of one output combine, set with `aggregation = ...`.
@@ -474,6 +506,24 @@ pub enum Aggregation {
     ProbSum,
     /// `bounded_sum`: `min(1, a + b)`.
     BoundedSum,
+    /// `drastic_sum`: the drastic sum.
+    DrasticSum,
+    /// `einstein_sum`: the Einstein sum.
+    EinsteinSum,
+    /// `hamacher_sum`: the Hamacher sum.
+    HamacherSum,
+    /// `nilpotent_max`: the nilpotent maximum.
+    NilpotentMax,
+}
+
+impl Aggregation {
+    /// Whether the engine integrates the aggregate of piecewise-linear sets in closed form.
+    pub fn is_closed_form(self) -> bool {
+        matches!(
+            self,
+            Aggregation::Max | Aggregation::Sum | Aggregation::ProbSum | Aggregation::BoundedSum
+        )
+    }
 }
 
 /// How an output's fuzzy result becomes a number, set with `defuzzify = ...`.

@@ -63,13 +63,24 @@ const SNORMS: &[(&str, SNorm)] = &[
     ("hamacher_sum", SNorm::HamacherSum),
     ("nilpotent_max", SNorm::NilpotentMax),
 ];
-const IMPLICATIONS: &[(&str, Implication)] =
-    &[("min", Implication::Min), ("prod", Implication::Prod)];
+const IMPLICATIONS: &[(&str, Implication)] = &[
+    ("min", Implication::Min),
+    ("prod", Implication::Prod),
+    ("lukasiewicz", Implication::Lukasiewicz),
+    ("drastic", Implication::Drastic),
+    ("einstein", Implication::Einstein),
+    ("hamacher", Implication::Hamacher),
+    ("nilpotent", Implication::Nilpotent),
+];
 const AGGREGATIONS: &[(&str, Aggregation)] = &[
     ("max", Aggregation::Max),
     ("sum", Aggregation::Sum),
     ("probsum", Aggregation::ProbSum),
     ("bounded_sum", Aggregation::BoundedSum),
+    ("drastic_sum", Aggregation::DrasticSum),
+    ("einstein_sum", Aggregation::EinsteinSum),
+    ("hamacher_sum", Aggregation::HamacherSum),
+    ("nilpotent_max", Aggregation::NilpotentMax),
 ];
 const DEFUZZIFIERS: &[(&str, Defuzzifier)] = &[
     ("centroid", Defuzzifier::Centroid),

@@ -99,6 +99,7 @@ impl Implication {
         match self {
             Implication::Min => d.min(m),
             Implication::Prod => d * m,
+            other => other.tnorm().apply(d, m),
         }
     }
 }
@@ -111,6 +112,10 @@ impl Aggregation {
             Aggregation::Sum => a + b,
             Aggregation::ProbSum => a + b - a * b,
             Aggregation::BoundedSum => (a + b).min(1.0),
+            Aggregation::DrasticSum => SNorm::DrasticSum.apply(a, b),
+            Aggregation::EinsteinSum => SNorm::EinsteinSum.apply(a, b),
+            Aggregation::HamacherSum => SNorm::HamacherSum.apply(a, b),
+            Aggregation::NilpotentMax => SNorm::NilpotentMax.apply(a, b),
         }
     }
 }

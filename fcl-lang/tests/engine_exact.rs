@@ -497,3 +497,94 @@ fn resolution_samples_at_cell_midpoints() {
         );
     }
 }
+
+/// The t-norms other than `min`/`prod` as implication and the s-norms as aggregation (what
+/// fuzzylite and Octave's toolkit allow) leave closed form: the engine integrates them by
+/// adaptive quadrature, checked here against 10^6 midpoint samples of the textbook formulas.
+#[test]
+fn every_norm_as_implication_and_aggregation_matches_samples() {
+    let tnorms: [NamedNorm; 5] = [
+        ("lukasiewicz", |a, b| (a + b - 1.0).max(0.0)),
+        ("einstein", |a, b| a * b / (2.0 - (a + b - a * b))),
+        ("hamacher", |a, b| {
+            if a + b - a * b == 0.0 {
+                0.0
+            } else {
+                a * b / (a + b - a * b)
+            }
+        }),
+        ("drastic", |a, b| {
+            if b == 1.0 {
+                a
+            } else if a == 1.0 {
+                b
+            } else {
+                0.0
+            }
+        }),
+        ("nilpotent", |a, b| if a + b > 1.0 { a.min(b) } else { 0.0 }),
+    ];
+    let snorms: [NamedNorm; 4] = [
+        ("einstein_sum", |a, b| (a + b) / (1.0 + a * b)),
+        ("hamacher_sum", |a, b| {
+            if a * b == 1.0 {
+                1.0
+            } else {
+                (a + b - 2.0 * a * b) / (1.0 - a * b)
+            }
+        }),
+        ("drastic_sum", |a, b| {
+            if b == 0.0 {
+                a
+            } else if a == 0.0 {
+                b
+            } else {
+                1.0
+            }
+        }),
+        (
+            "nilpotent_max",
+            |a, b| if a + b < 1.0 { a.max(b) } else { 1.0 },
+        ),
+    ];
+    let terms = [
+        "trapezoid(0, 1, 3, 5)",
+        "triangle(3, 5, 7)",
+        "trapezoid(5, 8, 9, 10)",
+    ];
+    let degrees = [0.7, 0.45, 0.9];
+    let references: Vec<Reference> = terms.iter().map(|t| Reference::parse(t)).collect();
+    for (implication, t) in tnorms {
+        for (aggregation, s) in snorms {
+            let text = format!(
+                "controller c {{
+                    input a in [0, 1] {{ t = ramp(0, 1) }}
+                    input b in [0, 1] {{ t = ramp(0, 1) }}
+                    input c in [0, 1] {{ t = ramp(0, 1) }}
+                    output y in [0, 10] {{ o1 = {0}  o2 = {1}  o3 = {2} }}
+                    implication = {implication}  aggregation = {aggregation}
+                    rules {{
+                        if a is t then y is o1
+                        if b is t then y is o2
+                        if c is t then y is o3
+                    }}
+                }}",
+                terms[0], terms[1], terms[2]
+            );
+            let c = &controllers("norms.fz", &text)[0];
+            let got = Engine::new(c).eval(&degrees).unwrap()[0];
+            let sampled = Sampled::new(0.0, 10.0, 1_000_000, |y| {
+                references
+                    .iter()
+                    .zip(degrees)
+                    .map(|(r, d)| t(d, r.membership(y)))
+                    .fold(0.0, s)
+            });
+            let want = sampled.centroid();
+            assert!(
+                (got - want).abs() <= 1e-5 * 10.0,
+                "{implication}/{aggregation}: engine {got}, 10^6 samples {want}"
+            );
+        }
+    }
+}

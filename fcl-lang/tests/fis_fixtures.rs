@@ -156,7 +156,7 @@ fn names_are_mapped_with_one_note_each() {
 fn unreadable_constructs_are_one_error_each() {
     let text = ONE_RULE
         .replace("1, 1 (1) : 1", "1, -1 (1) : 1")
-        .replace("ImpMethod='min'", "ImpMethod='einstein_product'");
+        .replace("ImpMethod='min'", "ImpMethod='custom_implication'");
     let file = SourceFile::new("bad.fis", text);
     let errors = fis::read(&file).expect_err("refused");
     assert_eq!(errors.len(), 2, "{errors:?}");

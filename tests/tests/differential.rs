@@ -205,6 +205,8 @@ differential!(sampled_prod_max: "fz/coverage.fz" :: sampled_prod_max);
 differential!(sampled_min_sum: "fz/coverage.fz" :: sampled_min_sum);
 differential!(sampled_endpoints: "fz/coverage.fz" :: sampled_endpoints);
 differential!(unclamped_nan_default: "fz/coverage.fz" :: unclamped_nan_default);
+differential!(sampled_norms_einstein: "fz/coverage.fz" :: sampled_norms_einstein);
+differential!(sampled_norms_hamacher: "fz/coverage.fz" :: sampled_norms_hamacher);
 differential!(valley: "fz/coverage.fz" :: valley);
 differential!(valley_f32: "fz/coverage.fz" :: valley, f32);
 differential!(fll_shapes: "fz/fll_shapes.fz" :: fll_shapes);

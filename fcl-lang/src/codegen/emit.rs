@@ -4,7 +4,7 @@ use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
 use super::{CodegenError, Float};
-use crate::ir::{Aggregation, Controller, Expr, Hedge, Output, SNorm, Shape, TNorm};
+use crate::ir::{Aggregation, Controller, Expr, Hedge, Implication, Output, SNorm, Shape, TNorm};
 
 /// Values per scratch array: small enough for LLVM to keep every slot in a register.
 pub(super) const SLOTS_PER_ARRAY: usize = 256;
@@ -321,7 +321,54 @@ impl Emitter {
             Aggregation::Sum => quote!(#a + #b),
             Aggregation::ProbSum => quote!(#a + #b - (#a) * (#b)),
             Aggregation::BoundedSum => quote!((#a + #b).at_most(#one)),
+            Aggregation::DrasticSum => self.snorm_inline(SNorm::DrasticSum, a, b),
+            Aggregation::EinsteinSum => self.snorm_inline(SNorm::EinsteinSum, a, b),
+            Aggregation::HamacherSum => self.snorm_inline(SNorm::HamacherSum, a, b),
+            Aggregation::NilpotentMax => self.snorm_inline(SNorm::NilpotentMax, a, b),
         }
+    }
+
+    /// An s-norm of two expressions as one block expression (each operand evaluated once).
+    fn snorm_inline(&self, s: SNorm, a: &TokenStream, b: &TokenStream) -> TokenStream {
+        let ty = self.float_type();
+        let (zero, one, two) = (self.lit(0.0), self.lit(1.0), self.lit(2.0));
+        let value = match s {
+            SNorm::Max => quote!(a.at_least(b)),
+            SNorm::ProbSum => quote!(a + b - a * b),
+            SNorm::BoundedSum => quote!((a + b).at_most(#one)),
+            SNorm::DrasticSum => quote!(select(b == #zero, a, select(a == #zero, b, #one))),
+            SNorm::EinsteinSum => quote!((a + b) / (#one + a * b)),
+            SNorm::HamacherSum => quote!({
+                let den: #ty = #one - a * b;
+                select(den == #zero, #one, (a + b - #two * a * b) / den)
+            }),
+            SNorm::NilpotentMax => quote!(select(a + b < #one, a.at_least(b), #one)),
+        };
+        quote!({ let a: #ty = #a; let b: #ty = #b; #value })
+    }
+
+    /// The implied degree of a term with membership `m` under activation `d`.
+    pub fn implied(
+        &self,
+        implication: Implication,
+        d: &TokenStream,
+        m: &TokenStream,
+    ) -> TokenStream {
+        let ty = self.float_type();
+        let (zero, one, two) = (self.lit(0.0), self.lit(1.0), self.lit(2.0));
+        let value = match implication.tnorm() {
+            TNorm::Min => quote!(a.at_most(b)),
+            TNorm::Prod => quote!(a * b),
+            TNorm::Lukasiewicz => quote!((a + b - #one).at_least(#zero)),
+            TNorm::Drastic => quote!(select(b == #one, a, select(a == #one, b, #zero))),
+            TNorm::Einstein => quote!(a * b / (#two - (a + b - a * b))),
+            TNorm::Hamacher => quote!({
+                let den: #ty = a + b - a * b;
+                select(den == #zero, #zero, a * b / den)
+            }),
+            TNorm::Nilpotent => quote!(select(a + b > #one, a.at_most(b), #zero)),
+        };
+        quote!({ let a: #ty = #d; let b: #ty = #m; #value })
     }
 
     fn sugeno(

@@ -63,6 +63,22 @@ pub(super) fn generate(
             "`aggregation = probsum` makes the set's pieces nonlinear; add `resolution = N` to the output to compile it sampled at N midpoints (the engine then samples it the same way)",
         ));
     }
+    if !ops.implication.is_closed_form() || !ops.aggregation.is_closed_form() {
+        let what = if ops.implication.is_closed_form() {
+            format!(
+                "aggregation = {}",
+                crate::formats::fz::aggregation(ops.aggregation)
+            )
+        } else {
+            format!(
+                "implication = {}",
+                crate::formats::fz::implication(ops.implication)
+            )
+        };
+        return Err(unsupported(&format!(
+            "`{what}` makes the set's pieces nonlinear or discontinuous; add `resolution = N` to the output to compile it sampled at N midpoints (the engine then samples it the same way)"
+        )));
+    }
     let range = o.variable.range;
     let default = e.lit(o.default);
     let mut used: Vec<usize> = conclusions.iter().map(|(t, _)| *t).collect();
@@ -439,6 +455,7 @@ fn candidates(
             }
         }
         Implication::Prod => {}
+        _ => unreachable!("`defuzzified` compiles only min and prod implication, and max, sum and bounded_sum aggregation, exactly"),
     }
     (out, own_clips)
 }
@@ -496,6 +513,7 @@ fn aggregated_at(
             }
             (Implication::Min, None) => quote!(#d.at_most(#m)),
             (Implication::Prod, _) => quote!(#d * #m),
+            _ => unreachable!("`defuzzified` compiles only min and prod implication, and max, sum and bounded_sum aggregation, exactly"),
         });
     }
     let zero = e.lit(0.0);
@@ -675,10 +693,7 @@ fn sampled(
             };
             quote!(#table[i])
         };
-        let implied = match implication {
-            Implication::Min => quote!(#d.at_most(#m)),
-            Implication::Prod => quote!(#d * (#m)),
-        };
+        let implied = e.implied(implication, &quote!(#d), &quote!(#m));
         let (implied_k, value_k) = (format_ident!("implied{k}"), format_ident!("aggregated{k}"));
         let combined = e.aggregate(aggregation, &value, &quote!(#implied_k));
         steps.push(quote!(let #implied_k: #ty = #implied; let #value_k: #ty = #combined;));

@@ -166,6 +166,9 @@ impl Line {
                     }
                 }
             }
+            _ => unreachable!(
+                "the engine integrates only closed-form operators exactly (`is_closed_form`)"
+            ),
         }
     }
 }
@@ -232,6 +235,9 @@ fn aggregate_segment(
             }
         }
         Aggregation::Sum | Aggregation::ProbSum => {}
+        _ => unreachable!(
+            "the engine integrates only closed-form operators exactly (`is_closed_form`)"
+        ),
     }
     sorted_unique(&mut splits);
     for f in splits.windows(2) {
@@ -293,6 +299,9 @@ fn aggregate_segment(
                 poly[0] += 1.0;
                 poly
             }
+            _ => unreachable!(
+                "the engine integrates only closed-form operators exactly (`is_closed_form`)"
+            ),
         };
         out.push(Piece { a, b, poly });
     }

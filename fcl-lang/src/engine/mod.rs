@@ -273,7 +273,10 @@ impl<'c> Engine<'c> {
                         o.grid,
                     ),
                 }
-            } else if piecewise_linear {
+            } else if piecewise_linear
+                && ops.implication.is_closed_form()
+                && ops.aggregation.is_closed_form()
+            {
                 exact::defuzzify(
                     range,
                     activations,

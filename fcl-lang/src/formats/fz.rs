@@ -298,6 +298,11 @@ pub fn implication(i: Implication) -> &'static str {
     match i {
         Implication::Min => "min",
         Implication::Prod => "prod",
+        Implication::Lukasiewicz => "lukasiewicz",
+        Implication::Drastic => "drastic",
+        Implication::Einstein => "einstein",
+        Implication::Hamacher => "hamacher",
+        Implication::Nilpotent => "nilpotent",
     }
 }
 
@@ -308,6 +313,10 @@ pub fn aggregation(a: Aggregation) -> &'static str {
         Aggregation::Sum => "sum",
         Aggregation::ProbSum => "probsum",
         Aggregation::BoundedSum => "bounded_sum",
+        Aggregation::DrasticSum => "drastic_sum",
+        Aggregation::EinsteinSum => "einstein_sum",
+        Aggregation::HamacherSum => "hamacher_sum",
+        Aggregation::NilpotentMax => "nilpotent_max",
     }
 }
 

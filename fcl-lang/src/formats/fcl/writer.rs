@@ -280,6 +280,13 @@ impl Writer<'_> {
         let act = match ops.implication {
             Implication::Min => "MIN",
             Implication::Prod => "PROD",
+            other => {
+                return Err(self.err(
+                    format!("`implication = {}`", fz::implication(other)),
+                    "the rule block",
+                    "IEC 61131-7 and jFuzzyLogic activate with MIN or PROD only",
+                ))
+            }
         };
         let _ = writeln!(out, "    ACT : {act};");
         if self.dialect != Dialect::Fuzzylite {

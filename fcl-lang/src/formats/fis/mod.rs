@@ -18,8 +18,8 @@
 //! | an input outside its range | clamped to the range | MATLAB clamps too; the toolkit evaluates the functions beyond it |
 //! | `AndMethod` `min`, `prod` (and the toolkit's `algebraic_product`, `bounded_difference`, `einstein_product`, `hamacher_product`, `drastic_product`) | `and = min`, `prod`, `lukasiewicz`, `einstein`, `hamacher`, `drastic` | the same functions, folded over the rule's inputs left to right |
 //! | `OrMethod` `max`, `probor` (and `algebraic_sum`, `bounded_sum`, `einstein_sum`, `hamacher_sum`, `drastic_sum`) | `or = max`, `probsum`, `bounded_sum`, `einstein_sum`, `hamacher_sum`, `drastic_sum` | the same |
-//! | `ImpMethod` `min`, `prod` | `implication = min`, `prod` | the same; other functions are errors |
-//! | `AggMethod` `max`, `sum`, `probor` (and `algebraic_sum`, `bounded_sum`) | `aggregation = max`, `sum`, `probsum`, `bounded_sum` | the same; other functions are errors |
+//! | `ImpMethod` `min`, `prod` (and the toolkit's t-norms above) | `implication = min`, `prod`, `lukasiewicz`, `einstein`, `hamacher`, `drastic` | the same; other functions are errors |
+//! | `AggMethod` `max`, `sum`, `probor` (and the toolkit's s-norms above) | `aggregation = max`, `sum`, `probsum`, `bounded_sum`, `einstein_sum`, `hamacher_sum`, `drastic_sum` | the same; other functions are errors |
 //! | a rule `a b, c (w) : 1` | `if x is A and y is B then z is C with w` | the weight scales the firing strength in both; index 0 leaves the input out; `: 2` joins with `or` |
 //! | a negative index | `is not` | `1 - m` |
 //! | the toolkit's hedge suffix `.2`, `.05` | `very`, `somewhat` | `m^2` and `m^0.5`, applied before `not`; other powers are errors |
@@ -37,7 +37,12 @@
 //! Where the toolkit departs from MATLAB we follow MATLAB, and the tests pin each choice: a
 //! one-rule mamdani system (the toolkit's `max` of a single row collapses the set to its
 //! height, so its centroid is the middle of the range; ours is the clipped set's), the bisector,
-//! Sugeno merging, and NaN where nothing fires. `scripts/conformance --fis` measures the rest.
+//! Sugeno merging, and NaN where nothing fires. The toolkit's `drastic_product` and
+//! `drastic_sum` of more or fewer than two operands are not the binary norms folded (a single
+//! operand below 1 gives 0; a vector holding a 0 gives its maximum, so the aggregate of several
+//! rules depends on the rules that did not fire): we fold the binary norm left to right, as
+//! fuzzylite does, and the two agree on two operands. `scripts/conformance-fis` measures the
+//! rest.
 
 mod lex;
 mod read;
@@ -88,6 +93,10 @@ const IMPLICATIONS: &[(&str, Implication)] = &[
     ("min", Implication::Min),
     ("prod", Implication::Prod),
     ("algebraic_product", Implication::Prod),
+    ("bounded_difference", Implication::Lukasiewicz),
+    ("einstein_product", Implication::Einstein),
+    ("hamacher_product", Implication::Hamacher),
+    ("drastic_product", Implication::Drastic),
 ];
 /// `AggMethod` names.
 const AGGREGATIONS: &[(&str, Aggregation)] = &[
@@ -96,6 +105,9 @@ const AGGREGATIONS: &[(&str, Aggregation)] = &[
     ("probor", Aggregation::ProbSum),
     ("algebraic_sum", Aggregation::ProbSum),
     ("bounded_sum", Aggregation::BoundedSum),
+    ("einstein_sum", Aggregation::EinsteinSum),
+    ("hamacher_sum", Aggregation::HamacherSum),
+    ("drastic_sum", Aggregation::DrasticSum),
 ];
 /// `DefuzzMethod` names.
 const DEFUZZIFIERS: &[(&str, Defuzzifier)] = &[

@@ -82,10 +82,19 @@ pub fn write(c: &Controller) -> Result<String, ExportError> {
     let (imp, agg) = if sugeno {
         ("prod", "sum")
     } else {
-        (
-            name_of(IMPLICATIONS, &ops.implication).unwrap_or("min"),
-            name_of(AGGREGATIONS, &ops.aggregation).unwrap_or("max"),
-        )
+        let imp = name_of(IMPLICATIONS, &ops.implication);
+        let agg = name_of(AGGREGATIONS, &ops.aggregation);
+        let (Some(imp), Some(agg)) = (imp, agg) else {
+            return fail(
+                format!(
+                    "`implication = {}` with `aggregation = {}`: .fis has no name for one of them (the nilpotent norms)",
+                    crate::formats::fz::implication(ops.implication),
+                    crate::formats::fz::aggregation(ops.aggregation)
+                ),
+                None,
+            );
+        };
+        (imp, agg)
     };
     let defuzz = name_of(DEFUZZIFIERS, &defuzzifier).unwrap_or("centroid");
     let rules = rules(c)?;

@@ -230,12 +230,21 @@ const OTHER_NORMS: &[&str] = &[
 pub(super) const IMPLICATIONS: &[(&str, Implication)] = &[
     ("Minimum", Implication::Min),
     ("AlgebraicProduct", Implication::Prod),
+    ("BoundedDifference", Implication::Lukasiewicz),
+    ("DrasticProduct", Implication::Drastic),
+    ("EinsteinProduct", Implication::Einstein),
+    ("HamacherProduct", Implication::Hamacher),
+    ("NilpotentMinimum", Implication::Nilpotent),
 ];
 pub(super) const AGGREGATIONS: &[(&str, Aggregation)] = &[
     ("Maximum", Aggregation::Max),
     ("UnboundedSum", Aggregation::Sum),
     ("AlgebraicSum", Aggregation::ProbSum),
     ("BoundedSum", Aggregation::BoundedSum),
+    ("DrasticSum", Aggregation::DrasticSum),
+    ("EinsteinSum", Aggregation::EinsteinSum),
+    ("HamacherSum", Aggregation::HamacherSum),
+    ("NilpotentMaximum", Aggregation::NilpotentMax),
 ];
 pub(super) const DEFUZZIFIERS: &[(&str, Defuzzifier)] = &[
     ("Centroid", Defuzzifier::Centroid),

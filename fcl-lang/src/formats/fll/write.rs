@@ -71,10 +71,7 @@ pub fn write_with(controller: &Controller, options: WriteOptions) -> Result<Stri
     let _ = writeln!(out, "  conjunction: {}", tnorm(c.operators.and));
     let _ = writeln!(out, "  disjunction: {}", snorm(c.operators.or));
     // fuzzylite's weighted defuzzifiers ignore it; written so that the file reads back the same.
-    let implication = match c.operators.implication {
-        Implication::Min => "Minimum",
-        Implication::Prod => "AlgebraicProduct",
-    };
+    let implication = tnorm(c.operators.implication.tnorm());
     let _ = writeln!(out, "  implication: {implication}");
     out.push_str("  activation: General\n");
     for (i, r) in c.rules.iter().enumerate() {
@@ -258,5 +255,9 @@ fn aggregation(a: Aggregation) -> &'static str {
         Aggregation::Sum => "UnboundedSum",
         Aggregation::ProbSum => "AlgebraicSum",
         Aggregation::BoundedSum => "BoundedSum",
+        Aggregation::DrasticSum => "DrasticSum",
+        Aggregation::EinsteinSum => "EinsteinSum",
+        Aggregation::HamacherSum => "HamacherSum",
+        Aggregation::NilpotentMax => "NilpotentMaximum",
     }
 }
