@@ -179,3 +179,122 @@ fn sugeno_values_may_leave_the_range() {
     let y = Engine::new(&c[0]).eval(&[0.5]).expect("evaluates")[0];
     assert_eq!(y, 15.0);
 }
+
+/// `rules/*.fz` and the code generator's corpus, made MATLAB-shaped (mamdani outputs on
+/// `samples = 101`, sugeno ones unclamped, defaults at the middle), survive `.fz -> .fis -> .fz`
+/// or the writer names what `.fis` cannot hold.
+#[test]
+fn shipped_controllers_survive_fis_or_say_why_not() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(root.join("rules"))
+        .expect("rules/")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "fz"))
+        .collect();
+    paths.push(root.join("tests/fz/coverage.fz"));
+    paths.sort();
+    let (mut written, mut refused) = (0, 0);
+    for path in paths {
+        let text = std::fs::read_to_string(&path).expect("readable");
+        let file = SourceFile::new(path.display().to_string(), text);
+        let controllers = fcl_lang::compile(&file).expect("shipped files compile");
+        // A .fis system has one defuzzifier: each output goes alone, with the rules that
+        // conclude it.
+        for mut c in controllers.iter().flat_map(one_per_output) {
+            // `.fis` has no place for documentation and units (the writer keeps them as `%`
+            // comments, which MATLAB and our reader skip).
+            c.doc.clear();
+            c.rules.iter_mut().for_each(|r| r.doc.clear());
+            let variables = c
+                .inputs
+                .iter_mut()
+                .chain(c.outputs.iter_mut().map(|o| &mut o.variable));
+            for v in variables {
+                v.doc.clear();
+                v.unit = None;
+                v.terms.iter_mut().for_each(|t| t.doc.clear());
+            }
+            for o in &mut c.outputs {
+                let weighted = o.defuzzifier.is_weighted();
+                o.resolution = (!weighted).then_some(fis::SAMPLES);
+                o.grid = fcl_lang::ir::Grid::Endpoints;
+                o.clamp = !weighted;
+                o.default = 0.5 * (o.variable.range.lo + o.variable.range.hi);
+            }
+            let name = format!(
+                "{}::{}::{}",
+                path.display(),
+                c.name,
+                c.outputs[0].variable.name
+            );
+            // MATLAB's sugeno systems weigh each rule on its own and ignore the implication.
+            if c.outputs[0].defuzzifier.is_weighted() {
+                c.operators.aggregation = fcl_lang::ir::Aggregation::Sum;
+                c.operators.implication = fcl_lang::ir::Implication::Min;
+            }
+            // It comes back as the `constant` it stands for.
+            if c.outputs[0].defuzzifier.is_weighted() {
+                for t in &mut c.outputs[0].variable.terms {
+                    if let fcl_lang::ir::Shape::Singleton { x } = t.shape {
+                        t.shape = fcl_lang::ir::Shape::Constant { value: x };
+                    }
+                }
+            }
+            match fis::write(&c) {
+                Ok(text) => {
+                    let back = fis::read(&SourceFile::new("trip.fis", text.clone()))
+                        .unwrap_or_else(|d| panic!("{name}: {d:?}\n{text}"));
+                    assert_eq!(
+                        fz::write_all(&back),
+                        fz::write_all(std::slice::from_ref(&c)),
+                        "{name}"
+                    );
+                    written += 1;
+                }
+                Err(e) => {
+                    let known = [
+                        "has no .fis membership function",
+                        "a condition .fis cannot write",
+                        "another method than the first output",
+                        "no .fis name",
+                        ".fis has no name",
+                        "concludes one term in several rules",
+                        "dsigmf",
+                    ];
+                    assert!(
+                        known.iter().any(|k| e.message.contains(k)),
+                        "{name}: unexpected export error: {}",
+                        e.message
+                    );
+                    println!("{name}: {}", e.message);
+                    refused += 1;
+                }
+            }
+        }
+    }
+    println!("{written} written and read back, {refused} refused with a reason");
+    assert!(written >= 10, "only {written} controllers written");
+}
+
+/// The controller once per output, with only that output's conclusions.
+fn one_per_output(c: &fcl_lang::Controller) -> Vec<fcl_lang::Controller> {
+    (0..c.outputs.len())
+        .map(|k| {
+            let mut one = c.clone();
+            one.outputs = vec![c.outputs[k].clone()];
+            one.rules = c
+                .rules
+                .iter()
+                .filter_map(|r| {
+                    let mut r = r.clone();
+                    r.consequents.retain(|q| q.output.index() == k);
+                    r.consequents
+                        .iter_mut()
+                        .for_each(|q| q.output = fcl_lang::ir::OutputId(0));
+                    (!r.consequents.is_empty()).then_some(r)
+                })
+                .collect();
+            one
+        })
+        .collect()
+}

@@ -115,7 +115,13 @@ pub fn write(c: &Controller) -> Result<String, ExportError> {
     let _ = writeln!(out, "AggMethod='{agg}'");
     let _ = writeln!(out, "DefuzzMethod='{defuzz}'");
     for (k, v) in c.inputs.iter().enumerate() {
-        variable(&mut out, &format!("Input{}", k + 1), v, c.inputs.len())?;
+        variable(
+            &mut out,
+            &format!("Input{}", k + 1),
+            v,
+            c.inputs.len(),
+            false,
+        )?;
     }
     for (k, o) in c.outputs.iter().enumerate() {
         variable(
@@ -123,6 +129,7 @@ pub fn write(c: &Controller) -> Result<String, ExportError> {
             &format!("Output{}", k + 1),
             &o.variable,
             c.inputs.len(),
+            sugeno,
         )?;
     }
     let _ = writeln!(out, "\n[Rules]");
@@ -145,13 +152,21 @@ fn variable(
     header: &str,
     v: &Variable,
     inputs: usize,
+    weighted: bool,
 ) -> Result<(), ExportError> {
     let _ = writeln!(out, "\n[{header}]");
+    // Comments MATLAB skips: what `.fis` has no place for.
+    for line in crate::formats::doc_lines(&v.doc) {
+        let _ = writeln!(out, "% {line}");
+    }
+    if let Some(unit) = &v.unit {
+        let _ = writeln!(out, "% unit: {unit}");
+    }
     let _ = writeln!(out, "Name='{}'", v.name);
     let _ = writeln!(out, "Range=[{} {}]", number(v.range.lo), number(v.range.hi));
     let _ = writeln!(out, "NumMFs={}", v.terms.len());
     for (k, t) in v.terms.iter().enumerate() {
-        let (kind, params) = mf(t, v, inputs)?;
+        let (kind, params) = mf(t, v, inputs, weighted)?;
         let params: Vec<String> = params.into_iter().map(number).collect();
         let _ = writeln!(
             out,
@@ -164,7 +179,12 @@ fn variable(
     Ok(())
 }
 
-fn mf(t: &Term, v: &Variable, inputs: usize) -> Result<(&'static str, Vec<f64>), ExportError> {
+fn mf(
+    t: &Term,
+    v: &Variable,
+    inputs: usize,
+    weighted: bool,
+) -> Result<(&'static str, Vec<f64>), ExportError> {
     Ok(match t.shape.clone() {
         Shape::Triangle { a, b, c } => ("trimf", vec![a, b, c]),
         Shape::Trapezoid { a, b, c, d } => ("trapmf", vec![a, b, c, d]),
@@ -212,6 +232,8 @@ fn mf(t: &Term, v: &Variable, inputs: usize) -> Result<(&'static str, Vec<f64>),
         Shape::Ramp { start, end } if start < end => ("linsmf", vec![start, end]),
         Shape::Ramp { start, end } => ("linzmf", vec![end, start]),
         Shape::Constant { value } => ("constant", vec![value]),
+        // A weighted output's singleton is the value it stands for.
+        Shape::Singleton { x } if weighted => ("constant", vec![x]),
         Shape::Linear {
             mut coefficients,
             constant,
