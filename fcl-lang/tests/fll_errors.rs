@@ -85,3 +85,41 @@ fn differences_in_meaning_are_notes() {
     assert_eq!(c.outputs[0].resolution, Some(100));
     assert_eq!(c.rules[0].consequents[0].weight, 0.5);
 }
+
+/// A construct refused in every rule that uses it is one error, the other places as labels.
+#[test]
+fn a_construct_refused_in_several_rules_is_one_error() {
+    let text = "Engine: chained
+InputVariable: x
+  range: 0 1
+  term: lo Ramp 1 0
+  term: hi Ramp 0 1
+OutputVariable: y
+  range: 0 1
+  defuzzifier: Centroid 100
+  aggregation: Maximum
+  term: lo Ramp 1 0
+  term: hi Ramp 0 1
+OutputVariable: z
+  range: 0 1
+  defuzzifier: Centroid 100
+  aggregation: Maximum
+  term: lo Ramp 1 0
+  term: hi Ramp 0 1
+RuleBlock: r
+  conjunction: Minimum
+  implication: Minimum
+  rule: if x is lo then y is hi
+  rule: if y is lo then z is hi
+  rule: if y is hi then z is lo
+  rule: if x is hi and y is hi then z is hi
+";
+    let errors = fll::read(&SourceFile::new("chained.fll", text)).expect_err("refused");
+    assert_eq!(errors.len(), 1, "{errors:#?}");
+    assert!(
+        errors[0].message.contains("(3 places)"),
+        "{}",
+        errors[0].message
+    );
+    assert_eq!(errors[0].labels.len(), 2);
+}

@@ -103,6 +103,43 @@ pub fn read_any(file: &SourceFile) -> Result<Vec<Controller>, Vec<Diagnostic>> {
     read(file, Format::of(file))
 }
 
+/// Errors sorted by position, with each construct refused in several places (a condition on
+/// an output in every rule that has one) reported once: the first place, the others as labels.
+pub(crate) fn merge_repeats(mut errors: Vec<Diagnostic>) -> Vec<Diagnostic> {
+    errors.sort_by_key(|d| (d.span.start, d.code));
+    let mut out: Vec<Diagnostic> = Vec::new();
+    let mut counts: Vec<usize> = Vec::new();
+    for d in errors {
+        let same = out.iter().position(|first| {
+            first.code == crate::diag::Code::ImportUnsupported
+                && d.code == first.code
+                && d.message == first.message
+        });
+        match same {
+            Some(i) => {
+                counts[i] += 1;
+                // The first few places are shown; the count says how many there are.
+                if out[i].labels.len() < 4 {
+                    out[i].labels.push(crate::diag::Label {
+                        span: d.span,
+                        message: "and here".into(),
+                    });
+                }
+            }
+            None => {
+                out.push(d);
+                counts.push(1);
+            }
+        }
+    }
+    for (d, n) in out.iter_mut().zip(counts) {
+        if n > 1 {
+            d.message = format!("{} ({n} places)", d.message);
+        }
+    }
+    out
+}
+
 /// A rule's conclusions in groups that each conclude an output at most once, in order.
 ///
 /// FLL and fuzzylite's FCL allow `y is a and y is b`; `.fz` and our FCL reader refuse it

@@ -109,9 +109,8 @@ pub fn read_with(
     if errors.is_empty() {
         Ok(controllers)
     } else {
-        errors.sort_by_key(|d| (d.span.start, d.code));
         errors.dedup();
-        Err(errors)
+        Err(crate::formats::merge_repeats(errors))
     }
 }
 

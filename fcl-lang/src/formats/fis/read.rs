@@ -236,8 +236,7 @@ pub(super) fn read(file: &SourceFile) -> Result<Import, Vec<Diagnostic>> {
             notes,
         })
     } else {
-        errors.sort_by_key(|d| (d.span.start, d.code));
-        Err(errors)
+        Err(crate::formats::merge_repeats(errors))
     }
 }
 
