@@ -42,6 +42,8 @@ pub struct SourceFile {
     /// Where each line starts, computed once for the text of that length: every diagnostic
     /// needs it, and 10^5 diagnostics each scanning a 6 MB file would take minutes.
     line_starts: std::sync::OnceLock<(usize, Vec<usize>)>,
+    /// The format the text is in, when the name does not say (`--from`, standard input).
+    pub format: Option<crate::formats::Format>,
 }
 
 impl PartialEq for SourceFile {
@@ -66,7 +68,14 @@ impl SourceFile {
             name: name.into(),
             text,
             line_starts: std::sync::OnceLock::new(),
+            format: None,
         }
+    }
+
+    /// The same file, read as `format` whatever its name says.
+    pub fn with_format(mut self, format: crate::formats::Format) -> Self {
+        self.format = Some(format);
+        self
     }
 
     /// Where each line starts (see [`line_starts`]), cached; recomputed if `text` changed length.

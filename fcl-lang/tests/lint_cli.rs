@@ -250,3 +250,63 @@ fn fcl_and_fll_files_are_checked_and_evaluated_directly() {
         stderr(&out)
     );
 }
+
+/// `.fis` files are read by extension, and any format from standard input with `--from`.
+#[test]
+fn fis_files_and_standard_input_with_from_are_read() {
+    let fis = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fis/mfs_centroid.fis"
+    ))
+    .expect("fixture");
+    // The toolkit's answer at (0, -5): the first row of tests/fis/mfs_centroid.csv.
+    let power = |out: &std::process::Output| -> f64 {
+        stdout(out)
+            .lines()
+            .find_map(|l| l.strip_prefix("power = "))
+            .expect("power")
+            .parse()
+            .expect("a number")
+    };
+    let by_name = fuzzc()
+        .args([
+            "eval",
+            "tests/fis/mfs_centroid.fis",
+            "-i",
+            "speed_error=0",
+            "-i",
+            "angle=-5",
+        ])
+        .output()
+        .expect("runs");
+    assert_eq!(by_name.status.code(), Some(0), "{}", stderr(&by_name));
+    assert!((power(&by_name) - 28.224091360427728).abs() <= 1e-9 * 100.0);
+    let piped = fuzzc()
+        .args([
+            "eval",
+            "-",
+            "--from",
+            "fis",
+            "-i",
+            "speed_error=0",
+            "-i",
+            "angle=-5",
+        ])
+        .write_stdin(fis.clone())
+        .output()
+        .expect("runs");
+    assert_eq!(power(&piped), power(&by_name));
+    let checked = fuzzc()
+        .args(["check", "-", "--from", "fis", "--format", "json"])
+        .write_stdin(fis.clone())
+        .output()
+        .expect("runs");
+    assert_eq!(checked.status.code(), Some(0), "{}", stderr(&checked));
+    // Without --from, standard input is `.fz`: an error, exit 2.
+    let unnamed = fuzzc()
+        .args(["check", "-"])
+        .write_stdin(fis)
+        .output()
+        .expect("runs");
+    assert_eq!(unnamed.status.code(), Some(2));
+}

@@ -119,6 +119,31 @@ mod imported {
 
     fuzzy_controller!(FromFll = "../fcl-lang/tests/fll/mamdani_linear.fll");
     fuzzy_controller!(FromFcl = "../fcl-lang/tests/fcl/iec_valve.fcl");
+    fuzzy_controller!(FromFis = "../fcl-lang/tests/fis/sugeno_wtaver.fis");
+
+    /// A MATLAB/Octave `.fis` system compiled by the macro gives Octave's fuzzy-logic-toolkit's
+    /// answers (its stored outputs, `scripts/conformance-fis`), unclamped Sugeno values included.
+    #[test]
+    fn a_fis_file_compiles_to_the_octave_toolkits_answers() {
+        let csv = include_str!("../../fcl-lang/tests/fis/sugeno_wtaver.csv");
+        let mut rows = 0;
+        for line in csv.lines() {
+            let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+            let out: [f64; 2] = FromFis::eval(&FromFisInput::from([v[0], v[1]])).into();
+            let ranges = FromFis::OUTPUT_RANGES;
+            for k in 0..2 {
+                let tolerance = 1e-9 * (ranges[k].1 - ranges[k].0);
+                assert!(
+                    (out[k] - v[2 + k]).abs() <= tolerance,
+                    "{line}: output {k} is {} (Octave {})",
+                    out[k],
+                    v[2 + k]
+                );
+            }
+            rows += 1;
+        }
+        assert!(rows > 400);
+    }
 
     #[test]
     fn an_fll_file_compiles_to_fuzzylites_answers() {

@@ -81,9 +81,12 @@ impl Format {
         }
     }
 
-    /// The format of a file by its name, `.fz` when the extension says nothing (`<stdin>`).
+    /// The format of a file: the one it was given ([`SourceFile::with_format`]), else the one
+    /// its name says, `.fz` when the extension says nothing (`<stdin>`).
     pub fn of(file: &SourceFile) -> Format {
-        Format::from_path(&file.name).unwrap_or(Format::Fz)
+        file.format
+            .or_else(|| Format::from_path(&file.name))
+            .unwrap_or(Format::Fz)
     }
 }
 

@@ -36,6 +36,9 @@ pub struct Args {
     /// The `.fz` files (`-` for standard input).
     #[arg(required = true)]
     files: Vec<PathBuf>,
+    /// The files' format when their extension does not say (`-`: standard input).
+    #[arg(long, value_enum)]
+    from: Option<crate::convert::Format>,
     /// Do not report a lint: a code (FZW0101), a name (coverage-gap), `warnings` or `notes`.
     #[arg(long, short = 'A', value_name = "CODE")]
     allow: Vec<String>,
@@ -98,7 +101,10 @@ pub fn run(args: &Args) -> ExitCode {
     let mut reports: Vec<FileReport> = Vec::new();
     for path in &args.files {
         match read_or_reason(path) {
-            Ok(file) => reports.push(lint::check_source(&file, &options)),
+            Ok(file) => {
+                let file = crate::common::with_from(file, args.from);
+                reports.push(lint::check_source(&file, &options))
+            }
             Err(reason) => {
                 errln!("error: cannot read {}: {reason}", path.display());
                 unreadable.push(Unreadable {

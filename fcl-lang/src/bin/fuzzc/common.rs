@@ -93,10 +93,18 @@ pub fn report(file: &SourceFile, diagnostics: &[Diagnostic]) {
     errln!("{}: {n} error{}", file.name, if n == 1 { "" } else { "s" });
 }
 
-/// Compiles a file (`.fz`, or FCL and FLL by extension), printing its diagnostics; `None` if
-/// it cannot be read or has errors.
-pub fn load(path: &Path) -> Option<Vec<Controller>> {
-    let file = read(path).ok()?;
+/// The file read in the format `--from` names, else the one its extension says.
+pub fn with_from(file: SourceFile, from: Option<crate::convert::Format>) -> SourceFile {
+    match from {
+        Some(f) => file.with_format(f.into()),
+        None => file,
+    }
+}
+
+/// Compiles a file (`.fz`, or FCL, FLL and `.fis` by extension or `--from`), printing its
+/// diagnostics; `None` if it cannot be read or has errors.
+pub fn load(path: &Path, from: Option<crate::convert::Format>) -> Option<Vec<Controller>> {
+    let file = with_from(read(path).ok()?, from);
     match fcl_lang::formats::read_any(&file) {
         Ok(controllers) => Some(controllers),
         Err(diagnostics) => {

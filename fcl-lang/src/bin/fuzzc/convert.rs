@@ -21,6 +21,17 @@ pub enum Format {
     Fis,
 }
 
+impl From<Format> for fcl_lang::formats::Format {
+    fn from(f: Format) -> Self {
+        match f {
+            Format::Fz => fcl_lang::formats::Format::Fz,
+            Format::Fcl => fcl_lang::formats::Format::Fcl,
+            Format::Fll => fcl_lang::formats::Format::Fll,
+            Format::Fis => fcl_lang::formats::Format::Fis,
+        }
+    }
+}
+
 /// The FCL dialects `fuzzc convert` writes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Dialect {

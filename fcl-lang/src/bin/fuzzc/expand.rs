@@ -29,6 +29,9 @@ use crate::common::{load, select, EXIT_ERRORS, EXIT_USAGE};
 pub struct Args {
     /// The `.fz` file.
     file: PathBuf,
+    /// The file's format when its extension does not say (`-`: standard input).
+    #[arg(long, value_enum)]
+    from: Option<crate::convert::Format>,
     /// The controller to expand (required when the file has several).
     #[arg(long, short)]
     controller: Option<String>,
@@ -45,7 +48,7 @@ pub struct Args {
 
 /// Prints the formatted expansion.
 pub fn run(args: &Args) -> ExitCode {
-    let Some(controllers) = load(&args.file) else {
+    let Some(controllers) = load(&args.file, args.from) else {
         return ExitCode::from(EXIT_ERRORS);
     };
     let controller = match select(&args.file, &controllers, args.controller.as_deref()) {

@@ -33,6 +33,9 @@ use crate::common::{load, select, EXIT_ERRORS, EXIT_USAGE};
 pub struct Args {
     /// The `.fz` file.
     file: PathBuf,
+    /// The file's format when its extension does not say (`-`: standard input).
+    #[arg(long, value_enum)]
+    from: Option<crate::convert::Format>,
     /// Plot only this controller [default: every controller in the file].
     #[arg(long, short)]
     controller: Option<String>,
@@ -100,7 +103,7 @@ fn slice(args: &Args, c: &fcl_lang::Controller) -> Result<((usize, usize), Vec<f
 
 /// Writes the plots and lists the files written.
 pub fn run(args: &Args) -> ExitCode {
-    let Some(controllers) = load(&args.file) else {
+    let Some(controllers) = load(&args.file, args.from) else {
         return ExitCode::from(EXIT_ERRORS);
     };
     let chosen = match &args.controller {
