@@ -197,11 +197,13 @@ impl Expr {
     }
 }
 
-/// `OUTPUT is TERM [with W]`.
+/// `OUTPUT is [hedges] TERM [with W]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Consequent {
     /// The output.
     pub variable: Name,
+    /// Hedges on the activation, in the order written (the first applies last).
+    pub hedges: Vec<(HedgeWord, Span)>,
     /// The term.
     pub term: Name,
     /// The weight, if written.

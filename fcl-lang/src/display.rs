@@ -32,6 +32,12 @@ pub fn rule_text(controller: &Controller, rule: &Rule) -> String {
         .map(|q| {
             let output = &controller.outputs[q.output.index()].variable;
             let term = &output.terms[q.term.index()].name;
+            let hedged: String = q
+                .hedges
+                .iter()
+                .map(|h| hedge_word(*h).to_string() + " ")
+                .collect();
+            let term = format!("{hedged}{term}");
             if q.weight == 1.0 {
                 format!("{} is {term}", output.name)
             } else {

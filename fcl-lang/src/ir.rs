@@ -570,7 +570,7 @@ pub struct Operators {
 }
 
 /// A hedge applied to a term's membership degree.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Hedge {
     /// `not`: `1 - m`.
     Not,
@@ -615,11 +615,14 @@ impl Expr {
     }
 }
 
-/// `output is term with weight`.
+/// `output is [hedges] term with weight`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Consequent {
     /// The output.
     pub output: OutputId,
+    /// Hedges on the activation (firing strength times weight), outermost first as written:
+    /// `very somewhat t` takes the square root first (fuzzylite's hedged conclusions).
+    pub hedges: Vec<Hedge>,
     /// The term of that output.
     pub term: TermId,
     /// The weight in `[0, 1]` (1 unless written).

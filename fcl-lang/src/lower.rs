@@ -887,15 +887,7 @@ impl Lowerer<'_> {
                 span,
             } => {
                 let (input, term) = self.proposition(variable, term, scope)?;
-                let hedges = hedges
-                    .iter()
-                    .map(|(h, _)| match h {
-                        ast::HedgeWord::Not => Hedge::Not,
-                        ast::HedgeWord::Very => Hedge::Very,
-                        ast::HedgeWord::Somewhat => Hedge::Somewhat,
-                        ast::HedgeWord::Extremely => Hedge::Extremely,
-                    })
-                    .collect();
+                let hedges = hedges.iter().map(|(h, _)| hedge(*h)).collect();
                 Expr::Is {
                     input,
                     hedges,
@@ -945,6 +937,7 @@ impl Lowerer<'_> {
             }
             consequents.push(Consequent {
                 output,
+                hedges: c.hedges.iter().map(|(h, _)| hedge(*h)).collect(),
                 term,
                 weight: c.weight.map_or(1.0, |w| w.value),
                 span: c.span,
@@ -1075,6 +1068,7 @@ impl Lowerer<'_> {
                     ),
                     consequents: vec![Consequent {
                         output,
+                        hedges: Vec::new(),
                         term: out_term,
                         weight: 1.0,
                         span: cell_term.span,
@@ -1125,6 +1119,15 @@ struct ControllerSettings {
     defuzzifier: Option<(Defuzzifier, Span)>,
     default: Option<(f64, Span)>,
     resolution: Option<(u32, Grid)>,
+}
+
+fn hedge(h: ast::HedgeWord) -> Hedge {
+    match h {
+        ast::HedgeWord::Not => Hedge::Not,
+        ast::HedgeWord::Very => Hedge::Very,
+        ast::HedgeWord::Somewhat => Hedge::Somewhat,
+        ast::HedgeWord::Extremely => Hedge::Extremely,
+    }
 }
 
 fn plural(n: usize) -> &'static str {

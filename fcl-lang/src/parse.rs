@@ -347,8 +347,17 @@ fn consequent(pair: Pair<'_, Rule>) -> Consequent {
     let mut variable = None;
     let mut term = None;
     let mut weight = None;
+    let mut hedges = Vec::new();
     for p in pair.into_inner() {
         match p.as_rule() {
+            Rule::conclusion_hedge => {
+                let word = match p.as_str() {
+                    "very" => HedgeWord::Very,
+                    "somewhat" => HedgeWord::Somewhat,
+                    _ => HedgeWord::Extremely,
+                };
+                hedges.push((word, p.as_span().into()));
+            }
             Rule::ident if variable.is_none() => variable = Some(name(p)),
             Rule::ident => term = Some(name(p)),
             Rule::number => weight = Some(number(p)),
@@ -363,6 +372,7 @@ fn consequent(pair: Pair<'_, Rule>) -> Consequent {
         .join(weight.map_or(term.span, |w: Number| w.span));
     Consequent {
         variable,
+        hedges,
         term,
         weight,
         span,
@@ -453,6 +463,7 @@ fn describe(rule: Rule) -> &'static str {
         }
         Rule::negation | Rule::kw_not => "`not (...)`",
         Rule::hedge => "a hedge (`not`, `very`, `somewhat`, `extremely`)",
+        Rule::conclusion_hedge => "a hedge on a conclusion (`very`, `somewhat`, `extremely`)",
         Rule::consequent => "a conclusion such as `power is high`",
         Rule::table | Rule::kw_table => "`table OUTPUT(ROW_INPUT, COLUMN_INPUT) { ... }`",
         Rule::table_header | Rule::column_label => "column labels (terms of the column input)",

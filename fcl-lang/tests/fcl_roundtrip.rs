@@ -376,6 +376,7 @@ fn controller() -> impl Strategy<Value = Controller> {
                             antecedent,
                             consequents: vec![Consequent {
                                 output: OutputId(0),
+                                hedges: Vec::new(),
                                 term: TermId(term as u32),
                                 weight,
                                 span: Span::default(),

@@ -162,10 +162,7 @@ fn unreadable_constructs_are_one_error_each() {
     assert_eq!(errors.len(), 2, "{errors:?}");
     let rendered = fcl_lang::diag::render_all_plain(&errors, &file);
     assert!(rendered.contains("bad.fis:9:"), "{rendered}");
-    assert!(
-        rendered.contains("hedged or negated conclusion"),
-        "{rendered}"
-    );
+    assert!(rendered.contains("a negated conclusion"), "{rendered}");
 }
 
 /// Sugeno values are not clamped to the output range, as in MATLAB.
@@ -260,6 +257,7 @@ fn shipped_controllers_survive_fis_or_say_why_not() {
                         ".fis has no name",
                         "concludes one term in several rules",
                         "dsigmf",
+                        "a hedged conclusion .fis cannot write",
                     ];
                     assert!(
                         known.iter().any(|k| e.message.contains(k)),

@@ -422,6 +422,7 @@ fn controller(negations: bool) -> impl Strategy<Value = Controller> {
                             .enumerate()
                             .map(|(o, t)| Consequent {
                                 output: OutputId(o as u32),
+                                hedges: Vec::new(),
                                 term: TermId((t % out_sizes[o]) as u32),
                                 weight: if weighted { weight } else { 1.0 },
                                 span: Span::default(),

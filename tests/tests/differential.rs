@@ -207,6 +207,7 @@ differential!(sampled_endpoints: "fz/coverage.fz" :: sampled_endpoints);
 differential!(unclamped_nan_default: "fz/coverage.fz" :: unclamped_nan_default);
 differential!(sampled_norms_einstein: "fz/coverage.fz" :: sampled_norms_einstein);
 differential!(sampled_norms_hamacher: "fz/coverage.fz" :: sampled_norms_hamacher);
+differential!(hedged_conclusions: "fz/coverage.fz" :: hedged_conclusions);
 differential!(valley: "fz/coverage.fz" :: valley);
 differential!(valley_f32: "fz/coverage.fz" :: valley, f32);
 differential!(fll_shapes: "fz/fll_shapes.fz" :: fll_shapes);

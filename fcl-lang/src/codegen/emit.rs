@@ -196,7 +196,13 @@ impl Emitter {
                         let w = self.lit(q.weight);
                         quote!(#s * #w)
                     };
-                    conclusions.push((q.term.index(), self.bind(degree)));
+                    let mut degree = self.bind(degree);
+                    // Hedges on the activation, innermost (last written) first, as the engine.
+                    for h in q.hedges.iter().rev() {
+                        let hedged = self.hedge(*h, &degree);
+                        degree = self.bind(hedged);
+                    }
+                    conclusions.push((q.term.index(), degree));
                 }
             }
             let value = if o.defuzzifier.is_weighted() {

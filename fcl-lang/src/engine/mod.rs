@@ -164,7 +164,12 @@ impl<'c> Engine<'c> {
             .collect();
         for (rule, strength) in c.rules.iter().zip(&rule_strengths) {
             for q in &rule.consequents {
-                let degree = strength * q.weight;
+                // Hedges on a conclusion act on its activation, innermost (last written) first.
+                let degree = q
+                    .hedges
+                    .iter()
+                    .rev()
+                    .fold(strength * q.weight, |m, h| h.apply(m));
                 let output = &c.outputs[q.output.index()];
                 let slot = &mut term_activations[q.output.index()][q.term.index()];
                 *slot = aggregation.apply(*slot, degree);

@@ -38,7 +38,7 @@ pub(super) fn expr_text(e: &Expr) -> String {
     }
 }
 
-fn hedge_word(h: HedgeWord) -> &'static str {
+pub(super) fn hedge_word(h: HedgeWord) -> &'static str {
     match h {
         HedgeWord::Not => "not",
         HedgeWord::Very => "very",

@@ -514,14 +514,21 @@ impl<'t> Printer<'t> {
         let conclusions: Vec<String> = r
             .consequents
             .iter()
-            .map(|q| match q.weight {
-                Some(w) => format!(
-                    "{} is {} with {}",
-                    q.variable.text,
-                    q.term.text,
-                    self.number(w)
-                ),
-                None => format!("{} is {}", q.variable.text, q.term.text),
+            .map(|q| {
+                let hedged: String = q
+                    .hedges
+                    .iter()
+                    .map(|(h, _)| super::pieces::hedge_word(*h).to_string() + " ")
+                    .collect();
+                match q.weight {
+                    Some(w) => format!(
+                        "{} is {hedged}{} with {}",
+                        q.variable.text,
+                        q.term.text,
+                        self.number(w)
+                    ),
+                    None => format!("{} is {hedged}{}", q.variable.text, q.term.text),
+                }
             })
             .collect();
         format!(

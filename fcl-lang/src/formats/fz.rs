@@ -179,6 +179,12 @@ fn rule(controller: &Controller, r: &Rule) -> Vec<String> {
                 .map(|q| {
                     let o = &controller.outputs[q.output.index()].variable;
                     let term = &o.terms[q.term.index()].name;
+                    let hedged: String = q
+                        .hedges
+                        .iter()
+                        .map(|h| hedge(*h).to_string() + " ")
+                        .collect();
+                    let term = format!("{hedged}{term}");
                     if q.weight == 1.0 {
                         format!("{} is {term}", o.name)
                     } else {
@@ -257,6 +263,11 @@ fn proposition(
 
 /// A number as written in files and messages: [`crate::display::number`].
 pub use crate::display::number;
+
+/// The `.fz` (and FLL) word of a hedge.
+pub fn hedge_word(h: Hedge) -> &'static str {
+    hedge(h)
+}
 
 fn hedge(h: Hedge) -> &'static str {
     match h {

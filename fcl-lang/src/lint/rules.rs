@@ -159,7 +159,7 @@ fn conjunction(e: &Expr) -> Option<Vec<String>> {
 }
 
 /// A rule's conclusions as comparable values: output, term, weight bits.
-type Conclusions = Vec<(OutputId, usize, u64)>;
+type Conclusions = Vec<(OutputId, usize, u64, Vec<crate::ir::Hedge>)>;
 
 /// FZW0403: rule A whose propositions include all of rule B's and more (or all of one operand of
 /// B's `or`), with B concluding at least as much. Every t-norm is at most each operand and
@@ -185,7 +185,14 @@ fn subsumed(c: &Controller, keys: &[String]) -> Vec<Lint> {
             let conclusions = rule
                 .consequents
                 .iter()
-                .map(|q| (q.output, q.term.index(), q.weight.to_bits()))
+                .map(|q| {
+                    (
+                        q.output,
+                        q.term.index(),
+                        q.weight.to_bits(),
+                        q.hedges.clone(),
+                    )
+                })
                 .collect();
             seen.insert((key.as_str(), conclusions))
         })
@@ -254,9 +261,8 @@ fn subsumed(c: &Controller, keys: &[String]) -> Vec<Lint> {
 /// Whether `general` concludes every conclusion of `special` with at least its weight.
 fn dominates(general: &Rule, special: &Rule) -> bool {
     special.consequents.iter().all(|q| {
-        general
-            .consequents
-            .iter()
-            .any(|p| p.output == q.output && p.term == q.term && p.weight >= q.weight)
+        general.consequents.iter().any(|p| {
+            p.output == q.output && p.term == q.term && p.weight >= q.weight && p.hedges == q.hedges
+        })
     })
 }

@@ -13,7 +13,7 @@
 use super::cells::strength;
 use super::coverage::Coverage;
 use super::{exact, num, Lint, LintCode};
-use crate::ir::Controller;
+use crate::ir::{Consequent, Controller};
 
 /// The default threshold: outputs whose strongest conclusion is weaker than this somewhere.
 pub const DEFAULT_THRESHOLD: f64 = 0.01;
@@ -39,7 +39,7 @@ pub(crate) fn lint(c: &Controller, coverage: &[Coverage], threshold: f64) -> Vec
             Coverage::Covered => 0,
             Coverage::Probed(n) => n,
         };
-        let rules: Vec<(usize, f64)> = c
+        let rules: Vec<(usize, &Consequent)> = c
             .rules
             .iter()
             .enumerate()
@@ -47,7 +47,7 @@ pub(crate) fn lint(c: &Controller, coverage: &[Coverage], threshold: f64) -> Vec
                 r.consequents
                     .iter()
                     .filter(|q| q.output.index() == o && q.weight > 0.0)
-                    .map(move |q| (i, q.weight))
+                    .map(move |q| (i, q))
             })
             .collect();
         if rules.is_empty() {
@@ -129,7 +129,7 @@ pub(crate) fn lint(c: &Controller, coverage: &[Coverage], threshold: f64) -> Vec
         }
         let strongest = rules
             .iter()
-            .map(|&(r, w)| (r, strength(c, &c.rules[r].antecedent, &x) * w))
+            .map(|&(r, q)| (r, activation(q, strength(c, &c.rules[r].antecedent, &x))))
             .max_by(|p, q| p.1.total_cmp(&q.1));
         let mut lint = Lint::new(
             LintCode::WeakDecision,
@@ -168,7 +168,7 @@ pub(crate) fn lint(c: &Controller, coverage: &[Coverage], threshold: f64) -> Vec
 
 /// The strongest conclusion at `x`. Each term's membership is computed once, not once per
 /// rule naming it (a 2,401-rule table names each term 343 times).
-fn decided(c: &Controller, rules: &[(usize, f64)], x: &[f64]) -> f64 {
+fn decided(c: &Controller, rules: &[(usize, &Consequent)], x: &[f64]) -> f64 {
     let memberships: Vec<Vec<f64>> = c
         .inputs
         .iter()
@@ -177,7 +177,12 @@ fn decided(c: &Controller, rules: &[(usize, f64)], x: &[f64]) -> f64 {
         .collect();
     rules
         .iter()
-        .map(|&(r, w)| crate::engine::degree(c, &c.rules[r].antecedent, &memberships) * w)
+        .map(|&(r, q)| {
+            activation(
+                q,
+                crate::engine::degree(c, &c.rules[r].antecedent, &memberships),
+            )
+        })
         .fold(0.0, f64::max)
 }
 
@@ -222,7 +227,7 @@ fn thin(xs: &[f64], keep: usize) -> Vec<f64> {
 }
 
 /// The weakest point found and its strongest conclusion.
-fn search(c: &Controller, rules: &[(usize, f64)]) -> (Vec<f64>, f64) {
+fn search(c: &Controller, rules: &[(usize, &Consequent)]) -> (Vec<f64>, f64) {
     let n = c.inputs.len();
     // Inputs no such rule names are held at their middles; the others get their candidates.
     let mut named = vec![false; n];
@@ -314,4 +319,12 @@ fn search(c: &Controller, rules: &[(usize, f64)]) -> (Vec<f64>, f64) {
         }
     }
     best
+}
+
+/// A conclusion's activation at a firing strength: times its weight, then its hedges.
+fn activation(q: &Consequent, strength: f64) -> f64 {
+    q.hedges
+        .iter()
+        .rev()
+        .fold(strength * q.weight, |m, h| h.apply(m))
 }

@@ -50,6 +50,7 @@ impl Parser<'_> {
             }
             let term = self.name("an output term", help)?;
             let mut c = ast::Consequent {
+                hedges: Vec::new(),
                 span: variable.span.join(term.span),
                 variable,
                 term,

@@ -334,6 +334,13 @@ impl Writer<'_> {
                 "give the rule a conclusion",
             ));
         }
+        if conclusions.iter().any(|q| !q.hedges.is_empty()) {
+            return Err(self.err(
+                "a hedged conclusion",
+                format!("rule {number}"),
+                "FCL conclusions take no hedges; FLL and .fis (sugeno) can say it",
+            ));
+        }
         let shared = weights.iter().all(|w| *w == weights[0]);
         let last = weights.len() - 1;
         if !shared && weights[last] != 1.0 {

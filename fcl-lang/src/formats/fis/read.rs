@@ -892,16 +892,29 @@ impl Builder {
             }
             let (index, hedges) =
                 self.index_and_hedges(*value, *tok, &outputs[k].variable, "output")?;
-            if !hedges.is_empty() {
+            // The toolkit raises a sugeno conclusion's firing strength to 1 / power (`.2` is a
+            // square root, `somewhat` on the activation); a mamdani one hedges the term's
+            // membership instead, which `.fz` has no way to say, and `-` negates it.
+            let weighted = outputs[k].defuzzifier.is_weighted();
+            let on_activation: Option<Vec<Hedge>> = hedges
+                .iter()
+                .map(|h| match h {
+                    Hedge::Very if weighted => Some(Hedge::Somewhat),
+                    Hedge::Somewhat if weighted => Some(Hedge::Very),
+                    _ => None,
+                })
+                .collect();
+            let Some(hedges) = on_activation else {
                 self.error(
-                    Diagnostic::new(Code::ImportUnsupported, "a hedged or negated conclusion cannot be read", tok.span)
+                    Diagnostic::new(Code::ImportUnsupported, "a negated conclusion, or a hedged mamdani conclusion, cannot be read", tok.span)
                         .with_primary("hedge or `-` on an output index")
-                        .with_help("write the conclusion as a plain term index; .fz has no hedged conclusions yet"),
+                        .with_help("a sugeno conclusion takes the hedges `.2` and `.05`; a mamdani one none, and no conclusion a `-`"),
                 );
                 return None;
-            }
+            };
             conclusions.push(Consequent {
                 output: OutputId(k as u32),
+                hedges,
                 term: TermId(index as u32),
                 weight,
                 span: tok.span,

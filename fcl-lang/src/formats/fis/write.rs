@@ -278,10 +278,13 @@ fn rules(c: &Controller) -> Result<Vec<String>, ExportError> {
             }
         }
         for (weight, group) in groups {
-            let outs: Vec<String> = group
-                .iter()
-                .map(|q| q.map_or(0, |q| q.term.index() + 1).to_string())
-                .collect();
+            let mut outs: Vec<String> = Vec::new();
+            for q in &group {
+                outs.push(match q {
+                    None => "0".to_string(),
+                    Some(q) => conclusion(c, q)?,
+                });
+            }
             lines.push(format!(
                 "{}, {} ({}) : {connection}",
                 indices.join(" "),
@@ -291,6 +294,22 @@ fn rules(c: &Controller) -> Result<Vec<String>, ExportError> {
         }
     }
     Ok(lines)
+}
+
+/// A conclusion's term index, with the toolkit's suffix for a hedged sugeno one (its power is
+/// 1 / the suffix's: `.2` is a square root, `somewhat`; `.05` a square, `very`).
+fn conclusion(c: &Controller, q: &Consequent) -> Result<String, ExportError> {
+    let index = q.term.index() + 1;
+    let weighted = c.outputs[q.output.index()].defuzzifier.is_weighted();
+    match (q.hedges.as_slice(), weighted) {
+        ([], _) => Ok(index.to_string()),
+        ([Hedge::Somewhat], true) => Ok(format!("{index}.2")),
+        ([Hedge::Very], true) => Ok(format!("{index}.05")),
+        _ => fail(
+            "a hedged conclusion .fis cannot write: the toolkit hedges sugeno conclusions with one `very` or `somewhat`, mamdani ones not at all".into(),
+            Some(q.span),
+        ),
+    }
 }
 
 /// The input indices (with `-` and hedge suffixes) and the connection (1 and, 2 or).

@@ -123,6 +123,9 @@ impl Builder {
                 let Some(parsed) = rule::parse(*text, &scope, &mut self.errors) else {
                     continue;
                 };
+                if let Some(at) = parsed.carried_hedges {
+                    self.note(at, "fuzzylite hedges a rule's activation in place, so this conclusion also carries the hedges of the conclusions before it: read so (a `.fz` conclusion's hedges are its own)".into());
+                }
                 if let (Some(at), None) = (parsed.and_at, conjunction) {
                     self.missing_operator(block, at, "and", "conjunction");
                 }

@@ -29,6 +29,9 @@ pub(super) struct ParsedRule {
     pub and_at: Option<Span>,
     /// Where `or` joins propositions, if anywhere.
     pub or_at: Option<Span>,
+    /// A conclusion that inherits the hedges of an earlier one (fuzzylite hedges the rule's
+    /// activation in place, conclusion after conclusion), if any.
+    pub carried_hedges: Option<Span>,
 }
 
 /// The words of a rule, with `(` and `)` split off as words of their own.
@@ -84,6 +87,9 @@ pub(super) fn parse(
     errors.append(&mut p.errors);
     rule
 }
+
+/// A conclusion as read: output, term, its own hedges (outermost first), where.
+type Conclusion = (OutputId, TermId, Vec<Hedge>, Span);
 
 const HEDGES: &[(&str, Option<Hedge>)] = &[
     ("not", Some(Hedge::Not)),
@@ -190,21 +196,33 @@ impl<'t> Parser<'t, '_> {
             );
             return None;
         }
-        let consequents: Option<Vec<(OutputId, TermId, Span)>> = conclusions.into_iter().collect();
-        let consequents = consequents?
-            .into_iter()
-            .map(|(output, term, span)| Consequent {
+        let conclusions: Option<Vec<Conclusion>> = conclusions.into_iter().collect();
+        // fuzzylite (6 and pyfuzzylite 8) hedges one activation degree in place: a conclusion
+        // gets its own hedges on top of every earlier conclusion's.
+        let mut carried: Vec<Hedge> = Vec::new();
+        let mut carried_hedges = None;
+        let mut consequents = Vec::new();
+        for (output, term, own, span) in conclusions? {
+            if !carried.is_empty() {
+                carried_hedges.get_or_insert(span);
+            }
+            let mut hedges = own;
+            hedges.extend(carried.iter().copied());
+            carried = hedges.clone();
+            consequents.push(Consequent {
                 output,
+                hedges,
                 term,
                 weight,
                 span,
-            })
-            .collect();
+            });
+        }
         Some(ParsedRule {
             antecedent,
             consequents,
             and_at: self.and_at,
             or_at: self.or_at,
+            carried_hedges,
         })
     }
 
@@ -361,31 +379,38 @@ impl<'t> Parser<'t, '_> {
         None
     }
 
-    fn conclusion(&mut self) -> Option<(OutputId, TermId, Span)> {
+    fn conclusion(&mut self) -> Option<Conclusion> {
         let variable = self.name("an output variable")?;
         self.expect("is")?;
-        let mut hedged = None;
+        let mut hedges = Vec::new();
+        let mut refused = None;
         while let Some(t) = self.peek() {
             let next = self.tokens.get(self.pos + 1).map(|n| n.text);
-            if !HEDGES.iter().any(|(w, _)| *w == t.text)
-                || matches!(next, None | Some("and" | "with"))
-            {
+            let Some((_, hedge)) = HEDGES.iter().find(|(w, _)| *w == t.text) else {
+                break;
+            };
+            if matches!(next, None | Some("and" | "with")) {
                 break;
             }
-            hedged.get_or_insert(t.span);
+            match hedge {
+                Some(Hedge::Not) | None => {
+                    refused.get_or_insert(t);
+                }
+                Some(h) => hedges.push(*h),
+            }
             self.pos += 1;
         }
         let term = self.name("a term")?;
         let span = variable.span.join(term.span);
-        if let Some(at) = hedged {
+        if let Some(t) = refused {
             self.errors.push(
                 Diagnostic::new(
                     Code::ImportUnsupported,
-                    "a hedge on a conclusion cannot be expressed",
-                    at,
+                    format!("the hedge `{}` on a conclusion cannot be expressed", t.text),
+                    t.span,
                 )
                 .with_primary("hedged conclusion")
-                .with_help("fuzzylite applies it to the activation; `.fz` conclusions take a weight: `with W`"),
+                .with_help("`.fz` conclusions take `very`, `somewhat` and `extremely` (on the activation, as fuzzylite applies them)"),
             );
             return None;
         }
@@ -410,7 +435,7 @@ impl<'t> Parser<'t, '_> {
             return None;
         };
         let term = self.term(&scope.outputs[index].variable, term)?;
-        Some((OutputId(index as u32), term, span))
+        Some((OutputId(index as u32), term, hedges, span))
     }
 }
 

@@ -95,7 +95,12 @@ pub fn write_with(controller: &Controller, options: WriteOptions) -> Result<Stri
             .iter()
             .map(|q| {
                 let o = &c.outputs[q.output.index()].variable;
-                format!("{} is {}", o.name, o.terms[q.term.index()].name)
+                let hedges: String = q
+                    .hedges
+                    .iter()
+                    .map(|h| crate::formats::fz::hedge_word(*h).to_string() + " ")
+                    .collect();
+                format!("{} is {hedges}{}", o.name, o.terms[q.term.index()].name)
             })
             .collect();
         let with = if weight == 1.0 {
@@ -103,11 +108,22 @@ pub fn write_with(controller: &Controller, options: WriteOptions) -> Result<Stri
         } else {
             format!(" with {}", number(weight))
         };
-        let _ = writeln!(
-            out,
-            "  rule: if {antecedent} then {}{with}",
-            conclusions.join(" and ")
-        );
+        // fuzzylite hedges one activation in place, so a hedged conclusion would pass its
+        // hedges on to the ones after it: then each conclusion gets a rule of its own.
+        let carries = r
+            .consequents
+            .iter()
+            .rev()
+            .skip(1)
+            .any(|q| !q.hedges.is_empty());
+        let lines = if carries {
+            conclusions
+        } else {
+            vec![conclusions.join(" and ")]
+        };
+        for line in lines {
+            let _ = writeln!(out, "  rule: if {antecedent} then {line}{with}");
+        }
     }
     Ok(out)
 }
