@@ -347,3 +347,58 @@ fn cosine_spike_concave_in_both_spellings() {
         assert!((s.membership(x) - expected).abs() < 1e-15, "{x}");
     }
 }
+
+/// A mamdani output's `ACCU : MAX` must not become the aggregation of a COGS output that
+/// concludes one term twice: fuzzylite adds those activations (its hybrid tipper gives tsTip
+/// 18.333 at service 7.5, food 5, where MAX would give 15). Refused; with one conclusion per
+/// term the reading is exact (sum and max agree) and the answer is fuzzylite's.
+#[test]
+fn a_cogs_output_does_not_take_another_outputs_accu() {
+    let block = |rule4: &str| {
+        format!(
+            "FUNCTION_BLOCK hybrid
+            VAR_INPUT service : REAL; food : REAL; END_VAR
+            VAR_OUTPUT m : REAL; s : REAL; END_VAR
+            FUZZIFY service RANGE := (0 .. 10);
+                TERM poor := TRAPE 0 0 2.5 5; TERM good := TRIAN 2.5 5 7.5; TERM excellent := TRAPE 5 7.5 10 10;
+            END_FUZZIFY
+            FUZZIFY food RANGE := (0 .. 10);
+                TERM rancid := TRAPE 0 0 2.5 7.5; TERM delicious := TRAPE 2.5 7.5 10 10;
+            END_FUZZIFY
+            DEFUZZIFY m RANGE := (0 .. 30);
+                TERM cheap := TRIAN 0 5 10; TERM average := TRIAN 10 15 20; TERM generous := TRIAN 20 25 30;
+                METHOD : COG; ACCU : MAX; DEFAULT := 0;
+            END_DEFUZZIFY
+            DEFUZZIFY s RANGE := (0 .. 30);
+                TERM cheap := 5; TERM average := 15; TERM generous := 25;
+                METHOD : COGS; DEFAULT := 0;
+            END_DEFUZZIFY
+            RULEBLOCK r AND : PROD; OR : ASUM; ACT : MIN;
+                RULE 1 : if service is poor or food is rancid then m is cheap, s is cheap;
+                RULE 2 : if service is good then m is average, s is average;
+                RULE 3 : if service is excellent or food is delicious then s is generous with 0.5;
+                RULE 4 : {rule4};
+            END_RULEBLOCK
+            END_FUNCTION_BLOCK"
+        )
+    };
+    let twice = block("if service is excellent and food is delicious then s is generous");
+    let errors = fcl::read(&SourceFile::new("hybrid.fcl", twice)).expect_err("refused");
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert!(
+        errors[0]
+            .message
+            .contains("`s` concluding `generous` in 2 rules"),
+        "{}",
+        errors[0].message
+    );
+    // Once per term: sum and max agree, and the reading is exact.
+    let once = block("if service is excellent and food is delicious then m is generous");
+    let c = fcl::read(&SourceFile::new("hybrid.fcl", once))
+        .expect("reads")
+        .remove(0);
+    let y = Engine::new(&c).eval(&[7.5, 5.0]).unwrap();
+    // s: rancid 0.5, excellent 1, delicious 0.5: cheap 0.5 (or = asum(0, 0.5)), average 0,
+    // generous 0.5 x asum(1, 0.5) = 0.5: (5 x 0.5 + 25 x 0.5) / 1 = 15.
+    assert!((y[1] - 15.0).abs() < 1e-12, "{y:?}");
+}

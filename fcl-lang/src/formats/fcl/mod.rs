@@ -84,6 +84,50 @@ pub fn read(file: &SourceFile) -> Result<Vec<Controller>, Vec<Diagnostic>> {
     read_with(file, &ReadOptions::default())
 }
 
+/// A COGS output concluding one term in several rules under a controller's `ACCU` other than
+/// SUM (another output's MAX, say): fuzzylite adds those activations whatever the ACCU, and a
+/// `.fz` controller has one aggregation, so reading it would change the answer (fuzzylite's
+/// hybrid tipper: tsTip 18.333 there, 15 with MAX). Refused, naming the rules.
+fn summed_singletons(c: &Controller) -> Option<Diagnostic> {
+    use crate::ir::Aggregation;
+    if c.operators.aggregation == Aggregation::Sum {
+        return None;
+    }
+    for (k, o) in c.outputs.iter().enumerate() {
+        if !o.defuzzifier.is_weighted() {
+            continue;
+        }
+        for t in 0..o.variable.terms.len() {
+            let spans: Vec<crate::Span> = c
+                .rules
+                .iter()
+                .flat_map(|r| &r.consequents)
+                .filter(|q| q.output.index() == k && q.term.index() == t && q.weight > 0.0)
+                .map(|q| q.span)
+                .collect();
+            if let [first, second, ..] = spans[..] {
+                return Some(
+                    Diagnostic::new(
+                        crate::Code::ImportUnsupported,
+                        format!(
+                            "weighted output `{}` concluding `{}` in {} rules under `ACCU : {}` cannot be expressed",
+                            o.variable.name,
+                            o.variable.terms[t].name,
+                            spans.len(),
+                            crate::formats::fz::aggregation(c.operators.aggregation).to_ascii_uppercase()
+                        ),
+                        second,
+                    )
+                    .with_primary("a second conclusion of the term")
+                    .with_label(first, "the first")
+                    .with_help("fuzzylite adds a COGS output's activations whatever the ACCU, and a .fz controller has one aggregation: put this output in a FUNCTION_BLOCK of its own, or use ACCU : SUM"),
+                );
+            }
+        }
+    }
+    None
+}
+
 /// Reads every function block of an FCL file: its controllers, or every error found (sorted
 /// by position; a syntax error stops the reading).
 pub fn read_with(
@@ -106,6 +150,7 @@ pub fn read_with(
             })
     }));
     errors.extend(crate::check::check(&controllers));
+    errors.extend(controllers.iter().filter_map(summed_singletons));
     if errors.is_empty() {
         Ok(controllers)
     } else {
