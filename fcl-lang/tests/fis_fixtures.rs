@@ -296,3 +296,70 @@ fn one_per_output(c: &fcl_lang::Controller) -> Vec<fcl_lang::Controller> {
         })
         .collect()
 }
+
+/// fuzzylite writes its own shapes into `.fis` files under names MATLAB does not have; they
+/// read as those shapes, and the writer uses the same names.
+#[test]
+fn fuzzylites_fis_names_read_as_its_shapes() {
+    use fcl_lang::ir::Shape;
+    let text = ONE_RULE
+        .replace(
+            "NumMFs=1\nMF1='any':'trapmf',[-1 0 1 2]",
+            "NumMFs=6\nMF1='r':'rampmf',[0 1]\nMF2='q':'rectmf',[0.2 0.4]\nMF3='c':'concavemf',[0.5 0.8]\nMF4='k':'cosinemf',[0.5 0.4]\nMF5='s':'spikemf',[0.5 0.2]\nMF6='d':'discretemf',[0 0 0.5 1 1 0]",
+        )
+        .replace("1, 1 (1) : 1", "1, 1 (1) : 1\n6, 1 (1) : 1")
+        .replace("NumRules=1", "NumRules=2");
+    let c = &fis::read(&SourceFile::new("fl.fis", text)).expect("reads")[0];
+    let shapes: Vec<&Shape> = c.inputs[0].terms.iter().map(|t| &t.shape).collect();
+    assert_eq!(
+        shapes[0],
+        &Shape::Ramp {
+            start: 0.0,
+            end: 1.0
+        }
+    );
+    assert_eq!(
+        shapes[1],
+        &Shape::Rectangle {
+            start: 0.2,
+            end: 0.4
+        }
+    );
+    assert_eq!(
+        shapes[2],
+        &Shape::Concave {
+            inflection: 0.5,
+            end: 0.8
+        }
+    );
+    assert_eq!(
+        shapes[3],
+        &Shape::Cosine {
+            center: 0.5,
+            width: 0.4
+        }
+    );
+    assert_eq!(
+        shapes[4],
+        &Shape::Spike {
+            center: 0.5,
+            width: 0.2
+        }
+    );
+    assert_eq!(
+        shapes[5],
+        &Shape::Points(vec![(0.0, 0.0), (0.5, 1.0), (1.0, 0.0)])
+    );
+    let written = fis::write(c).expect("writes");
+    assert!(written.contains("'q':'rectmf',[0.2 0.4]"), "{written}");
+}
+
+/// A system type other than mamdani and sugeno (fuzzylite's `hybrid`, `tsukamoto`) is one
+/// error: nothing after it is read on a guess.
+#[test]
+fn an_unknown_system_type_is_one_error() {
+    let text = ONE_RULE.replace("Type='mamdani'", "Type='hybrid'");
+    let errors = fis::read(&SourceFile::new("h.fis", text)).expect_err("refused");
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert!(errors[0].message.contains("`hybrid`"));
+}

@@ -114,8 +114,10 @@ pub(crate) fn merge_repeats(mut errors: Vec<Diagnostic>) -> Vec<Diagnostic> {
     let mut counts: Vec<usize> = Vec::new();
     for d in errors {
         let same = out.iter().position(|first| {
-            first.code == crate::diag::Code::ImportUnsupported
-                && d.code == first.code
+            matches!(
+                first.code,
+                crate::diag::Code::ImportUnsupported | crate::diag::Code::ImportSyntax
+            ) && d.code == first.code
                 && d.message == first.message
         });
         match same {

@@ -13,6 +13,7 @@ pub(super) fn read(file: &SourceFile) -> Result<Import, Vec<Diagnostic>> {
     let mut b = Builder {
         errors,
         notes: Vec::new(),
+        refused: Default::default(),
     };
     let system = sections.iter().find(|s| s.name.text == "System");
     let Some(system) = system else {
@@ -56,7 +57,8 @@ pub(super) fn read(file: &SourceFile) -> Result<Import, Vec<Diagnostic>> {
                 .with_primary("unknown type")
                 .with_help("a .fis system is `mamdani` or `sugeno`"),
             );
-            false
+            // Everything after depends on the type: one error, not one per output function.
+            return Err(b.errors);
         }
         None => false,
     };
@@ -306,6 +308,9 @@ impl Names {
 struct Builder {
     errors: Vec<Diagnostic>,
     notes: Vec<Note>,
+    /// Variables with a membership function already refused: a rule's index into them is
+    /// not reported again.
+    refused: std::collections::BTreeSet<String>,
 }
 
 impl Builder {
@@ -511,8 +516,11 @@ impl Builder {
         self.count(s, "NumMFs", mfs.len(), "membership functions");
         let mut terms: Vec<Term> = Vec::new();
         for (_, _, value) in mfs {
-            if let Some(t) = self.term(value, names, &terms, role, inputs, range) {
-                terms.push(t);
+            match self.term(value, names, &terms, role, inputs, range) {
+                Some(t) => terms.push(t),
+                None => {
+                    self.refused.insert(name.clone());
+                }
             }
         }
         Variable {
@@ -623,12 +631,34 @@ impl Builder {
             "trimf" | "gbellmf" => 3,
             "trapmf" | "gauss2mf" | "dsigmf" | "psigmf" | "pimf" => 4,
             "gaussmf" | "sigmf" | "smf" | "zmf" | "linsmf" | "linzmf" => 2,
+            // fuzzylite's own .fis names for its shapes.
+            "rampmf" | "rectmf" | "concavemf" | "cosinemf" | "spikemf" => 2,
+            "discretemf" if p.len() >= 2 && p.len().is_multiple_of(2) => p.len(),
             "constant" => 1,
             "linear" => inputs + 1,
             other => {
                 let known = [
-                    "trimf", "trapmf", "gaussmf", "gauss2mf", "gbellmf", "sigmf", "dsigmf",
-                    "psigmf", "smf", "zmf", "pimf", "linsmf", "linzmf", "constant", "linear",
+                    "trimf",
+                    "trapmf",
+                    "gaussmf",
+                    "gauss2mf",
+                    "gbellmf",
+                    "sigmf",
+                    "dsigmf",
+                    "psigmf",
+                    "smf",
+                    "zmf",
+                    "pimf",
+                    "linsmf",
+                    "linzmf",
+                    "constant",
+                    "linear",
+                    "rampmf",
+                    "rectmf",
+                    "concavemf",
+                    "cosinemf",
+                    "spikemf",
+                    "discretemf",
                 ];
                 let help = match did_you_mean(other, known.iter().copied()) {
                     Some(close) => format!(
@@ -752,6 +782,27 @@ impl Builder {
                 start: p[1],
                 end: p[0],
             },
+            "rampmf" => Shape::Ramp {
+                start: p[0],
+                end: p[1],
+            },
+            "rectmf" => Shape::Rectangle {
+                start: p[0],
+                end: p[1],
+            },
+            "concavemf" => Shape::Concave {
+                inflection: p[0],
+                end: p[1],
+            },
+            "cosinemf" => Shape::Cosine {
+                center: p[0],
+                width: p[1],
+            },
+            "spikemf" => Shape::Spike {
+                center: p[0],
+                width: p[1],
+            },
+            "discretemf" => Shape::Points(p.chunks(2).map(|xy| (xy[0], xy[1])).collect()),
             "constant" => Shape::Constant { value: p[0] },
             _ => Shape::Linear {
                 coefficients: p[..inputs].to_vec(),
@@ -949,6 +1000,9 @@ impl Builder {
         let magnitude = value.abs();
         let index = magnitude.trunc();
         let power = (100.0 * (magnitude - index)).round() / 10.0;
+        if self.refused.contains(&v.name) {
+            return None;
+        }
         if index < 1.0 || index as usize > v.terms.len() {
             self.error(
                 Diagnostic::new(

@@ -231,6 +231,15 @@ fn mf(
         Shape::Pi { a, b, c, d } => ("pimf", vec![a, b, c, d]),
         Shape::Ramp { start, end } if start < end => ("linsmf", vec![start, end]),
         Shape::Ramp { start, end } => ("linzmf", vec![end, start]),
+        // fuzzylite's names: MATLAB and the Octave toolkit have no such functions.
+        Shape::Rectangle { start, end } => ("rectmf", vec![start, end]),
+        Shape::Concave { inflection, end } => ("concavemf", vec![inflection, end]),
+        Shape::Cosine { center, width } => ("cosinemf", vec![center, width]),
+        Shape::Spike { center, width } => ("spikemf", vec![center, width]),
+        Shape::Points(points) => (
+            "discretemf",
+            points.iter().flat_map(|(x, y)| [*x, *y]).collect(),
+        ),
         Shape::Constant { value } => ("constant", vec![value]),
         // A weighted output's singleton is the value it stands for.
         Shape::Singleton { x } if weighted => ("constant", vec![x]),
