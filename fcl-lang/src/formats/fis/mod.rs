@@ -30,7 +30,10 @@
 //! `gaussmf [sigma c]` to `gauss(c, sigma)`, `gauss2mf` to `gauss2`, `gbellmf [a b c]` to
 //! `bell(c, a, b)`, `sigmf [a c]` to `sigmoid(c, a)`, `psigmf` to `psigmoid`, `smf`/`zmf`/`pimf`
 //! to `s`/`z`/`pi`, `linsmf`/`linzmf` to `ramp`, `constant` and `linear` (one coefficient per
-//! input, then the constant). `dsigmf` is `max(0, s1 - s2)` in MATLAB and `|s1 - s2|` in
+//! input, then the constant); fuzzylite's own exports add `rampmf`, `rectmf`, `concavemf`,
+//! `cosinemf`, `spikemf` and `discretemf` (its Ramp, Rectangle, Concave, Cosine, Spike and
+//! Discrete, parameters in its order), which the writer also uses for those shapes (MATLAB and
+//! the toolkit do not have them). `dsigmf` is `max(0, s1 - s2)` in MATLAB and `|s1 - s2|` in
 //! `dsigmoid`: it is read where the first sigmoid is the larger over the whole range (checked at
 //! 10,001 points) and refused elsewhere.
 //!
