@@ -106,6 +106,23 @@ pub fn read_any(file: &SourceFile) -> Result<Vec<Controller>, Vec<Diagnostic>> {
     read(file, Format::of(file))
 }
 
+/// A name as `.fz` can write it: other characters become `_`, a leading digit gets a `_`
+/// before it, a keyword one after it (`simple-dimmer` is `simple_dimmer`, `input` is `input_`).
+/// Deterministic, so a rule's reference maps the same way as the declaration it names.
+pub(crate) fn fz_name(raw: &str) -> String {
+    let mut name: String = raw
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    if !name.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
+        name.insert(0, '_');
+    }
+    if crate::parse::KEYWORDS.contains(&name.as_str()) {
+        name.push('_');
+    }
+    name
+}
+
 /// Errors sorted by position, with each construct refused in several places (a condition on
 /// an output in every rule that has one) reported once: the first place, the others as labels.
 pub(crate) fn merge_repeats(mut errors: Vec<Diagnostic>) -> Vec<Diagnostic> {

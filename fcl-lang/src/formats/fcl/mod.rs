@@ -84,17 +84,36 @@ pub fn read(file: &SourceFile) -> Result<Vec<Controller>, Vec<Diagnostic>> {
     read_with(file, &ReadOptions::default())
 }
 
-/// A COGS output concluding one term in several rules under a controller's `ACCU` other than
-/// SUM (another output's MAX, say): fuzzylite adds those activations whatever the ACCU, and a
-/// `.fz` controller has one aggregation, so reading it would change the answer (fuzzylite's
-/// hybrid tipper: tsTip 18.333 there, 15 with MAX). Refused, naming the rules.
-fn summed_singletons(c: &Controller) -> Option<Diagnostic> {
+/// The outputs of a function block that state no `ACCU` (in their DEFUZZIFY block or a
+/// RULEBLOCK).
+fn outputs_without_accu(fb: &parser::FunctionBlock) -> Vec<String> {
+    let accu = |settings: &[parser::Setting]| {
+        settings
+            .iter()
+            .any(|s| s.key.text.eq_ignore_ascii_case("ACCU"))
+    };
+    if fb.rule_blocks.iter().any(|rb| accu(&rb.settings)) {
+        return Vec::new();
+    }
+    fb.blocks
+        .iter()
+        .filter(|b| b.output && !accu(&b.settings))
+        .map(|b| b.name.text.clone())
+        .collect()
+}
+
+/// A COGS output without an `ACCU` of its own concluding one term in several rules, next to an
+/// output whose ACCU is not SUM: fuzzylite adds its activations (and jFuzzyLogic's default is
+/// SUM), but a `.fz` controller has one aggregation, and taking the other output's would change
+/// the answer (fuzzylite's hybrid tipper: tsTip 18.333 there, 15 with MAX). Refused, naming the
+/// rules.
+fn summed_singletons(c: &Controller, without_accu: &[String]) -> Option<Diagnostic> {
     use crate::ir::Aggregation;
     if c.operators.aggregation == Aggregation::Sum {
         return None;
     }
     for (k, o) in c.outputs.iter().enumerate() {
-        if !o.defuzzifier.is_weighted() {
+        if !o.defuzzifier.is_weighted() || !without_accu.contains(&o.variable.name) {
             continue;
         }
         for t in 0..o.variable.terms.len() {
@@ -150,7 +169,12 @@ pub fn read_with(
             })
     }));
     errors.extend(crate::check::check(&controllers));
-    errors.extend(controllers.iter().filter_map(summed_singletons));
+    let without_accu: Vec<String> = blocks.iter().flat_map(outputs_without_accu).collect();
+    errors.extend(
+        controllers
+            .iter()
+            .filter_map(|c| summed_singletons(c, &without_accu)),
+    );
     if errors.is_empty() {
         Ok(controllers)
     } else {

@@ -282,26 +282,23 @@ impl Builder {
         });
     }
 
-    /// A variable, term or engine name, checked to be a `.fz` name.
+    /// A variable, term or engine name as `.fz` writes it: mapped by
+    /// [`crate::formats::fz_name`] when it is not one, with a note.
     fn name(&mut self, n: Tok<'_>) -> Option<String> {
         if names::is_name(n.text) {
             return Some(n.text.to_string());
         }
+        let mapped = crate::formats::fz_name(n.text);
         let why = if names::is_keyword(n.text) {
             "is a keyword of .fz"
         } else {
-            "is not a .fz name (letters, digits and `_`, not starting with a digit)"
+            "is not a .fz name"
         };
-        self.error(
-            Diagnostic::new(
-                Code::ImportUnsupported,
-                format!("the name `{}` {why}", n.text),
-                n.span,
-            )
-            .with_primary("rename it")
-            .with_help("rename it in the FLL file; names are kept as they are"),
+        self.note(
+            n.span,
+            format!("the name `{}` {why}: read as `{mapped}`", n.text),
         );
-        None
+        Some(mapped)
     }
 
     pub(super) fn flag(&mut self, value: Tok<'_>) -> Option<bool> {

@@ -8,6 +8,7 @@
 use super::lex::Tok;
 use super::number;
 use crate::diag::{did_you_mean, Code, Diagnostic};
+use crate::formats::fz_name;
 use crate::ir::{Consequent, Expr, Hedge, InputId, Output, OutputId, TermId, Variable};
 use crate::span::Span;
 
@@ -307,11 +308,15 @@ impl<'t> Parser<'t, '_> {
 
     fn input_term(&mut self, variable: Tok<'_>, term: Tok<'_>) -> Option<(InputId, TermId)> {
         let scope = self.scope;
-        let Some(index) = scope.inputs.iter().position(|v| v.name == variable.text) else {
+        let Some(index) = scope
+            .inputs
+            .iter()
+            .position(|v| v.name == fz_name(variable.text))
+        else {
             let d = if scope
                 .outputs
                 .iter()
-                .any(|o| o.variable.name == variable.text)
+                .any(|o| o.variable.name == fz_name(variable.text))
             {
                 Diagnostic::new(
                     Code::ImportUnsupported,
@@ -354,7 +359,7 @@ impl<'t> Parser<'t, '_> {
     }
 
     fn term(&mut self, v: &Variable, term: Tok<'_>) -> Option<TermId> {
-        if let Some(id) = v.term(term.text) {
+        if let Some(id) = v.term(&fz_name(term.text)) {
             return Some(id);
         }
         let d = Diagnostic::new(
@@ -418,9 +423,13 @@ impl<'t> Parser<'t, '_> {
         let Some(index) = scope
             .outputs
             .iter()
-            .position(|o| o.variable.name == variable.text)
+            .position(|o| o.variable.name == fz_name(variable.text))
         else {
-            let d = if scope.inputs.iter().any(|v| v.name == variable.text) {
+            let d = if scope
+                .inputs
+                .iter()
+                .any(|v| v.name == fz_name(variable.text))
+            {
                 Diagnostic::new(
                     Code::WrongRole,
                     format!("`{}` is an input, not an output", variable.text),
