@@ -402,3 +402,30 @@ fn a_cogs_output_does_not_take_another_outputs_accu() {
     // generous 0.5 x asum(1, 0.5) = 0.5: (5 x 0.5 + 25 x 0.5) / 1 = 15.
     assert!((y[1] - 15.0).abs() < 1e-12, "{y:?}");
 }
+
+/// Names `.fz` cannot write (keywords here) are renamed with one note each, so that the
+/// imported controller can be written as `.fz` and compiled again.
+#[test]
+fn keyword_names_are_renamed_with_a_note() {
+    let text = "FUNCTION_BLOCK t
+        VAR_INPUT input : REAL; END_VAR
+        VAR_OUTPUT output : REAL; END_VAR
+        FUZZIFY input RANGE := (0 .. 1); TERM table := TRIAN 0 0 1; TERM b := TRIAN 0 1 1; END_FUZZIFY
+        DEFUZZIFY output RANGE := (0 .. 1); TERM lo := TRIAN 0 0 1; TERM hi := TRIAN 0 1 1;
+            METHOD : COG; ACCU : MAX; DEFAULT := 0; END_DEFUZZIFY
+        RULEBLOCK r AND : MIN; ACT : MIN;
+            RULE 1 : IF input IS table THEN output IS hi;
+        END_RULEBLOCK
+        END_FUNCTION_BLOCK";
+    let import = fcl::read_with_notes(&SourceFile::new("kw.fcl", text)).expect("reads");
+    assert_eq!(import.notes.len(), 3, "{:?}", import.notes);
+    let c = &import.controllers[0];
+    assert_eq!(c.inputs[0].name, "input_");
+    assert_eq!(c.inputs[0].terms[0].name, "table_");
+    let fz = fcl_lang::formats::fz::write_all(&import.controllers);
+    let again = compile(&SourceFile::new("kw.fz", fz.as_str())).expect("the .fz compiles");
+    assert_eq!(
+        Engine::new(&again[0]).eval(&[0.25]),
+        Engine::new(c).eval(&[0.25])
+    );
+}

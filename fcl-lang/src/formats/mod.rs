@@ -12,7 +12,7 @@ pub mod fll;
 pub mod fz;
 
 use crate::diag::{Rendered, Severity};
-use crate::ir::{Consequent, Controller, Rule};
+use crate::ir::{Consequent, Controller, Rule, Variable};
 use crate::span::Span;
 use crate::{Diagnostic, SourceFile};
 
@@ -32,7 +32,7 @@ pub struct Note {
     pub span: Span,
     /// What differs.
     pub message: String,
-    /// The format the note is about, `fll` or `fis` (its code when rendered).
+    /// The format the note is about, `fll`, `fcl` or `fis` (its code when rendered).
     pub format: &'static str,
 }
 
@@ -46,6 +46,7 @@ impl Note {
             span: self.span,
             primary_label: match self.format {
                 "fis" => "MATLAB means something else here",
+                "fcl" => "renamed here",
                 _ => "fuzzylite means something else here",
             },
             labels: &[],
@@ -121,6 +122,48 @@ pub(crate) fn fz_name(raw: &str) -> String {
         name.push('_');
     }
     name
+}
+
+/// Renames what `.fz` cannot write in an imported controller (a keyword such as `input`, a
+/// `-`) with [`fz_name`], unique among its siblings, and says so in one note per rename. Rules
+/// refer to ids, so their meaning is untouched.
+pub(crate) fn rename_for_fz(c: &mut Controller, format: &'static str) -> Vec<Note> {
+    let mut notes = Vec::new();
+    let mut rename = |name: &mut String, span: Span, taken: &[String], what: &str| {
+        if fll::is_fz_name(name) {
+            return;
+        }
+        let base = fz_name(name);
+        let mut mapped = base.clone();
+        let mut k = 2;
+        while taken.contains(&mapped) {
+            mapped = format!("{base}_{k}");
+            k += 1;
+        }
+        notes.push(Note {
+            span,
+            message: format!("the {what} name `{name}` is not a .fz name: read as `{mapped}`"),
+            format,
+        });
+        *name = mapped;
+    };
+    rename(&mut c.name, c.name_span, &[], "controller");
+    let mut variables: Vec<&mut Variable> = c
+        .inputs
+        .iter_mut()
+        .chain(c.outputs.iter_mut().map(|o| &mut o.variable))
+        .collect();
+    let mut taken: Vec<String> = variables.iter().map(|v| v.name.clone()).collect();
+    for (i, v) in variables.iter_mut().enumerate() {
+        rename(&mut v.name, v.name_span, &taken, "variable");
+        taken[i] = v.name.clone();
+        let mut terms: Vec<String> = v.terms.iter().map(|t| t.name.clone()).collect();
+        for (j, t) in v.terms.iter_mut().enumerate() {
+            rename(&mut t.name, t.name_span, &terms, "term");
+            terms[j] = t.name.clone();
+        }
+    }
+    notes
 }
 
 /// Errors sorted by position, with each construct refused in several places (a condition on

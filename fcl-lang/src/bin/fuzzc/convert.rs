@@ -161,8 +161,9 @@ fn convert(args: &Args) -> Result<(), ExitCode> {
 fn import(file: &SourceFile, from: Format) -> Result<Vec<Controller>, ExitCode> {
     let result = match from {
         Format::Fz => compile(file),
-        Format::Fll | Format::Fis => match from {
+        Format::Fll | Format::Fis | Format::Fcl => match from {
             Format::Fll => fll::read_with_notes(file),
+            Format::Fcl => fcl::read_with_notes(file),
             _ => fis::read_with_notes(file),
         }
         .map(|import| {
@@ -176,7 +177,6 @@ fn import(file: &SourceFile, from: Format) -> Result<Vec<Controller>, ExitCode> 
             crate::common::flush_stderr(&mut stderr);
             import.controllers
         }),
-        Format::Fcl => fcl::read(file),
     };
     result.map_err(|diagnostics| {
         report(file, &diagnostics);

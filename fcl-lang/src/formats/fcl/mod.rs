@@ -153,6 +153,19 @@ pub fn read_with(
     file: &SourceFile,
     options: &ReadOptions,
 ) -> Result<Vec<Controller>, Vec<Diagnostic>> {
+    read_with_notes_and(file, options).map(|import| import.controllers)
+}
+
+/// Reads an FCL file with the notes on what was renamed (names `.fz` cannot write, such as
+/// a variable called `input`).
+pub fn read_with_notes(file: &SourceFile) -> Result<crate::formats::Import, Vec<Diagnostic>> {
+    read_with_notes_and(file, &ReadOptions::default())
+}
+
+fn read_with_notes_and(
+    file: &SourceFile,
+    options: &ReadOptions,
+) -> Result<crate::formats::Import, Vec<Diagnostic>> {
     let tokens = lexer::lex(&file.text).map_err(|d| vec![d])?;
     let (blocks, mut errors) = parser::parse(&tokens, options.mixed_and_or).map_err(|d| vec![d])?;
     let (syntax, build_errors, failed) = build::build(&blocks, &fallback_name(&file.name), options);
@@ -176,7 +189,12 @@ pub fn read_with(
             .filter_map(|c| summed_singletons(c, &without_accu)),
     );
     if errors.is_empty() {
-        Ok(controllers)
+        let mut controllers = controllers;
+        let mut notes = Vec::new();
+        for c in &mut controllers {
+            notes.extend(crate::formats::rename_for_fz(c, "fcl"));
+        }
+        Ok(crate::formats::Import { controllers, notes })
     } else {
         errors.dedup();
         Err(crate::formats::merge_repeats(errors))

@@ -82,6 +82,11 @@ fn number(text: &str) -> Option<f64> {
     }
 }
 
+/// Whether `name` is a `.fz` name (letters, digits and `_`, not first a digit, no keyword).
+pub(crate) fn is_fz_name(name: &str) -> bool {
+    names::is_name(name)
+}
+
 /// Names valid in `.fz`.
 mod names {
     /// Whether `name` is a `.fz` name: letters, digits and `_`, not first a digit, not a keyword.
