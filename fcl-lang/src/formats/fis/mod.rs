@@ -58,6 +58,26 @@ use crate::span::SourceFile;
 pub use super::{Import, Note};
 pub use write::{write, ExportError};
 
+/// Whether a `dsigmoid` has its second sigmoid above the first somewhere in `range` (checked
+/// at 10,001 points), where MATLAB's `dsigmf` (`max(0, s1 - s2)`) and `dsigmoid`
+/// (`|s1 - s2|`) part.
+fn dsigmf_goes_negative(shape: &crate::ir::Shape, range: crate::ir::Range) -> bool {
+    let crate::ir::Shape::DSigmoid {
+        left,
+        rising,
+        falling,
+        right,
+    } = *shape
+    else {
+        return false;
+    };
+    let sigmoid = |x: f64, c: f64, a: f64| 1.0 / (1.0 + (-a * (x - c)).exp());
+    (0..=10_000).any(|i| {
+        let x = range.lo + range.width() * f64::from(i) / 10_000.0;
+        sigmoid(x, left, rising) < sigmoid(x, right, falling)
+    })
+}
+
 /// MATLAB's number of samples of a mamdani output (`evalfis`'s default).
 pub const SAMPLES: u32 = 101;
 

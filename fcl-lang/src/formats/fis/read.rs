@@ -274,17 +274,7 @@ struct Names {
 impl Names {
     /// `raw` as a `.fz` name, unique among `taken`.
     fn unique(&mut self, raw: Tok<'_>, what: &str, taken: &[String]) -> String {
-        let mut name: String = raw
-            .text
-            .chars()
-            .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
-            .collect();
-        if !name.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
-            name.insert(0, '_');
-        }
-        if crate::parse::KEYWORDS.contains(&name.as_str()) {
-            name.push('_');
-        }
+        let mut name = crate::formats::fz_name(raw.text);
         let base = name.clone();
         let mut k = 2;
         while taken.contains(&name) {
@@ -741,12 +731,7 @@ impl Builder {
                 };
                 // MATLAB and Octave take max(0, s1 - s2), ours |s1 - s2|: the same wherever the
                 // first sigmoid is the larger.
-                let sig = |x: f64, c: f64, a: f64| 1.0 / (1.0 + (-a * (x - c)).exp());
-                let crosses = (0..=10_000).any(|i| {
-                    let x = range.lo + range.width() * f64::from(i) / 10_000.0;
-                    sig(x, p[1], p[0]) < sig(x, p[3], p[2])
-                });
-                if crosses {
+                if super::dsigmf_goes_negative(&shape, range) {
                     self.error(
                         Diagnostic::new(
                             Code::ImportUnsupported,

@@ -213,12 +213,7 @@ fn mf(
             falling,
             right,
         } => {
-            let sig = |x: f64, c: f64, a: f64| 1.0 / (1.0 + (-a * (x - c)).exp());
-            let crosses = (0..=10_000).any(|i| {
-                let x = v.range.lo + v.range.width() * f64::from(i) / 10_000.0;
-                sig(x, left, rising) < sig(x, right, falling)
-            });
-            if crosses {
+            if super::dsigmf_goes_negative(&t.shape, v.range) {
                 return fail(
                     format!("term `{}`: MATLAB's dsigmf is max(0, s1 - s2), not |s1 - s2|, and the second sigmoid is the larger somewhere in the range", t.name),
                     Some(t.shape_span),
