@@ -123,3 +123,53 @@ RuleBlock: r
     );
     assert_eq!(errors[0].labels.len(), 2);
 }
+
+/// fuzzylite carries a conclusion's hedges on to the later conclusions of its rule: the reader
+/// reads them so (with a note), and the writer splits a rule whose earlier conclusion is hedged,
+/// so that the file means in fuzzylite what the `.fz` says.
+#[test]
+fn hedged_conclusions_survive_fll_both_ways() {
+    let fz = "controller h {
+        input x in [0, 1] { lo = ramp(1, 0)  hi = ramp(0, 1) }
+        output y in [0, 1] { a = triangle(0, 0.5, 1)  resolution = 100 }
+        output z in [0, 1] { b = triangle(0, 0.5, 1)  resolution = 100 }
+        rules { if x is lo then y is very a, z is b }
+    }";
+    let c = fcl_lang::compile(&SourceFile::new("h.fz", fz)).expect("compiles");
+    let text = fll::write(&c[0]).expect("writes");
+    assert_eq!(text.matches("rule:").count(), 2, "{text}");
+    let back = fll::read(&SourceFile::new("h.fll", text)).expect("reads");
+    let hedges = |c: &fcl_lang::Controller| -> Vec<Vec<fcl_lang::ir::Hedge>> {
+        c.rules
+            .iter()
+            .flat_map(|r| r.consequents.iter().map(|q| q.hedges.clone()))
+            .collect()
+    };
+    assert_eq!(hedges(&back[0]), hedges(&c[0]));
+    // Read as fuzzylite means it: `z` carries `very` from `y`.
+    let carried = "Engine: h
+InputVariable: x
+  range: 0 1
+  term: lo Ramp 1 0
+OutputVariable: y
+  range: 0 1
+  aggregation: Maximum
+  defuzzifier: Centroid 100
+  term: a Triangle 0 0.5 1
+OutputVariable: z
+  range: 0 1
+  aggregation: Maximum
+  defuzzifier: Centroid 100
+  term: b Triangle 0 0.5 1
+RuleBlock: r
+  implication: Minimum
+  rule: if x is lo then y is very a and z is b
+";
+    let import = fll::read_with_notes(&SourceFile::new("c.fll", carried)).expect("reads");
+    let q = &import.controllers[0].rules[0].consequents;
+    assert_eq!(q[1].hedges, vec![fcl_lang::ir::Hedge::Very]);
+    assert!(import
+        .notes
+        .iter()
+        .any(|n| n.message.contains("carries the hedges")));
+}
