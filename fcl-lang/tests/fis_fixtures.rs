@@ -189,6 +189,7 @@ fn shipped_controllers_survive_fis_or_say_why_not() {
         .filter(|p| p.extension().is_some_and(|e| e == "fz"))
         .collect();
     paths.push(root.join("tests/fz/coverage.fz"));
+    paths.push(root.join("tests/fz/sampled_grids.fz"));
     paths.sort();
     let (mut written, mut refused) = (0, 0);
     for path in paths {

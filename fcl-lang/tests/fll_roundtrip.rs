@@ -107,6 +107,7 @@ fn shipped() -> Vec<(String, Controller)> {
         .filter(|p| p.extension().is_some_and(|e| e == "fz"))
         .collect();
     paths.push(root.join("tests/fz/coverage.fz"));
+    paths.push(root.join("tests/fz/sampled_grids.fz"));
     paths.sort();
     let mut out = Vec::new();
     for p in paths {
