@@ -5,7 +5,7 @@
 //! and defuzzified by summation. Agreement: 1e-6 x range for centroid and bisector; for the
 //! maximum defuzzifiers one sample spacing (1e-6 x range), the resolution of the reference itself.
 
-mod common;
+use crate::common;
 
 use common::{Reference, Sampled};
 use fcl_lang::{compile, Engine, SourceFile};

@@ -1,6 +1,6 @@
 //! The engine against hand-derived values and a 10^7-sample reference for piecewise-linear sets.
 
-mod common;
+use crate::common;
 
 use common::{Reference, Sampled};
 use fcl_lang::{compile, Controller, Engine, SourceFile};

@@ -1,8 +1,7 @@
 //! FCL reader, one small file per dialect in `tests/fcl/`: each is read and compared with the
 //! `.fz` text that means the same (IR equal modulo spans), or its mapped defaults are checked.
 
-#[path = "fcl/support.rs"]
-mod support;
+use crate::support;
 
 use fcl_lang::formats::fcl::{self, MixedAndOr, ReadOptions};
 use fcl_lang::ir::*;

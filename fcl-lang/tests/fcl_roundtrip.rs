@@ -4,8 +4,7 @@
 //! they have no name for as point lists, `constant(v)` as `v`). Also writer snapshots for
 //! tipper and pd in every dialect.
 
-#[path = "fcl/support.rs"]
-mod support;
+use crate::support;
 
 use fcl_lang::formats::fcl::{self, as_points, Dialect};
 use fcl_lang::ir::*;

@@ -8,8 +8,7 @@
 //! Budget: 120 cases per property, 360 inputs per reader (under 20 s in the test profile on an
 //! idle 2-core machine); the long run is `scripts/fuzz-readers`.
 
-#[path = "fuzz_support/mod.rs"]
-mod fuzz_support;
+use crate::fuzz_support;
 
 use fuzz_support::{exercise, mutate, seeds, soup, Reader, Rng};
 use proptest::prelude::*;
