@@ -21,7 +21,7 @@ pub enum Code {
     UnknownVariable,
     /// FZE0105: a name that is not a term of the variable.
     UnknownTerm,
-    /// FZE0106: an output used as an input or the other way round.
+    /// FZE0106: an input concluded, or an output where only inputs go (a table, `linear`).
     WrongRole,
     /// FZE0107: a shape name the language does not know.
     UnknownShape,

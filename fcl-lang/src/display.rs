@@ -1,6 +1,6 @@
 //! Rules written back as `.fz` text from the IR, for traces and messages.
 
-use crate::ir::{Controller, Expr, Hedge, Rule};
+use crate::ir::{Controller, Expr, Hedge, Rule, Variable};
 
 /// The one number format of messages and written files: Rust's shortest round-trip form, with
 /// an exponent for magnitudes from 1e16 up or below 1e-5 (`1e308`, not 309 digits), which the
@@ -52,6 +52,14 @@ pub fn rule_text(controller: &Controller, rule: &Rule) -> String {
     )
 }
 
+/// `variable is [hedges] term`.
+fn proposition_text(variable: &Variable, hedges: &[Hedge], term: usize) -> String {
+    let mut words = vec![variable.name.clone(), "is".to_string()];
+    words.extend(hedges.iter().map(|h| hedge_word(*h).to_string()));
+    words.push(variable.terms[term].name.clone());
+    words.join(" ")
+}
+
 /// A condition as `.fz` text, with parentheses only where `or` sits inside `and`.
 pub fn expr_text(controller: &Controller, expr: &Expr) -> String {
     match expr {
@@ -60,13 +68,17 @@ pub fn expr_text(controller: &Controller, expr: &Expr) -> String {
             hedges,
             term,
             ..
-        } => {
-            let variable = &controller.inputs[input.index()];
-            let mut words = vec![variable.name.clone(), "is".to_string()];
-            words.extend(hedges.iter().map(|h| hedge_word(*h).to_string()));
-            words.push(variable.terms[term.index()].name.clone());
-            words.join(" ")
-        }
+        } => proposition_text(&controller.inputs[input.index()], hedges, term.index()),
+        Expr::Concluded {
+            output,
+            hedges,
+            term,
+            ..
+        } => proposition_text(
+            &controller.outputs[output.index()].variable,
+            hedges,
+            term.index(),
+        ),
         Expr::And(items, _) => items
             .iter()
             .map(|e| match e {

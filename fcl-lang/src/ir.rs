@@ -56,6 +56,11 @@ pub struct Controller {
 }
 
 impl Controller {
+    /// Whether a rule's condition reads an output (rules chained in fuzzylite's order).
+    pub fn reads_outputs(&self) -> bool {
+        self.rules.iter().any(|r| r.antecedent.reads_outputs())
+    }
+
     /// The input with this name.
     pub fn input(&self, name: &str) -> Option<InputId> {
         self.inputs
@@ -596,6 +601,20 @@ pub enum Expr {
         /// Where the proposition was written.
         span: Span,
     },
+    /// `output is [hedges] term` in a condition: the degree to which the rules before this one
+    /// concluded that term (their activations aggregated with the controller's aggregation),
+    /// 0 when none did. This is fuzzylite's order: rules fire one after another, and a rule
+    /// reads what the rules above it have concluded so far.
+    Concluded {
+        /// The output read.
+        output: OutputId,
+        /// Hedges outermost first, as for an input.
+        hedges: Vec<Hedge>,
+        /// The term of that output.
+        term: TermId,
+        /// Where the proposition was written.
+        span: Span,
+    },
     /// Conjunction of two or more operands, folded left with the controller's t-norm.
     And(Vec<Expr>, Span),
     /// Disjunction of two or more operands, folded left with the controller's s-norm.
@@ -608,9 +627,21 @@ impl Expr {
     /// Where the expression was written.
     pub fn span(&self) -> Span {
         match self {
-            Expr::Is { span, .. } | Expr::And(_, span) | Expr::Or(_, span) | Expr::Not(_, span) => {
-                *span
-            }
+            Expr::Is { span, .. }
+            | Expr::Concluded { span, .. }
+            | Expr::And(_, span)
+            | Expr::Or(_, span)
+            | Expr::Not(_, span) => *span,
+        }
+    }
+
+    /// Whether the condition reads an output (an [`Expr::Concluded`] anywhere in it).
+    pub fn reads_outputs(&self) -> bool {
+        match self {
+            Expr::Is { .. } => false,
+            Expr::Concluded { .. } => true,
+            Expr::And(items, _) | Expr::Or(items, _) => items.iter().any(Expr::reads_outputs),
+            Expr::Not(inner, _) => inner.reads_outputs(),
         }
     }
 }

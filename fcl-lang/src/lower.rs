@@ -775,7 +775,9 @@ impl Lowerer<'_> {
                 var.span,
             )
             .with_primary("an output here")
-            .with_help("conditions and `linear` terms read inputs; outputs appear after `then`")
+            .with_help(
+                "rule tables and `linear` terms read inputs; a rule's condition may read an output",
+            )
         } else {
             self.unknown_variable(var, scope, "input")
         };
@@ -886,8 +888,20 @@ impl Lowerer<'_> {
                 term,
                 span,
             } => {
-                let (input, term) = self.proposition(variable, term, scope)?;
                 let hedges = hedges.iter().map(|(h, _)| hedge(*h)).collect();
+                // A condition on an output reads what the rules above concluded (chained rules).
+                if scope.input(&variable.text).is_none() {
+                    if let Some((output, v)) = scope.output(&variable.text) {
+                        let term = self.resolve_term(v, term, scope)?;
+                        return Some(Expr::Concluded {
+                            output,
+                            hedges,
+                            term,
+                            span: *span,
+                        });
+                    }
+                }
+                let (input, term) = self.proposition(variable, term, scope)?;
                 Expr::Is {
                     input,
                     hedges,

@@ -259,6 +259,7 @@ fn shipped_controllers_survive_fis_or_say_why_not() {
                         "concludes one term in several rules",
                         "dsigmf",
                         "a hedged conclusion .fis cannot write",
+                        "a condition on an output",
                     ];
                     assert!(
                         known.iter().any(|k| e.message.contains(k)),

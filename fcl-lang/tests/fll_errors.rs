@@ -89,7 +89,7 @@ fn differences_in_meaning_are_notes() {
 /// A construct refused in every rule that uses it is one error, the other places as labels.
 #[test]
 fn a_construct_refused_in_several_rules_is_one_error() {
-    let text = "Engine: chained
+    let text = "Engine: seldom
 InputVariable: x
   range: 0 1
   term: lo Ramp 1 0
@@ -110,11 +110,11 @@ RuleBlock: r
   conjunction: Minimum
   implication: Minimum
   rule: if x is lo then y is hi
-  rule: if y is lo then z is hi
-  rule: if y is hi then z is lo
-  rule: if x is hi and y is hi then z is hi
+  rule: if x is seldom lo then z is hi
+  rule: if x is seldom hi then z is lo
+  rule: if x is hi and x is seldom hi then z is hi
 ";
-    let errors = fll::read(&SourceFile::new("chained.fll", text)).expect_err("refused");
+    let errors = fll::read(&SourceFile::new("seldom.fll", text)).expect_err("refused");
     assert_eq!(errors.len(), 1, "{errors:#?}");
     assert!(
         errors[0].message.contains("(3 places)"),

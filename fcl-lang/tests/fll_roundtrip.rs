@@ -16,7 +16,7 @@ use proptest::prelude::*;
 
 fn strip_expr(e: &mut Expr) {
     match e {
-        Expr::Is { span, .. } => *span = Span::default(),
+        Expr::Is { span, .. } | Expr::Concluded { span, .. } => *span = Span::default(),
         Expr::And(items, span) | Expr::Or(items, span) => {
             *span = Span::default();
             items.iter_mut().for_each(strip_expr);

@@ -8,6 +8,7 @@ mod fuzz_support;
 #[path = "fcl/support.rs"]
 mod support;
 
+mod chained;
 #[cfg(feature = "cli")]
 mod cli;
 #[cfg(feature = "cli")]

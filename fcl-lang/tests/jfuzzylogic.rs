@@ -7,7 +7,7 @@
 //! `junit_tipper.txt`. Beside the exact engine, the test recomputes jFuzzyLogic's own sampled
 //! centroid (1000 left ends `min + i * step`, `x += step`) from the same IR, to show that what
 //! remains between the two is that sampling and nothing else.
-//! `cargo test -p fcl-lang --test jfuzzylogic -- --nocapture` prints the table.
+//! `cargo test -p fcl-lang --test integration jfuzzylogic:: -- --nocapture` prints the table.
 
 use std::path::PathBuf;
 

@@ -211,3 +211,4 @@ differential!(hedged_conclusions: "fz/coverage.fz" :: hedged_conclusions);
 differential!(valley: "fz/coverage.fz" :: valley);
 differential!(valley_f32: "fz/coverage.fz" :: valley, f32);
 differential!(fll_shapes: "fz/fll_shapes.fz" :: fll_shapes);
+differential!(chained: "fz/coverage.fz" :: chained);

@@ -281,3 +281,4 @@ lanes!(sampled_min_sum: "fz/coverage.fz" :: sampled_min_sum, wide only);
 lanes!(valley: "fz/coverage.fz" :: valley, wide only);
 lanes!(valley_f32: "fz/coverage.fz" :: valley, f32, wide only);
 lanes!(fll_shapes: "fz/fll_shapes.fz" :: fll_shapes, wide only);
+lanes!(chained: "fz/coverage.fz" :: chained, wide only);

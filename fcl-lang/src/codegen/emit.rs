@@ -4,7 +4,10 @@ use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
 use super::{CodegenError, Float};
-use crate::ir::{Aggregation, Controller, Expr, Hedge, Implication, Output, SNorm, Shape, TNorm};
+use crate::ir::{
+    Aggregation, Consequent, Controller, Expr, Hedge, Implication, Operators, Output, SNorm, Shape,
+    TNorm,
+};
 
 /// Values per scratch array: small enough for LLVM to keep every slot in a register.
 pub(super) const SLOTS_PER_ARRAY: usize = 256;
@@ -179,29 +182,52 @@ impl Emitter {
             }
             memberships.push(terms);
         }
+        let chained = c.reads_outputs();
+        // Chained rules: each output term's activation so far (`None`: 0), and each
+        // conclusion's activation computed where its rule fires, before the rules below read it.
+        let mut concluded: Vec<Vec<Option<Slot>>> = c
+            .outputs
+            .iter()
+            .map(|o| vec![None; o.variable.terms.len()])
+            .collect();
+        let mut activations: Vec<Vec<Slot>> = Vec::new();
         let mut strengths = Vec::new();
         for r in &c.rules {
-            let s = self.expr(&r.antecedent, &memberships, c.operators.and, c.operators.or);
-            strengths.push(self.bind(s));
+            let s = self.expr(&r.antecedent, &memberships, &concluded, c.operators);
+            let s = self.bind(s);
+            if chained {
+                let mut rule_activations = Vec::new();
+                for q in &r.consequents {
+                    let degree = self.activation(q, &s);
+                    let slot = &mut concluded[q.output.index()][q.term.index()];
+                    let sum = match slot.take() {
+                        None => quote!(#degree),
+                        Some(so_far) => self.aggregate(
+                            c.operators.aggregation,
+                            &quote!(#so_far),
+                            &quote!(#degree),
+                        ),
+                    };
+                    *slot = Some(self.bind(sum));
+                    rule_activations.push(degree);
+                }
+                activations.push(rule_activations);
+            }
+            strengths.push(s);
         }
         let mut outputs = Vec::new();
         for (index, o) in c.outputs.iter().enumerate() {
             // Each conclusion for this output: (term index, activation).
             let mut conclusions = Vec::new();
-            for (r, s) in c.rules.iter().zip(&strengths) {
-                for q in r.consequents.iter().filter(|q| q.output.index() == index) {
-                    let degree = if q.weight == 1.0 {
-                        quote!(#s)
-                    } else {
-                        let w = self.lit(q.weight);
-                        quote!(#s * #w)
-                    };
-                    let mut degree = self.bind(degree);
-                    // Hedges on the activation, innermost (last written) first, as the engine.
-                    for h in q.hedges.iter().rev() {
-                        let hedged = self.hedge(*h, &degree);
-                        degree = self.bind(hedged);
+            for (k, (r, s)) in c.rules.iter().zip(&strengths).enumerate() {
+                for (j, q) in r.consequents.iter().enumerate() {
+                    if q.output.index() != index {
+                        continue;
                     }
+                    let degree = match activations.get(k) {
+                        Some(rule_activations) => rule_activations[j],
+                        None => self.activation(q, s),
+                    };
                     conclusions.push((q.term.index(), degree));
                 }
             }
@@ -218,7 +244,31 @@ impl Emitter {
         })
     }
 
-    fn expr(&mut self, e: &Expr, m: &[Vec<Slot>], and: TNorm, or: SNorm) -> TokenStream {
+    /// A conclusion's activation: its rule's strength times the weight, then its hedges,
+    /// innermost (last written) first, as the engine.
+    fn activation(&mut self, q: &Consequent, strength: &Slot) -> Slot {
+        let degree = if q.weight == 1.0 {
+            quote!(#strength)
+        } else {
+            let w = self.lit(q.weight);
+            quote!(#strength * #w)
+        };
+        let mut degree = self.bind(degree);
+        for h in q.hedges.iter().rev() {
+            let hedged = self.hedge(*h, &degree);
+            degree = self.bind(hedged);
+        }
+        degree
+    }
+
+    fn expr(
+        &mut self,
+        e: &Expr,
+        m: &[Vec<Slot>],
+        concluded: &[Vec<Option<Slot>>],
+        ops: Operators,
+    ) -> TokenStream {
+        let (and, or) = (ops.and, ops.or);
         match e {
             Expr::Is {
                 input,
@@ -234,14 +284,30 @@ impl Emitter {
                 }
                 value
             }
+            Expr::Concluded {
+                output,
+                hedges,
+                term,
+                ..
+            } => {
+                let mut value = match &concluded[output.index()][term.index()] {
+                    Some(so_far) => quote!(#so_far),
+                    None => self.lit(0.0),
+                };
+                for h in hedges.iter().rev() {
+                    let v = self.bind(value);
+                    value = self.hedge(*h, &v);
+                }
+                value
+            }
             Expr::And(items, _) | Expr::Or(items, _) => {
                 let is_and = matches!(e, Expr::And(..));
                 let mut acc = {
-                    let first = self.expr(&items[0], m, and, or);
+                    let first = self.expr(&items[0], m, concluded, ops);
                     self.bind(first)
                 };
                 for item in &items[1..] {
-                    let next = self.expr(item, m, and, or);
+                    let next = self.expr(item, m, concluded, ops);
                     let next = self.bind(next);
                     let combined = if is_and {
                         self.tnorm(and, &acc, &next)
@@ -253,7 +319,7 @@ impl Emitter {
                 quote!(#acc)
             }
             Expr::Not(inner, _) => {
-                let v = self.expr(inner, m, and, or);
+                let v = self.expr(inner, m, concluded, ops);
                 let one = self.lit(1.0);
                 quote!(#one - (#v))
             }

@@ -149,12 +149,6 @@ impl<'c> Engine<'c> {
                     .collect()
             })
             .collect();
-        let rule_strengths: Vec<f64> = c
-            .rules
-            .iter()
-            .map(|r| self.strength(&r.antecedent, &memberships))
-            .collect();
-
         let aggregation = c.operators.aggregation;
         let mut activations: Vec<Vec<Activation<'c>>> = vec![Vec::new(); c.outputs.len()];
         let mut term_activations: Vec<Vec<f64>> = c
@@ -162,7 +156,12 @@ impl<'c> Engine<'c> {
             .iter()
             .map(|o| vec![0.0; o.variable.terms.len()])
             .collect();
-        for (rule, strength) in c.rules.iter().zip(&rule_strengths) {
+        // Rule by rule in file order: a condition on an output reads what the rules above have
+        // concluded so far (`term_activations`), as fuzzylite's rule blocks do.
+        let mut rule_strengths = Vec::with_capacity(c.rules.len());
+        for rule in &c.rules {
+            let strength = degree(c, &rule.antecedent, &memberships, &term_activations);
+            rule_strengths.push(strength);
             for q in &rule.consequents {
                 // Hedges on a conclusion act on its activation, innermost (last written) first.
                 let degree = q
@@ -214,10 +213,6 @@ impl<'c> Engine<'c> {
             rule_strengths,
             term_activations,
         })
-    }
-
-    fn strength(&self, e: &Expr, memberships: &[Vec<f64>]) -> f64 {
-        degree(self.controller, e, memberships)
     }
 
     fn output(
@@ -360,9 +355,15 @@ fn weighted(o: &Output, term_weights: &[f64], inputs: &[f64]) -> Option<f64> {
     })
 }
 
-/// A condition's degree from every input term's membership (`memberships[input][term]`):
-/// hedges, then the controller's `and`, `or` and `not`.
-pub(crate) fn degree(controller: &Controller, e: &Expr, memberships: &[Vec<f64>]) -> f64 {
+/// A condition's degree from every input term's membership (`memberships[input][term]`) and
+/// every output term's activation so far (`concluded[output][term]`): hedges, then the
+/// controller's `and`, `or` and `not`.
+pub(crate) fn degree(
+    controller: &Controller,
+    e: &Expr,
+    memberships: &[Vec<f64>],
+    concluded: &[Vec<f64>],
+) -> f64 {
     let ops = controller.operators;
     match e {
         Expr::Is {
@@ -374,16 +375,25 @@ pub(crate) fn degree(controller: &Controller, e: &Expr, memberships: &[Vec<f64>]
             .iter()
             .rev()
             .fold(memberships[input.index()][term.index()], |m, h| h.apply(m)),
+        Expr::Concluded {
+            output,
+            hedges,
+            term,
+            ..
+        } => hedges
+            .iter()
+            .rev()
+            .fold(concluded[output.index()][term.index()], |m, h| h.apply(m)),
         Expr::And(items, _) => items
             .iter()
-            .map(|i| degree(controller, i, memberships))
+            .map(|i| degree(controller, i, memberships, concluded))
             .reduce(|a, b| ops.and.apply(a, b))
             .unwrap_or(0.0),
         Expr::Or(items, _) => items
             .iter()
-            .map(|i| degree(controller, i, memberships))
+            .map(|i| degree(controller, i, memberships, concluded))
             .reduce(|a, b| ops.or.apply(a, b))
             .unwrap_or(0.0),
-        Expr::Not(inner, _) => 1.0 - degree(controller, inner, memberships),
+        Expr::Not(inner, _) => 1.0 - degree(controller, inner, memberships, concluded),
     }
 }

@@ -213,7 +213,18 @@ pub fn condition(
             hedges,
             term,
             ..
-        } => proposition(controller, *input, hedges, *term, false),
+        } => proposition(&controller.inputs[input.index()], hedges, *term, false),
+        Expr::Concluded {
+            output,
+            hedges,
+            term,
+            ..
+        } => proposition(
+            &controller.outputs[output.index()].variable,
+            hedges,
+            *term,
+            false,
+        ),
         Expr::And(items, _) | Expr::Or(items, _) => {
             let is_and = matches!(e, Expr::And(..));
             let mut parts = Vec::with_capacity(items.len());
@@ -238,20 +249,27 @@ pub fn condition(
                     term,
                     ..
                 },
-            ) => proposition(controller, *input, hedges, *term, true),
+            ) => proposition(&controller.inputs[input.index()], hedges, *term, true),
+            (
+                true,
+                Expr::Concluded {
+                    output,
+                    hedges,
+                    term,
+                    ..
+                },
+            ) => proposition(
+                &controller.outputs[output.index()].variable,
+                hedges,
+                *term,
+                true,
+            ),
             (true, _) => return Err(*span),
         },
     })
 }
 
-fn proposition(
-    controller: &Controller,
-    input: InputId,
-    hedges: &[Hedge],
-    term: TermId,
-    negated: bool,
-) -> String {
-    let v = &controller.inputs[input.index()];
+fn proposition(v: &Variable, hedges: &[Hedge], term: TermId, negated: bool) -> String {
     let mut words = vec![v.name.as_str(), "is"];
     if negated {
         words.push("not");

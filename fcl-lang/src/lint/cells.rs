@@ -21,7 +21,6 @@ pub(crate) const PARTIAL: u8 = 2;
 /// Exactly 1.
 pub(crate) const ONE: u8 = 4;
 /// Any class.
-#[cfg(test)]
 pub(crate) const ANY: u8 = ZERO | PARTIAL | ONE;
 /// The classes in which a rule fires.
 pub(crate) const FIRES: u8 = PARTIAL | ONE;
@@ -249,6 +248,8 @@ pub(crate) fn strength(c: &Controller, e: &Expr, x: &[f64]) -> f64 {
                 .membership(x[input.index()]);
             hedges.iter().rev().fold(m, |m, h| h.apply(m))
         }
+        // The lints see chained rules flattened (`chain`); an output read is not reached.
+        Expr::Concluded { .. } => 0.0,
         Expr::And(items, _) => items
             .iter()
             .map(|i| strength(c, i, x))

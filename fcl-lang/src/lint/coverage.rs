@@ -13,7 +13,9 @@
 
 use std::collections::HashMap;
 
-use super::cells::{hedge_classes, negate, strength, Analysis, Cell, FIRES, ONE, PARTIAL, ZERO};
+use super::cells::{
+    hedge_classes, negate, strength, Analysis, Cell, ANY, FIRES, ONE, PARTIAL, ZERO,
+};
 use super::{exact, list, num, Lint, LintCode, RegionPart};
 use crate::ir::{Controller, Expr, SNorm, TNorm};
 
@@ -192,6 +194,7 @@ fn find_gaps(c: &Controller, a: &Analysis, rules: &[usize]) -> (Vec<GapBox>, usi
 pub(crate) fn mark_inputs(e: &Expr, mentioned: &mut [bool]) {
     match e {
         Expr::Is { input, .. } => mentioned[input.index()] = true,
+        Expr::Concluded { .. } => {}
         Expr::And(items, _) | Expr::Or(items, _) => {
             items.iter().for_each(|i| mark_inputs(i, mentioned))
         }
@@ -320,6 +323,8 @@ pub(crate) fn classes(c: &Controller, a: &Analysis, assign: &[Option<usize>], e:
             };
             hedge_classes(hedges, set)
         }
+        // Not reached (the lints see chained rules flattened); anything is possible.
+        Expr::Concluded { .. } => ANY,
         Expr::And(items, _) => fold(c, a, assign, items, |x, y| and_pair(c.operators.and, x, y)),
         Expr::Or(items, _) => fold(c, a, assign, items, |x, y| or_pair(c.operators.or, x, y)),
         Expr::Not(inner, _) => negate(classes(c, a, assign, inner)),

@@ -19,6 +19,7 @@
 
 mod allow;
 mod cells;
+mod chain;
 pub mod codes;
 mod coverage;
 pub mod explain;
@@ -464,17 +465,29 @@ pub fn lint_controller_with(
     options: &Options,
 ) -> Vec<Lint> {
     let mut found = Vec::new();
-    let analysis = cells::Analysis::new(controller);
-    let (coverage_lints, coverage) = coverage::lint(controller, &analysis);
-    found.extend(coverage_lints);
-    found.extend(weak::lint(
-        controller,
-        &coverage,
-        options.weak_below.unwrap_or(weak::DEFAULT_THRESHOLD),
-    ));
-    found.extend(partition::lint(controller, &analysis));
+    // Chained rules: the input-space lints see them flattened, or not at all (`chain`).
+    let flat = controller
+        .reads_outputs()
+        .then(|| chain::flatten(controller));
+    let analysed = match &flat {
+        None => Some(controller),
+        Some(flat) => flat.as_ref(),
+    };
+    if let Some(analysed) = analysed {
+        let analysis = cells::Analysis::new(analysed);
+        let (coverage_lints, coverage) = coverage::lint(analysed, &analysis);
+        found.extend(coverage_lints);
+        found.extend(weak::lint(
+            analysed,
+            &coverage,
+            options.weak_below.unwrap_or(weak::DEFAULT_THRESHOLD),
+        ));
+        found.extend(partition::lint(analysed, &analysis));
+    }
     found.extend(terms::lint(controller));
-    found.extend(rules::lint(controller));
+    if let Some(analysed) = analysed {
+        found.extend(rules::lint(analysed));
+    }
     found.extend(tables::lint(controller, syntax));
     found.extend(operators::lint(controller, syntax));
     for lint in &mut found {

@@ -111,6 +111,16 @@ fn nnf(e: &Expr, negated: bool, laws: Laws) -> Node {
             term,
             ..
         } => Node::Atom(proposition(input.index(), hedges, term.index(), negated)),
+        // An output read: an atom of its own, apart from every input's.
+        Expr::Concluded {
+            output,
+            hedges,
+            term,
+            ..
+        } => Node::Atom(format!(
+            "out{}",
+            proposition(output.index(), hedges, term.index(), negated)
+        )),
         Expr::Not(inner, _) => nnf_negated(inner, !negated, laws),
         Expr::And(items, _) => junction(items, negated, true, laws),
         Expr::Or(items, _) => junction(items, negated, false, laws),
@@ -120,7 +130,7 @@ fn nnf(e: &Expr, negated: bool, laws: Laws) -> Node {
 /// `inner` under an even (`negated == false`) or odd number of `not`s.
 fn nnf_negated(inner: &Expr, negated: bool, laws: Laws) -> Node {
     match inner {
-        Expr::Is { .. } | Expr::Not(..) => nnf(inner, negated, laws),
+        Expr::Is { .. } | Expr::Concluded { .. } | Expr::Not(..) => nnf(inner, negated, laws),
         _ if !negated => nnf(inner, false, laws),
         _ if laws.de_morgan => nnf(inner, true, laws),
         // Without De Morgan a negated junction stays one opaque atom.

@@ -253,6 +253,7 @@ fn clipped_centroid(v: &Variable, t: &Term) -> Option<f64> {
 fn mark(e: &Expr, used: &mut [Vec<bool>]) {
     match e {
         Expr::Is { input, term, .. } => used[input.index()][term.index()] = true,
+        Expr::Concluded { .. } => {}
         Expr::And(items, _) | Expr::Or(items, _) => items.iter().for_each(|i| mark(i, used)),
         Expr::Not(inner, _) => mark(inner, used),
     }

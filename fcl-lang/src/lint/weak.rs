@@ -180,7 +180,8 @@ fn decided(c: &Controller, rules: &[(usize, &Consequent)], x: &[f64]) -> f64 {
         .map(|&(r, q)| {
             activation(
                 q,
-                crate::engine::degree(c, &c.rules[r].antecedent, &memberships),
+                // The lints see chained rules flattened (`chain`): nothing is concluded yet.
+                crate::engine::degree(c, &c.rules[r].antecedent, &memberships, &[]),
             )
         })
         .fold(0.0, f64::max)

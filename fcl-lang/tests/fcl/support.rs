@@ -25,7 +25,7 @@ pub fn strip(c: &Controller) -> Controller {
     }
     fn expr(e: &mut Expr) {
         match e {
-            Expr::Is { span, .. } => *span = Span::default(),
+            Expr::Is { span, .. } | Expr::Concluded { span, .. } => *span = Span::default(),
             Expr::And(items, span) | Expr::Or(items, span) => {
                 *span = Span::default();
                 items.iter_mut().for_each(expr);

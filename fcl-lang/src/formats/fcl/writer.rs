@@ -410,6 +410,16 @@ impl Writer<'_> {
                     v.terms[term.index()].name
                 )
             }
+            Expr::Concluded { output, .. } => {
+                return Err(self.err(
+                    format!(
+                        "a condition on output `{}`",
+                        self.c.outputs[output.index()].variable.name
+                    ),
+                    format!("rule {number}"),
+                    "FCL conditions read inputs; FLL (`--to fll`) writes chained rules",
+                ))
+            }
             Expr::And(items, _) | Expr::Or(items, _) => {
                 let op = if matches!(e, Expr::And(..)) {
                     self.kw("AND")

@@ -28,6 +28,12 @@ fn name_of<T: PartialEq>(table: &[(&'static str, T)], value: &T) -> Option<&'sta
 
 /// The `.fis` text of a controller.
 pub fn write(c: &Controller) -> Result<String, ExportError> {
+    if let Some(r) = c.rules.iter().find(|r| r.antecedent.reads_outputs()) {
+        return fail(
+            "a condition on an output (a chained rule) .fis cannot write: its rules read inputs only".into(),
+            Some(r.antecedent.span()),
+        );
+    }
     let sugeno = c
         .outputs
         .first()
@@ -322,7 +328,7 @@ fn condition(c: &Controller, e: &Expr) -> Option<(Vec<String>, u8)> {
         Expr::And(parts, _) => (parts.as_slice(), 1),
         Expr::Or(parts, _) => (parts.as_slice(), 2),
         Expr::Is { .. } => (std::slice::from_ref(e), 1),
-        Expr::Not(..) => return None,
+        Expr::Not(..) | Expr::Concluded { .. } => return None,
     };
     let mut indices = vec!["0".to_string(); c.inputs.len()];
     for p in parts {

@@ -297,6 +297,22 @@ impl<'t> Parser<'t, '_> {
         }
         let term = self.name("a term")?;
         let span = variable.span.join(term.span);
+        // fuzzylite reads an output in a condition as the degree its term has been concluded
+        // by the rules above: `.fz`'s chained rules (`Expr::Concluded`).
+        let scope = self.scope;
+        if let Some(index) = scope
+            .outputs
+            .iter()
+            .position(|o| o.variable.name == fz_name(variable.text))
+        {
+            let term = self.term(&scope.outputs[index].variable, term)?;
+            return ok.then_some(Expr::Concluded {
+                output: OutputId(index as u32),
+                hedges,
+                term,
+                span,
+            });
+        }
         let (input, term) = self.input_term(variable, term)?;
         ok.then_some(Expr::Is {
             input,
@@ -313,24 +329,7 @@ impl<'t> Parser<'t, '_> {
             .iter()
             .position(|v| v.name == fz_name(variable.text))
         else {
-            let d = if scope
-                .outputs
-                .iter()
-                .any(|o| o.variable.name == fz_name(variable.text))
-            {
-                Diagnostic::new(
-                    Code::ImportUnsupported,
-                    format!(
-                        "a condition on output `{}` cannot be expressed",
-                        variable.text
-                    ),
-                    variable.span,
-                )
-                .with_primary("an output in a condition")
-                .with_help("`.fz` conditions read inputs only; chain two controllers instead")
-            } else {
-                self.unknown_variable(variable)
-            };
+            let d = self.unknown_variable(variable);
             self.errors.push(d);
             return None;
         };

@@ -131,11 +131,11 @@ pub fn write_with(controller: &Controller, options: WriteOptions) -> Result<Stri
 fn negated_group(e: &Expr) -> Option<Span> {
     match e {
         Expr::Not(inner, span) => match inner.as_ref() {
-            Expr::Is { .. } => None,
+            Expr::Is { .. } | Expr::Concluded { .. } => None,
             _ => Some(*span),
         },
         Expr::And(items, _) | Expr::Or(items, _) => items.iter().find_map(negated_group),
-        Expr::Is { .. } => None,
+        Expr::Is { .. } | Expr::Concluded { .. } => None,
     }
 }
 

@@ -1,0 +1,90 @@
+//! Chained rules (conditions on outputs) seen by the lints as conditions on inputs.
+//!
+//! A condition `y is t` on an output is the aggregate of the activations of `y is t` by the
+//! rules above it. When that aggregate is itself a condition on inputs (each of those rules
+//! concludes `y is t` at weight 1 without hedges, and the controller's `or` is the s-norm its
+//! aggregation folds with, or only one rule concludes it), the lints analyse the controller
+//! with the condition replaced by that `or` of the rules' conditions: the same firing strength
+//! at every point. Otherwise [`flatten`] gives up and the lints that reason over the input
+//! space skip the controller: a finding there could be false.
+
+use crate::ir::{Aggregation, Controller, Expr, SNorm};
+
+/// The controller with every condition on an output replaced by the same condition on the
+/// inputs, or `None` where the strengths would differ.
+pub(crate) fn flatten(c: &Controller) -> Option<Controller> {
+    let same_fold = matches!(
+        (c.operators.aggregation, c.operators.or),
+        (Aggregation::Max, SNorm::Max)
+            | (Aggregation::ProbSum, SNorm::ProbSum)
+            | (Aggregation::BoundedSum, SNorm::BoundedSum)
+            | (Aggregation::DrasticSum, SNorm::DrasticSum)
+            | (Aggregation::EinsteinSum, SNorm::EinsteinSum)
+            | (Aggregation::HamacherSum, SNorm::HamacherSum)
+            | (Aggregation::NilpotentMax, SNorm::NilpotentMax)
+    );
+    let mut flat = c.clone();
+    // concluded[output][term]: the flattened conditions of the rules above that conclude it.
+    let mut concluded: Vec<Vec<Vec<Expr>>> = c
+        .outputs
+        .iter()
+        .map(|o| vec![Vec::new(); o.variable.terms.len()])
+        .collect();
+    for rule in &mut flat.rules {
+        rule.antecedent = substitute(&rule.antecedent, &concluded, same_fold)?;
+        for q in &rule.consequents {
+            let plain = q.weight == 1.0 && q.hedges.is_empty();
+            let slot = &mut concluded[q.output.index()][q.term.index()];
+            // A weighted or hedged activation has no input condition of the same degree; a
+            // later reader of this term cannot be flattened (an empty marker says so).
+            if plain {
+                slot.push(rule.antecedent.clone());
+            } else {
+                slot.push(Expr::Or(Vec::new(), q.span));
+            }
+        }
+    }
+    Some(flat)
+}
+
+fn substitute(e: &Expr, concluded: &[Vec<Vec<Expr>>], same_fold: bool) -> Option<Expr> {
+    Some(match e {
+        Expr::Is { .. } => e.clone(),
+        Expr::Concluded {
+            output,
+            hedges,
+            term,
+            span,
+        } => {
+            let sources = &concluded[output.index()][term.index()];
+            let opaque = |x: &Expr| matches!(x, Expr::Or(items, _) if items.is_empty());
+            if sources.is_empty() || sources.iter().any(opaque) || !hedges.is_empty() {
+                return None;
+            }
+            if sources.len() == 1 {
+                sources[0].clone()
+            } else if same_fold {
+                Expr::Or(sources.clone(), *span)
+            } else {
+                return None;
+            }
+        }
+        Expr::And(items, span) => Expr::And(
+            items
+                .iter()
+                .map(|i| substitute(i, concluded, same_fold))
+                .collect::<Option<_>>()?,
+            *span,
+        ),
+        Expr::Or(items, span) => Expr::Or(
+            items
+                .iter()
+                .map(|i| substitute(i, concluded, same_fold))
+                .collect::<Option<_>>()?,
+            *span,
+        ),
+        Expr::Not(inner, span) => {
+            Expr::Not(Box::new(substitute(inner, concluded, same_fold)?), *span)
+        }
+    })
+}
