@@ -104,13 +104,15 @@ fn check_output(o: &Output, errors: &mut Vec<Diagnostic>) {
             .with_primary("a singleton")
             .with_help("use `defuzzify = weighted_average` for singleton outputs"),
             (Shape::Constant { .. } | Shape::Linear { .. } | Shape::Singleton { .. }, true) | (_, false) => continue,
+            // Tsukamoto: a monotonic term's value is where its membership equals its weight.
+            (shape, true) if shape.is_monotonic() => continue,
             (_, true) => Diagnostic::new(
                 Code::MamdaniWithWeightedDefuzzifier,
                 format!("term `{}` is a `{}`, but weighted defuzzifiers need a value per term", t.name, t.shape.keyword()),
                 t.shape_span,
             )
             .with_primary("a membership function")
-            .with_help("use `singleton(x)`, `constant(v)` or `linear(...)` terms, or an area defuzzifier such as `centroid`"),
+            .with_help("use `singleton(x)`, `constant(v)` or `linear(...)` terms, monotonic ones (`ramp`, `sigmoid`, `s`, `z`, `concave`: Tsukamoto), or an area defuzzifier such as `centroid`"),
         };
         errors.push(defuzz_label(d));
     }

@@ -26,6 +26,68 @@ fn gauss(x: f64, mean: f64, sigma: f64) -> f64 {
 }
 
 impl Shape {
+    /// Whether the shape is monotonic, so that a membership degree names one point: the terms
+    /// of a Tsukamoto output (`ramp`, `sigmoid`, `s`, `z`, `concave`).
+    pub fn is_monotonic(&self) -> bool {
+        matches!(
+            self,
+            Shape::Ramp { .. }
+                | Shape::Sigmoid { .. }
+                | Shape::S { .. }
+                | Shape::Z { .. }
+                | Shape::Concave { .. }
+        )
+    }
+
+    /// Tsukamoto's value of a monotonic term at activation `w` in `(0, 1]`: the point where its
+    /// membership is `w` (the inverse of [`Shape::membership`]; a sigmoid, which reaches 0 and
+    /// 1 only at infinity, gives the range's end there, as fuzzylite does). `None` for a shape
+    /// that is not monotonic.
+    pub fn tsukamoto(&self, w: f64, lo: f64, hi: f64) -> Option<f64> {
+        Some(match *self {
+            Shape::Ramp { start, end } => start + w * (end - start),
+            Shape::Sigmoid { inflection, slope } => {
+                if w >= 1.0 {
+                    if slope >= 0.0 {
+                        hi
+                    } else {
+                        lo
+                    }
+                } else if w <= 0.0 {
+                    if slope >= 0.0 {
+                        lo
+                    } else {
+                        hi
+                    }
+                } else {
+                    inflection - (1.0 / w - 1.0).ln() / slope
+                }
+            }
+            Shape::S { start, end } => {
+                if w <= 0.5 {
+                    start + (end - start) * (0.5 * w).sqrt()
+                } else {
+                    end - (end - start) * (0.5 * (1.0 - w)).sqrt()
+                }
+            }
+            Shape::Z { start, end } => {
+                if w >= 0.5 {
+                    start + (end - start) * (0.5 * (1.0 - w)).sqrt()
+                } else {
+                    end - (end - start) * (0.5 * w).sqrt()
+                }
+            }
+            Shape::Concave { inflection, end } => {
+                if inflection <= end {
+                    2.0 * end - inflection - (end - inflection) / w
+                } else {
+                    2.0 * end - inflection + (inflection - end) / w
+                }
+            }
+            _ => return None,
+        })
+    }
+
     /// The membership degree of `x` (which must not be NaN) in this shape.
     ///
     /// Sugeno terms (`constant`, `linear`) have no membership function and return 0.
@@ -400,5 +462,68 @@ mod tests {
             right: 1.0,
         };
         assert_eq!(d.membership(0.0), 1.0);
+    }
+
+    #[test]
+    fn tsukamoto_inverts_every_monotonic_shape() {
+        let shapes = [
+            Shape::Ramp {
+                start: 0.2,
+                end: 0.7,
+            },
+            Shape::Ramp {
+                start: 0.9,
+                end: 0.1,
+            },
+            Shape::Sigmoid {
+                inflection: 0.4,
+                slope: 12.0,
+            },
+            Shape::Sigmoid {
+                inflection: 0.6,
+                slope: -8.0,
+            },
+            Shape::S {
+                start: 0.1,
+                end: 0.8,
+            },
+            Shape::Z {
+                start: 0.2,
+                end: 0.9,
+            },
+            Shape::Concave {
+                inflection: 0.3,
+                end: 0.6,
+            },
+            Shape::Concave {
+                inflection: 0.7,
+                end: 0.4,
+            },
+        ];
+        for shape in shapes {
+            assert!(shape.is_monotonic());
+            for k in 1..100 {
+                let w = k as f64 / 100.0;
+                let x = shape.tsukamoto(w, 0.0, 1.0).unwrap();
+                let back = shape.membership(x);
+                assert!(
+                    (back - w).abs() < 1e-12,
+                    "{shape:?} at {w}: x = {x}, membership {back}"
+                );
+            }
+        }
+        let rising = Shape::Sigmoid {
+            inflection: 0.5,
+            slope: 10.0,
+        };
+        assert_eq!(rising.tsukamoto(1.0, -2.0, 3.0), Some(3.0));
+        assert_eq!(rising.tsukamoto(0.0, -2.0, 3.0), Some(-2.0));
+        let triangle = Shape::Triangle {
+            a: 0.0,
+            b: 0.5,
+            c: 1.0,
+        };
+        assert!(!triangle.is_monotonic());
+        assert_eq!(triangle.tsukamoto(0.5, 0.0, 1.0), None);
     }
 }

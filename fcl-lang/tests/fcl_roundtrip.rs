@@ -313,8 +313,10 @@ fn controller() -> impl Strategy<Value = Controller> {
             let mut weighted = None;
             if let Some(terms) = sugeno {
                 let (lo, w) = (output.range.lo, output.range.width());
+                // Every term of the output is a Sugeno one (the list repeats as needed).
+                let terms: Vec<_> = terms.iter().cycle().take(output.terms.len()).collect();
                 for (t, (kind, at, coefficients)) in output.terms.iter_mut().zip(terms) {
-                    t.shape = match kind {
+                    t.shape = match *kind {
                         0 => Shape::Singleton { x: lo + at * w },
                         1 => Shape::Constant { value: lo + at * w },
                         _ => Shape::Linear {

@@ -260,6 +260,7 @@ fn shipped_controllers_survive_fis_or_say_why_not() {
                         "dsigmf",
                         "a hedged conclusion .fis cannot write",
                         "a condition on an output",
+                        "is a Tsukamoto output",
                     ];
                     assert!(
                         known.iter().any(|k| e.message.contains(k)),

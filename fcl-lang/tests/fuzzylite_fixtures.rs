@@ -92,9 +92,12 @@ fn fixtures_match_fuzzylite() {
                     o.variable.name
                 );
                 if theirs.is_nan() {
-                    assert_eq!(
-                        ours[id], o.default,
-                        "{at}: no rule fired, expected our default"
+                    // Our default there: NaN itself for `default = nan`.
+                    assert!(
+                        ours[id] == o.default || ours[id].is_nan() && o.default.is_nan(),
+                        "{at}: no rule fired, expected our default {}, got {}",
+                        o.default,
+                        ours[id]
                     );
                 } else {
                     let diff = (ours[id] - theirs).abs() / o.variable.range.width();

@@ -212,3 +212,6 @@ differential!(valley: "fz/coverage.fz" :: valley);
 differential!(valley_f32: "fz/coverage.fz" :: valley, f32);
 differential!(fll_shapes: "fz/fll_shapes.fz" :: fll_shapes);
 differential!(chained: "fz/coverage.fz" :: chained);
+differential!(tsukamoto_ramps: "fz/coverage.fz" :: tsukamoto_ramps);
+differential!(tsukamoto_ramps_f32: "fz/coverage.fz" :: tsukamoto_ramps, f32);
+differential!(tsukamoto_curved: "fz/coverage.fz" :: tsukamoto_curved);

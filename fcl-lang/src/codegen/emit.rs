@@ -443,6 +443,55 @@ impl Emitter {
         quote!({ let a: #ty = #d; let b: #ty = #m; #value })
     }
 
+    /// Tsukamoto: where a monotonic term's membership equals its weight `w` (at most 1), as
+    /// [`Shape::tsukamoto`] computes it; the caller masks the value where `w` is 0.
+    fn tsukamoto(&mut self, shape: &Shape, w: &Slot, range: crate::ir::Range) -> TokenStream {
+        let one = self.lit(1.0);
+        let half = self.lit(0.5);
+        let w = self.bind(quote!(#w.at_most(#one)));
+        match *shape {
+            Shape::Ramp { start, end } => {
+                let (s, d) = (self.lit(start), self.lit(end - start));
+                quote!(#s + #w * #d)
+            }
+            Shape::S { start, end } | Shape::Z { start, end } => {
+                let rising = matches!(shape, Shape::S { .. });
+                let (s, e, d) = (self.lit(start), self.lit(end), self.lit(end - start));
+                let low = self.sqrt(quote!(#half * #w));
+                let low = self.bind(low);
+                let high = self.sqrt(quote!(#half * (#one - #w)));
+                let high = self.bind(high);
+                if rising {
+                    quote!(select(#w <= #half, #s + #d * #low, #e - #d * #high))
+                } else {
+                    quote!(select(#w >= #half, #s + #d * #high, #e - #d * #low))
+                }
+            }
+            Shape::Concave { inflection, end } => {
+                let base = self.lit(2.0 * end - inflection);
+                let reach = self.lit((end - inflection).abs());
+                if inflection <= end {
+                    quote!(#base - #reach / #w)
+                } else {
+                    quote!(#base + #reach / #w)
+                }
+            }
+            Shape::Sigmoid { inflection, slope } => {
+                let (at_one, at_zero) = if slope >= 0.0 {
+                    (range.hi, range.lo)
+                } else {
+                    (range.lo, range.hi)
+                };
+                let (c, a) = (self.lit(inflection), self.lit(slope));
+                let (at_one, at_zero) = (self.lit(at_one), self.lit(at_zero));
+                let zero = self.lit(0.0);
+                let inner = self.bind(quote!(#c - (#one / #w - #one).ln() / #a));
+                quote!(select(#w >= #one, #at_one, select(#w <= #zero, #at_zero, #inner)))
+            }
+            _ => self.lit(0.0),
+        }
+    }
+
     fn sugeno(
         &mut self,
         o: &Output,
@@ -475,6 +524,10 @@ impl Emitter {
                         }
                     }
                     acc
+                }
+                shape if shape.is_monotonic() => {
+                    let z = self.tsukamoto(shape, &w, o.variable.range);
+                    quote!(select(#w > #zero, #z, #zero))
                 }
                 _ => quote!(#zero),
             };

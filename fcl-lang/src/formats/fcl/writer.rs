@@ -196,6 +196,13 @@ impl Writer<'_> {
                 "FCL has no resolution setting; remove it to export the exact defuzzifier",
             ));
         }
+        if o.defuzzifier.is_weighted() && v.terms.iter().any(|t| t.shape.is_monotonic()) {
+            return Err(self.err(
+                "Tsukamoto terms (monotonic terms of a weighted output)".to_string(),
+                format!("output `{}`", v.name),
+                "FCL's COGS reads its terms as singletons; FLL (`--to fll`) writes Tsukamoto outputs",
+            ));
+        }
         let _ = writeln!(out, "DEFUZZIFY {}", self.name(&v.name, "an output")?);
         let _ = writeln!(
             out,

@@ -28,6 +28,15 @@ fn name_of<T: PartialEq>(table: &[(&'static str, T)], value: &T) -> Option<&'sta
 
 /// The `.fis` text of a controller.
 pub fn write(c: &Controller) -> Result<String, ExportError> {
+    let tsukamoto = c.outputs.iter().find(|o| {
+        o.defuzzifier.is_weighted() && o.variable.terms.iter().any(|t| t.shape.is_monotonic())
+    });
+    if let Some(o) = tsukamoto {
+        return fail(
+            format!("output `{}` is a Tsukamoto output (monotonic terms, weighted): .fis sugeno outputs are constant or linear", o.variable.name),
+            o.defuzzifier_span,
+        );
+    }
     if let Some(r) = c.rules.iter().find(|r| r.antecedent.reads_outputs()) {
         return fail(
             "a condition on an output (a chained rule) .fis cannot write: its rules read inputs only".into(),

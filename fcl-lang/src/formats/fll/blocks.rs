@@ -250,9 +250,6 @@ impl Builder {
             }
         }
         let aggregation = chosen.map_or(Aggregation::Sum, |c| c.0);
-        if aggregation == Aggregation::Sum {
-            return aggregation;
-        }
         let mut concluded: BTreeMap<(OutputId, TermId), Vec<Span>> = BTreeMap::new();
         for r in rules {
             for q in &r.consequents {
@@ -262,9 +259,37 @@ impl Builder {
                     .push(q.span);
             }
         }
+        for ((output, term), spans) in &concluded {
+            let o = &outputs[output.index()].0;
+            let t = &o.variable.terms[term.index()];
+            // fuzzylite inverts each activation on its own; `.fz` inverts the term's aggregate.
+            if o.defuzzifier.is_weighted() && t.shape.is_monotonic() && spans.len() > 1 {
+                self.error(
+                    Diagnostic::new(
+                        Code::ImportUnsupported,
+                        format!(
+                            "Tsukamoto output `{}` concluding `{}` in {} rules cannot be expressed",
+                            o.variable.name,
+                            t.name,
+                            spans.len()
+                        ),
+                        spans[1],
+                    )
+                    .with_primary("second conclusion of the term")
+                    .with_label(spans[0], "first conclusion")
+                    .with_help("fuzzylite inverts each activation of a Tsukamoto term on its own; a .fz controller inverts their aggregate: conclude each term once"),
+                );
+            }
+        }
+        if aggregation == Aggregation::Sum {
+            return aggregation;
+        }
         for ((output, term), spans) in concluded {
             let o = &outputs[output.index()].0;
-            if o.defuzzifier.is_weighted() && spans.len() > 1 {
+            if o.defuzzifier.is_weighted()
+                && !o.variable.terms[term.index()].shape.is_monotonic()
+                && spans.len() > 1
+            {
                 self.error(
                     Diagnostic::new(
                         Code::ImportUnsupported,

@@ -14,7 +14,8 @@
 //! | `SmallestOfMaximum N`, `LargestOfMaximum N` | `som`/`lom`, `resolution = N` | the same midpoints; ties within fuzzylite's `macheps` (1e-6) may pick another cell |
 //! | `Bisector N`, `MeanOfMaximum N` | `bisector`/`mom`, `resolution = N` | read with a [`Note`]: fuzzylite's bisector sweeps from both ends by turns, its mean of maxima averages the first plateau only; writing them is an [`ExportError`] |
 //! | `WeightedAverage`/`WeightedSum` `TakagiSugeno` or `Automatic` | `weighted_average`/`weighted_sum` | fuzzylite adds every conclusion's activation whatever the output's aggregation: we read it as `aggregation = sum`, or as the Mamdani outputs' aggregation when no weighted term is concluded twice (the same numbers) |
-//! | `Tsukamoto` | - | error |
+//! | `Tsukamoto` (or `Automatic` on monotonic terms: `Ramp`, `Sigmoid`, `SShape`, `ZShape`, `Concave`) | a weighted output with those terms: each term's value is where its membership equals its weight | pyfuzzylite 8's inverses, to 2.2e-16 on fuzzylite's own `tsukamoto.fll`; fuzzylite 6 agrees on `Ramp` and `Sigmoid` but its `SShape`, `ZShape` and `Concave` inverses are not inverses (6 adds where 7 and 8 subtract); at weight 1 a sigmoid gives the range's end, as fuzzylite 6 does (pyfuzzylite 8: infinity). A Tsukamoto term concluded by several rules is an error: fuzzylite inverts each activation, we the aggregate |
+//! | a condition on an output (`if Power is LOW then ...`) | the same (chained rules) | the same: what the rules above have concluded so far, fuzzylite's rule order |
 //! | `default: nan` (or no `default:`) | `default = nan` | the same: NaN where no rule fires |
 //! | `lock-range: false` on an input | inputs are always clamped, with a [`Note`] | the same inside the range |
 //! | `lock-range: true` on an output | outputs are clamped (the default) | the same |

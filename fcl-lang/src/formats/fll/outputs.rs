@@ -9,6 +9,36 @@ use crate::ir::*;
 use crate::span::Span;
 
 impl Builder {
+    /// A weighted output's inference from its terms, as fuzzylite's `WeightedAverage` and
+    /// `WeightedSum` read them: Takagi-Sugeno (`constant`, `linear`) or Tsukamoto (monotonic
+    /// membership terms); `Automatic` takes whichever every term is. A term of the other kind
+    /// (or a non-monotonic membership term) is refused: fuzzylite would take its membership at
+    /// the activation, a number with no meaning in `.fz`.
+    fn weighted_kind(&mut self, variable: &Variable, kind: &str, span: Span) {
+        let sugeno = variable.terms.iter().all(|t| t.shape.is_sugeno());
+        let tsukamoto = variable.terms.iter().all(|t| t.shape.is_monotonic());
+        let fits = match kind {
+            "TakagiSugeno" => sugeno,
+            "Tsukamoto" => tsukamoto,
+            _ => sugeno || tsukamoto,
+        };
+        if !fits {
+            self.unsupported(
+                format!(
+                    "weighted output `{}` with {} terms ({kind})",
+                    variable.name,
+                    if kind == "Tsukamoto" || !sugeno && variable.terms.iter().any(|t| t.shape.is_monotonic()) {
+                        "mixed or non-monotonic"
+                    } else {
+                        "membership"
+                    }
+                ),
+                span,
+                "`.fz` weighted outputs take constant or linear terms (Takagi-Sugeno) or only monotonic ones, `ramp`, `sigmoid`, `s`, `z`, `concave` (Tsukamoto)",
+            );
+        }
+    }
+
     /// An output, its aggregation (if named) and where a Mamdani-only setting was written.
     pub(super) fn output(&mut self, s: &Section<'_>, inputs: usize) -> ReadOutput {
         let variable = self.variable(s, inputs);
@@ -68,12 +98,7 @@ impl Builder {
                         },
                         (false, None) => resolution = Some(DEFAULT_RESOLUTION),
                         (true, Some(kind))
-                            if kind.text == "TakagiSugeno" || kind.text == "Automatic" => {}
-                        (true, Some(kind)) if kind.text == "Tsukamoto" => self.unsupported(
-                            "Tsukamoto inference".to_string(),
-                            kind.span,
-                            "`.fz` weighted outputs take constant or linear terms (Takagi-Sugeno)",
-                        ),
+                            if ["TakagiSugeno", "Tsukamoto", "Automatic"].contains(&kind.text) => {}
                         (true, Some(kind)) => self.error(
                             Diagnostic::new(
                                 Code::UnknownSettingValue,
@@ -85,18 +110,9 @@ impl Builder {
                         ),
                         (true, None) => {}
                     }
-                    let automatic = words.get(1).is_none_or(|k| k.text == "Automatic");
-                    if d.is_weighted()
-                        && automatic
-                        && variable.terms.iter().any(|t| !t.shape.is_sugeno())
-                    {
-                        // fuzzylite infers Tsukamoto from membership terms.
-                        self.unsupported(
-                            "Tsukamoto inference (a weighted defuzzifier on membership terms)"
-                                .to_string(),
-                            value.span,
-                            "`.fz` weighted outputs take constant or linear terms (Takagi-Sugeno)",
-                        );
+                    if d.is_weighted() {
+                        let kind = words.get(1).map_or("Automatic", |k| k.text);
+                        self.weighted_kind(&variable, kind, value.span);
                     }
                     if matches!(d, Defuzzifier::Bisector | Defuzzifier::MeanOfMaximum) {
                         self.note(value.span, format!(

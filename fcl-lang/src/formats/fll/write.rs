@@ -208,15 +208,31 @@ fn defuzzifier(o: &Output, options: WriteOptions) -> Result<String, String> {
         Defuzzifier::MeanOfMaximum => {
             return Err(format!("output `{name}`: fuzzylite's MeanOfMaximum averages the first plateau of maxima only, ours the first and last maximum; it cannot be written without changing the output"))
         }
-        Defuzzifier::WeightedAverage => "WeightedAverage TakagiSugeno".to_string(),
-        Defuzzifier::WeightedSum => "WeightedSum TakagiSugeno".to_string(),
+        Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum => {
+            let kind = if o.variable.terms.iter().all(|t| t.shape.is_monotonic()) {
+                "Tsukamoto"
+            } else if o.variable.terms.iter().any(|t| t.shape.is_monotonic()) {
+                return Err(format!("output `{name}` mixes Tsukamoto (monotonic) and Takagi-Sugeno terms, which fuzzylite evaluates as one kind"));
+            } else {
+                "TakagiSugeno"
+            };
+            let method = if o.defuzzifier == Defuzzifier::WeightedSum {
+                "WeightedSum"
+            } else {
+                "WeightedAverage"
+            };
+            format!("{method} {kind}")
+        }
     })
 }
 
 /// fuzzylite adds the activations of a weighted term concluded by several rules; ours combines
 /// them with the controller's aggregation. Same numbers only for `sum`, or single conclusions.
 fn weighted_sums_match(c: &Controller, o: &Output) -> Result<(), ExportError> {
-    if c.operators.aggregation == Aggregation::Sum {
+    // A Tsukamoto term is inverted per activation there, at its aggregate here: only single
+    // conclusions agree, whatever the aggregation.
+    let tsukamoto = o.variable.terms.iter().all(|t| t.shape.is_monotonic());
+    if c.operators.aggregation == Aggregation::Sum && !tsukamoto {
         return Ok(());
     }
     let id = c.output(&o.variable.name);
