@@ -152,7 +152,7 @@ pub struct Setting {
 }
 
 /// A hedge word in a proposition.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum HedgeWord {
     /// `not`.
     Not,
@@ -162,6 +162,8 @@ pub enum HedgeWord {
     Somewhat,
     /// `extremely`.
     Extremely,
+    /// `power(p)`, with the exponent as written.
+    Power(f64),
 }
 
 /// An antecedent expression.

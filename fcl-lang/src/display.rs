@@ -32,11 +32,7 @@ pub fn rule_text(controller: &Controller, rule: &Rule) -> String {
         .map(|q| {
             let output = &controller.outputs[q.output.index()].variable;
             let term = &output.terms[q.term.index()].name;
-            let hedged: String = q
-                .hedges
-                .iter()
-                .map(|h| hedge_word(*h).to_string() + " ")
-                .collect();
+            let hedged: String = q.hedges.iter().map(|h| hedge_word(*h) + " ").collect();
             let term = format!("{hedged}{term}");
             if q.weight == 1.0 {
                 format!("{} is {term}", output.name)
@@ -55,7 +51,7 @@ pub fn rule_text(controller: &Controller, rule: &Rule) -> String {
 /// `variable is [hedges] term`.
 fn proposition_text(variable: &Variable, hedges: &[Hedge], term: usize) -> String {
     let mut words = vec![variable.name.clone(), "is".to_string()];
-    words.extend(hedges.iter().map(|h| hedge_word(*h).to_string()));
+    words.extend(hedges.iter().map(|h| hedge_word(*h)));
     words.push(variable.terms[term].name.clone());
     words.join(" ")
 }
@@ -96,12 +92,13 @@ pub fn expr_text(controller: &Controller, expr: &Expr) -> String {
     }
 }
 
-fn hedge_word(hedge: Hedge) -> &'static str {
+fn hedge_word(hedge: Hedge) -> String {
     match hedge {
-        Hedge::Not => "not",
-        Hedge::Very => "very",
-        Hedge::Somewhat => "somewhat",
-        Hedge::Extremely => "extremely",
+        Hedge::Not => "not".into(),
+        Hedge::Very => "very".into(),
+        Hedge::Somewhat => "somewhat".into(),
+        Hedge::Extremely => "extremely".into(),
+        Hedge::Power(p) => format!("power({})", Num(p)),
     }
 }
 

@@ -575,7 +575,7 @@ pub struct Operators {
 }
 
 /// A hedge applied to a term's membership degree.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Hedge {
     /// `not`: `1 - m`.
     Not,
@@ -585,6 +585,8 @@ pub enum Hedge {
     Somewhat,
     /// `extremely`: fuzzylite's contrast intensifier, `2m^2` below 0.5, `1 - 2(1 - m)^2` above.
     Extremely,
+    /// `power(p)`: `m^p` for a finite `p > 0` (the Octave toolkit's hedges: `.3` is `m^3`).
+    Power(f64),
 }
 
 /// An antecedent.

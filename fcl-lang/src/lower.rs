@@ -888,7 +888,7 @@ impl Lowerer<'_> {
                 term,
                 span,
             } => {
-                let hedges = hedges.iter().map(|(h, _)| hedge(*h)).collect();
+                let hedges = self.hedges(hedges);
                 // A condition on an output reads what the rules above concluded (chained rules).
                 if scope.input(&variable.text).is_none() {
                     if let Some((output, v)) = scope.output(&variable.text) {
@@ -913,6 +913,29 @@ impl Lowerer<'_> {
             ast::Expr::Or(items, span) => Expr::Or(self.exprs(items, scope)?, *span),
             ast::Expr::Not(inner, span) => Expr::Not(Box::new(self.expr(inner, scope)?), *span),
         })
+    }
+
+    /// The hedges as written, reporting a `power(p)` whose exponent is not above 0 (the
+    /// degree would not stay in [0, 1], or every degree would be 1).
+    fn hedges(&mut self, hedges: &[(ast::HedgeWord, Span)]) -> Vec<Hedge> {
+        for (h, span) in hedges {
+            if let ast::HedgeWord::Power(p) = h {
+                if !(*p > 0.0 && p.is_finite()) {
+                    self.error(
+                        Diagnostic::new(
+                            Code::DegenerateShape,
+                            format!("the power hedge `power({p})` needs a finite exponent above 0"),
+                            *span,
+                        )
+                        .with_primary("exponent not above 0")
+                        .with_help(
+                            "`power(2)` is `very`, `power(0.5)` `somewhat`, `power(3)` cubes",
+                        ),
+                    );
+                }
+            }
+        }
+        hedges.iter().map(|(h, _)| hedge(*h)).collect()
     }
 
     /// Lowers every operand (so every error is seen) and fails if any failed.
@@ -951,7 +974,7 @@ impl Lowerer<'_> {
             }
             consequents.push(Consequent {
                 output,
-                hedges: c.hedges.iter().map(|(h, _)| hedge(*h)).collect(),
+                hedges: self.hedges(&c.hedges),
                 term,
                 weight: c.weight.map_or(1.0, |w| w.value),
                 span: c.span,
@@ -1141,6 +1164,7 @@ fn hedge(h: ast::HedgeWord) -> Hedge {
         ast::HedgeWord::Very => Hedge::Very,
         ast::HedgeWord::Somewhat => Hedge::Somewhat,
         ast::HedgeWord::Extremely => Hedge::Extremely,
+        ast::HedgeWord::Power(p) => Hedge::Power(p),
     }
 }
 

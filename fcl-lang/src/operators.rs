@@ -89,6 +89,7 @@ impl Hedge {
                     1.0 - 2.0 * r * r
                 }
             }
+            Hedge::Power(p) => m.powf(p),
         }
     }
 }

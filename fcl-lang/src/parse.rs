@@ -329,6 +329,8 @@ fn expr(pair: Pair<'_, Rule>) -> Expr {
                         _ => HedgeWord::Extremely,
                     };
                     hedges.push((word, p.as_span().into()));
+                } else if p.as_rule() == Rule::power_hedge {
+                    hedges.push(power_hedge(p));
                 } else {
                     term = Some(name(p));
                 }
@@ -341,6 +343,17 @@ fn expr(pair: Pair<'_, Rule>) -> Expr {
             }
         }
     }
+}
+
+/// `power(p)` and its span (the exponent's range is checked when lowering).
+fn power_hedge(pair: Pair<'_, Rule>) -> (HedgeWord, Span) {
+    let span = pair.as_span().into();
+    let exponent = pair
+        .into_inner()
+        .find(|p| p.as_rule() == Rule::number)
+        .map(number)
+        .expect("grammar requires an exponent");
+    (HedgeWord::Power(exponent.value), span)
 }
 
 fn consequent(pair: Pair<'_, Rule>) -> Consequent {
@@ -358,6 +371,7 @@ fn consequent(pair: Pair<'_, Rule>) -> Consequent {
                 };
                 hedges.push((word, p.as_span().into()));
             }
+            Rule::power_hedge => hedges.push(power_hedge(p)),
             Rule::ident if variable.is_none() => variable = Some(name(p)),
             Rule::ident => term = Some(name(p)),
             Rule::number => weight = Some(number(p)),
@@ -464,6 +478,7 @@ fn describe(rule: Rule) -> &'static str {
         Rule::negation | Rule::kw_not => "`not (...)`",
         Rule::hedge => "a hedge (`not`, `very`, `somewhat`, `extremely`)",
         Rule::conclusion_hedge => "a hedge on a conclusion (`very`, `somewhat`, `extremely`)",
+        Rule::power_hedge => "a power hedge (`power(3)`)",
         Rule::consequent => "a conclusion such as `power is high`",
         Rule::table | Rule::kw_table => "`table OUTPUT(ROW_INPUT, COLUMN_INPUT) { ... }`",
         Rule::table_header | Rule::column_label => "column labels (terms of the column input)",

@@ -230,6 +230,8 @@ fn shipped_controllers_survive_fis_or_say_why_not() {
                 c.operators.aggregation = fcl_lang::ir::Aggregation::Sum;
                 c.operators.implication = fcl_lang::ir::Implication::Min;
             }
+            // `.2` and `.05` read as `very` and `somewhat`, whichever way they were written.
+            c.rules.iter_mut().for_each(power_as_word);
             // It comes back as the `constant` it stands for.
             if c.outputs[0].defuzzifier.is_weighted() {
                 for t in &mut c.outputs[0].variable.terms {
@@ -275,6 +277,31 @@ fn shipped_controllers_survive_fis_or_say_why_not() {
     }
     println!("{written} written and read back, {refused} refused with a reason");
     assert!(written >= 10, "only {written} controllers written");
+}
+
+/// `power(2)` as `very` and `power(0.5)` as `somewhat`: the same degrees, read back so.
+fn power_as_word(r: &mut fcl_lang::ir::Rule) {
+    use fcl_lang::ir::{Expr, Hedge};
+    fn word(h: &mut Hedge) {
+        match *h {
+            Hedge::Power(2.0) => *h = Hedge::Very,
+            Hedge::Power(0.5) => *h = Hedge::Somewhat,
+            _ => {}
+        }
+    }
+    fn walk(e: &mut Expr) {
+        match e {
+            Expr::Is { hedges, .. } | Expr::Concluded { hedges, .. } => {
+                hedges.iter_mut().for_each(word)
+            }
+            Expr::And(items, _) | Expr::Or(items, _) => items.iter_mut().for_each(walk),
+            Expr::Not(inner, _) => walk(inner),
+        }
+    }
+    walk(&mut r.antecedent);
+    r.consequents
+        .iter_mut()
+        .for_each(|q| q.hedges.iter_mut().for_each(word));
 }
 
 /// The controller once per output, with only that output's conclusions.

@@ -152,7 +152,8 @@ fn shipped_controllers_survive_fll_or_say_why_not() {
                         "singleton",
                         "different weights",
                         "fuzzylite adds",
-                        "MATLAB's grid"
+                        "MATLAB's grid",
+                        "power hedge"
                     ]
                     .iter()
                     .any(|k| e.message.contains(k)),

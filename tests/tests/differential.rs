@@ -215,3 +215,4 @@ differential!(chained: "fz/coverage.fz" :: chained);
 differential!(tsukamoto_ramps: "fz/coverage.fz" :: tsukamoto_ramps);
 differential!(tsukamoto_ramps_f32: "fz/coverage.fz" :: tsukamoto_ramps, f32);
 differential!(tsukamoto_curved: "fz/coverage.fz" :: tsukamoto_curved);
+differential!(power_hedges: "fz/coverage.fz" :: power_hedges);

@@ -338,6 +338,20 @@ impl Emitter {
                 let high = self.bind(quote!(#one - #two * #r * #r));
                 quote!(select(#m <= #half, #low, #high))
             }
+            // Small whole powers multiply (branch-free, no `std`); a half is `sqrt`; any
+            // other power calls `powf` (like curved terms, it needs `std`).
+            Hedge::Power(p) if p == p.trunc() && (1.0..=8.0).contains(&p) => {
+                let mut product = quote!(#m);
+                for _ in 1..p as usize {
+                    product = quote!(#product * #m);
+                }
+                quote!((#product))
+            }
+            Hedge::Power(0.5) => self.sqrt(quote!(#m)),
+            Hedge::Power(p) => {
+                let p = self.lit(p);
+                quote!(#m.powf(#p))
+            }
         }
     }
 

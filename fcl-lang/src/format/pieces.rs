@@ -13,9 +13,9 @@ pub(super) fn expr_text(e: &Expr) -> String {
             term,
             ..
         } => {
-            let mut words = vec![variable.text.as_str(), "is"];
+            let mut words = vec![variable.text.clone(), "is".to_string()];
             words.extend(hedges.iter().map(|(h, _)| hedge_word(*h)));
-            words.push(&term.text);
+            words.push(term.text.clone());
             words.join(" ")
         }
         Expr::And(items, _) => items
@@ -38,12 +38,13 @@ pub(super) fn expr_text(e: &Expr) -> String {
     }
 }
 
-pub(super) fn hedge_word(h: HedgeWord) -> &'static str {
+pub(super) fn hedge_word(h: HedgeWord) -> String {
     match h {
-        HedgeWord::Not => "not",
-        HedgeWord::Very => "very",
-        HedgeWord::Somewhat => "somewhat",
-        HedgeWord::Extremely => "extremely",
+        HedgeWord::Not => "not".into(),
+        HedgeWord::Very => "very".into(),
+        HedgeWord::Somewhat => "somewhat".into(),
+        HedgeWord::Extremely => "extremely".into(),
+        HedgeWord::Power(p) => format!("power({})", crate::display::number(p)),
     }
 }
 

@@ -518,7 +518,7 @@ impl<'t> Printer<'t> {
                 let hedged: String = q
                     .hedges
                     .iter()
-                    .map(|(h, _)| super::pieces::hedge_word(*h).to_string() + " ")
+                    .map(|(h, _)| super::pieces::hedge_word(*h) + " ")
                     .collect();
                 match q.weight {
                     Some(w) => format!(

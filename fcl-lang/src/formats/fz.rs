@@ -179,11 +179,7 @@ fn rule(controller: &Controller, r: &Rule) -> Vec<String> {
                 .map(|q| {
                     let o = &controller.outputs[q.output.index()].variable;
                     let term = &o.terms[q.term.index()].name;
-                    let hedged: String = q
-                        .hedges
-                        .iter()
-                        .map(|h| hedge(*h).to_string() + " ")
-                        .collect();
+                    let hedged: String = q.hedges.iter().map(|h| hedge_word(*h) + " ").collect();
                     let term = format!("{hedged}{term}");
                     if q.weight == 1.0 {
                         format!("{} is {term}", o.name)
@@ -270,29 +266,26 @@ pub fn condition(
 }
 
 fn proposition(v: &Variable, hedges: &[Hedge], term: TermId, negated: bool) -> String {
-    let mut words = vec![v.name.as_str(), "is"];
+    let mut words = vec![v.name.clone(), "is".to_string()];
     if negated {
-        words.push("not");
+        words.push("not".to_string());
     }
-    words.extend(hedges.iter().map(|h| hedge(*h)));
-    words.push(&v.terms[term.index()].name);
+    words.extend(hedges.iter().map(|h| hedge_word(*h)));
+    words.push(v.terms[term.index()].name.clone());
     words.join(" ")
 }
 
 /// A number as written in files and messages: [`crate::display::number`].
 pub use crate::display::number;
 
-/// The `.fz` (and FLL) word of a hedge.
-pub fn hedge_word(h: Hedge) -> &'static str {
-    hedge(h)
-}
-
-fn hedge(h: Hedge) -> &'static str {
+/// The `.fz` (and FLL) word of a hedge; `power(p)` is `.fz`'s only.
+pub fn hedge_word(h: Hedge) -> String {
     match h {
-        Hedge::Not => "not",
-        Hedge::Very => "very",
-        Hedge::Somewhat => "somewhat",
-        Hedge::Extremely => "extremely",
+        Hedge::Not => "not".into(),
+        Hedge::Very => "very".into(),
+        Hedge::Somewhat => "somewhat".into(),
+        Hedge::Extremely => "extremely".into(),
+        Hedge::Power(p) => format!("power({})", number(p)),
     }
 }
 

@@ -82,25 +82,27 @@ pub(crate) fn atom(e: &Expr) -> Option<String> {
 /// The proposition `input.hedges.term`, with `not` prepended when negated and pairs of
 /// adjacent `not`s cancelled.
 fn proposition(input: usize, hedges: &[Hedge], term: usize, negated: bool) -> String {
-    let mut letters: Vec<char> = Vec::with_capacity(hedges.len() + 1);
+    let mut letters: Vec<String> = Vec::with_capacity(hedges.len() + 1);
     let all = negated
         .then_some(Hedge::Not)
         .into_iter()
         .chain(hedges.iter().copied());
     for h in all {
         let letter = match h {
-            Hedge::Not => 'n',
-            Hedge::Very => 'v',
-            Hedge::Somewhat => 's',
-            Hedge::Extremely => 'e',
+            Hedge::Not => "n".to_string(),
+            Hedge::Very => "v".to_string(),
+            Hedge::Somewhat => "s".to_string(),
+            Hedge::Extremely => "e".to_string(),
+            // Bit-exact: `power(2)` is `very` in value but another atom here (no false merge).
+            Hedge::Power(p) => format!("p{:x};", p.to_bits()),
         };
-        if letter == 'n' && letters.last() == Some(&'n') {
+        if letter == "n" && letters.last().is_some_and(|l| l == "n") {
             letters.pop();
         } else {
             letters.push(letter);
         }
     }
-    format!("{input}.{}.{term}", letters.into_iter().collect::<String>())
+    format!("{input}.{}.{term}", letters.concat())
 }
 
 fn nnf(e: &Expr, negated: bool, laws: Laws) -> Node {

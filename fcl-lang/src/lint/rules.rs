@@ -159,7 +159,7 @@ fn conjunction(e: &Expr) -> Option<Vec<String>> {
 }
 
 /// A rule's conclusions as comparable values: output, term, weight bits.
-type Conclusions = Vec<(OutputId, usize, u64, Vec<crate::ir::Hedge>)>;
+type Conclusions = Vec<(OutputId, usize, u64, Vec<String>)>;
 
 /// FZW0403: rule A whose propositions include all of rule B's and more (or all of one operand of
 /// B's `or`), with B concluding at least as much. Every t-norm is at most each operand and
@@ -190,7 +190,10 @@ fn subsumed(c: &Controller, keys: &[String]) -> Vec<Lint> {
                         q.output,
                         q.term.index(),
                         q.weight.to_bits(),
-                        q.hedges.clone(),
+                        q.hedges
+                            .iter()
+                            .map(|h| format!("{h:?}"))
+                            .collect::<Vec<_>>(),
                     )
                 })
                 .collect();

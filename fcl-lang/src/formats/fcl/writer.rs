@@ -398,6 +398,13 @@ impl Writer<'_> {
                         Hedge::Very => "VERY",
                         Hedge::Somewhat => "SOMEWHAT",
                         Hedge::Extremely => "EXTREMELY",
+                        Hedge::Power(_) => {
+                            return Err(self.err(
+                                "hedge `power(p)`".to_string(),
+                                format!("rule {number}"),
+                                "FCL has no power hedge; `.fis` writes the Octave toolkit's",
+                            ))
+                        }
                     };
                     if self.dialect != Dialect::Fuzzylite && (*h != Hedge::Not || hedges.len() > 1)
                     {

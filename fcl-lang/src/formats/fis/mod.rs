@@ -22,8 +22,9 @@
 //! | `AggMethod` `max`, `sum`, `probor` (and the toolkit's s-norms above) | `aggregation = max`, `sum`, `probsum`, `bounded_sum`, `einstein_sum`, `hamacher_sum`, `drastic_sum` | the same; other functions are errors |
 //! | a rule `a b, c (w) : 1` | `if x is A and y is B then z is C with w` | the weight scales the firing strength in both; index 0 leaves the input out; `: 2` joins with `or` |
 //! | a negative index | `is not` | `1 - m` |
-//! | the toolkit's hedge suffix `.2`, `.05` | `very`, `somewhat` | `m^2` and `m^0.5`, applied before `not`; other powers are errors |
-//! | a hedged or negated conclusion | - | error |
+//! | the toolkit's hedge suffix `.2`, `.05`, any other `.XY` | `very`, `somewhat`, `power(XY / 10)` | `m^2`, `m^0.5`, `m^p`, applied before `not` |
+//! | a hedged sugeno conclusion (`.2`, `.05`, `.XY`) | `somewhat`, `very`, `power(10 / XY)` on the activation | the toolkit raises the strength to 1 / power |
+//! | a hedged mamdani conclusion, a negated conclusion | - | error |
 //! | a name `.fz` cannot write (`Food-Quality`, a keyword) | rewritten (`Food_Quality`), with a [`Note`] | the same meaning |
 //!
 //! Membership functions map one to one: `trimf` to `triangle`, `trapmf` to `trapezoid`,

@@ -937,6 +937,7 @@ impl Builder {
                 .map(|h| match h {
                     Hedge::Very if weighted => Some(Hedge::Somewhat),
                     Hedge::Somewhat if weighted => Some(Hedge::Very),
+                    Hedge::Power(p) if weighted => Some(Hedge::Power(1.0 / p)),
                     _ => None,
                 })
                 .collect();
@@ -944,7 +945,7 @@ impl Builder {
                 self.error(
                     Diagnostic::new(Code::ImportUnsupported, "a negated conclusion, or a hedged mamdani conclusion, cannot be read", tok.span)
                         .with_primary("hedge or `-` on an output index")
-                        .with_help("a sugeno conclusion takes the hedges `.2` and `.05`; a mamdani one none, and no conclusion a `-`"),
+                        .with_help("a sugeno conclusion takes hedges (`.2`, `.05`, `.3`, ...); a mamdani one none, and no conclusion a `-`"),
                 );
                 return None;
             };
@@ -1012,18 +1013,8 @@ impl Builder {
             0.0 => {}
             2.0 => hedges.push(Hedge::Very),
             0.5 => hedges.push(Hedge::Somewhat),
-            _ => {
-                self.error(
-                    Diagnostic::new(
-                        Code::ImportUnsupported,
-                        format!("the hedge `{}` (membership to the power {power}) cannot be read", tok.text),
-                        tok.span,
-                    )
-                    .with_primary("no .fz hedge")
-                    .with_help("the hedges read are `.2` (very: squared) and `.05` (somewhat: square root)"),
-                );
-                return None;
-            }
+            // `.3` cubes, `.4` raises to the fourth, `.25` to 2.5: `power(p)`.
+            p => hedges.push(Hedge::Power(p)),
         }
         Some((index as usize - 1, hedges))
     }

@@ -324,11 +324,22 @@ fn conclusion(c: &Controller, q: &Consequent) -> Result<String, ExportError> {
         ([], _) => Ok(index.to_string()),
         ([Hedge::Somewhat], true) => Ok(format!("{index}.2")),
         ([Hedge::Very], true) => Ok(format!("{index}.05")),
+        ([Hedge::Power(q)], true) if power_suffix(1.0 / q).is_some() => {
+            Ok(format!("{index}{}", power_suffix(1.0 / q).unwrap_or_default()))
+        }
         _ => fail(
             "a hedged conclusion .fis cannot write: the toolkit hedges sugeno conclusions with one `very` or `somewhat`, mamdani ones not at all".into(),
             Some(q.span),
         ),
     }
+}
+
+/// The toolkit's suffix for the power `p`: `.XY` is the power `XY / 10` (`.30` cubes), so only
+/// tenths from 0.1 to 9.9 have one.
+fn power_suffix(p: f64) -> Option<String> {
+    let tenths = (p * 10.0).round();
+    ((p * 10.0 - tenths).abs() < 1e-9 && (1.0..=99.0).contains(&tenths))
+        .then(|| format!(".{:02}", tenths as u32))
 }
 
 /// The input indices (with `-` and hedge suffixes) and the connection (1 and, 2 or).
@@ -358,9 +369,10 @@ fn condition(c: &Controller, e: &Expr) -> Option<(Vec<String>, u8)> {
             rest => (false, rest),
         };
         let suffix = match rest {
-            [] => "",
-            [Hedge::Very] => ".2",
-            [Hedge::Somewhat] => ".05",
+            [] => String::new(),
+            [Hedge::Very] => ".2".to_string(),
+            [Hedge::Somewhat] => ".05".to_string(),
+            [Hedge::Power(p)] => power_suffix(*p)?,
             _ => return None,
         };
         indices[input.index()] =

@@ -38,6 +38,12 @@ fn fail(message: String, span: Option<Span>) -> Result<String, ExportError> {
 /// The FLL text of a controller, with the choices in `options`.
 pub fn write_with(controller: &Controller, options: WriteOptions) -> Result<String, ExportError> {
     let c = controller;
+    if let Some(span) = c.rules.iter().find_map(power_hedge) {
+        return Err(ExportError {
+            message: "fuzzylite has no power hedge (`power(p)`, the Octave toolkit's `.3`)".into(),
+            span: Some(span),
+        });
+    }
     let mut out = String::new();
     comments(&mut out, "", &c.doc);
     let _ = writeln!(out, "Engine: {}", c.name);
@@ -98,7 +104,7 @@ pub fn write_with(controller: &Controller, options: WriteOptions) -> Result<Stri
                 let hedges: String = q
                     .hedges
                     .iter()
-                    .map(|h| crate::formats::fz::hedge_word(*h).to_string() + " ")
+                    .map(|h| crate::formats::fz::hedge_word(*h) + " ")
                     .collect();
                 format!("{} is {hedges}{}", o.name, o.terms[q.term.index()].name)
             })
@@ -126,6 +132,26 @@ pub fn write_with(controller: &Controller, options: WriteOptions) -> Result<Stri
         }
     }
     Ok(out)
+}
+
+/// Where a rule uses `power(p)`, on a condition or a conclusion.
+fn power_hedge(r: &Rule) -> Option<Span> {
+    fn in_expr(e: &Expr) -> Option<Span> {
+        match e {
+            Expr::Is { hedges, span, .. } | Expr::Concluded { hedges, span, .. } => hedges
+                .iter()
+                .any(|h| matches!(h, Hedge::Power(_)))
+                .then_some(*span),
+            Expr::And(items, _) | Expr::Or(items, _) => items.iter().find_map(in_expr),
+            Expr::Not(inner, _) => in_expr(inner),
+        }
+    }
+    in_expr(&r.antecedent).or_else(|| {
+        r.consequents
+            .iter()
+            .find(|q| q.hedges.iter().any(|h| matches!(h, Hedge::Power(_))))
+            .map(|q| q.span)
+    })
 }
 
 fn negated_group(e: &Expr) -> Option<Span> {
