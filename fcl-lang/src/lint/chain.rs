@@ -24,8 +24,9 @@ pub(crate) fn flatten(c: &Controller) -> Option<Controller> {
             | (Aggregation::NilpotentMax, SNorm::NilpotentMax)
     );
     let mut flat = c.clone();
-    // concluded[output][term]: the flattened conditions of the rules above that conclude it.
-    let mut concluded: Vec<Vec<Vec<Expr>>> = c
+    // concluded[output][term]: the flattened conditions of the rules above that conclude it;
+    // `None` for a weighted or hedged conclusion, which no condition on the inputs matches.
+    let mut concluded: Vec<Vec<Vec<Option<Expr>>>> = c
         .outputs
         .iter()
         .map(|o| vec![Vec::new(); o.variable.terms.len()])
@@ -34,20 +35,14 @@ pub(crate) fn flatten(c: &Controller) -> Option<Controller> {
         rule.antecedent = substitute(&rule.antecedent, &concluded, same_fold)?;
         for q in &rule.consequents {
             let plain = q.weight == 1.0 && q.hedges.is_empty();
-            let slot = &mut concluded[q.output.index()][q.term.index()];
-            // A weighted or hedged activation has no input condition of the same degree; a
-            // later reader of this term cannot be flattened (an empty marker says so).
-            if plain {
-                slot.push(rule.antecedent.clone());
-            } else {
-                slot.push(Expr::Or(Vec::new(), q.span));
-            }
+            concluded[q.output.index()][q.term.index()]
+                .push(plain.then(|| rule.antecedent.clone()));
         }
     }
     Some(flat)
 }
 
-fn substitute(e: &Expr, concluded: &[Vec<Vec<Expr>>], same_fold: bool) -> Option<Expr> {
+fn substitute(e: &Expr, concluded: &[Vec<Vec<Option<Expr>>>], same_fold: bool) -> Option<Expr> {
     Some(match e {
         Expr::Is { .. } => e.clone(),
         Expr::Concluded {
@@ -56,15 +51,17 @@ fn substitute(e: &Expr, concluded: &[Vec<Vec<Expr>>], same_fold: bool) -> Option
             term,
             span,
         } => {
-            let sources = &concluded[output.index()][term.index()];
-            let opaque = |x: &Expr| matches!(x, Expr::Or(items, _) if items.is_empty());
-            if sources.is_empty() || sources.iter().any(opaque) || !hedges.is_empty() {
+            let sources: Vec<Expr> = concluded[output.index()][term.index()]
+                .iter()
+                .cloned()
+                .collect::<Option<_>>()?;
+            if sources.is_empty() || !hedges.is_empty() {
                 return None;
             }
             if sources.len() == 1 {
                 sources[0].clone()
             } else if same_fold {
-                Expr::Or(sources.clone(), *span)
+                Expr::Or(sources, *span)
             } else {
                 return None;
             }
