@@ -277,12 +277,7 @@ impl Emitter {
                 ..
             } => {
                 let base = &m[input.index()][term.index()];
-                let mut value = quote!(#base);
-                for h in hedges.iter().rev() {
-                    let v = self.bind(value);
-                    value = self.hedge(*h, &v);
-                }
-                value
+                self.hedged(quote!(#base), hedges)
             }
             Expr::Concluded {
                 output,
@@ -290,15 +285,11 @@ impl Emitter {
                 term,
                 ..
             } => {
-                let mut value = match &concluded[output.index()][term.index()] {
+                let value = match &concluded[output.index()][term.index()] {
                     Some(so_far) => quote!(#so_far),
                     None => self.lit(0.0),
                 };
-                for h in hedges.iter().rev() {
-                    let v = self.bind(value);
-                    value = self.hedge(*h, &v);
-                }
-                value
+                self.hedged(value, hedges)
             }
             Expr::And(items, _) | Expr::Or(items, _) => {
                 let is_and = matches!(e, Expr::And(..));
@@ -324,6 +315,16 @@ impl Emitter {
                 quote!(#one - (#v))
             }
         }
+    }
+
+    /// A proposition's degree under its hedges, innermost (last written) first.
+    fn hedged(&mut self, degree: TokenStream, hedges: &[Hedge]) -> TokenStream {
+        let mut value = degree;
+        for h in hedges.iter().rev() {
+            let v = self.bind(value);
+            value = self.hedge(*h, &v);
+        }
+        value
     }
 
     fn hedge(&mut self, h: Hedge, m: &Slot) -> TokenStream {

@@ -203,24 +203,10 @@ pub fn condition(
     e: &Expr,
     fll: bool,
 ) -> Result<String, crate::span::Span> {
+    if let Some((v, hedges, term)) = subject(controller, e) {
+        return Ok(proposition(v, hedges, term, false));
+    }
     Ok(match e {
-        Expr::Is {
-            input,
-            hedges,
-            term,
-            ..
-        } => proposition(&controller.inputs[input.index()], hedges, *term, false),
-        Expr::Concluded {
-            output,
-            hedges,
-            term,
-            ..
-        } => proposition(
-            &controller.outputs[output.index()].variable,
-            hedges,
-            *term,
-            false,
-        ),
         Expr::And(items, _) | Expr::Or(items, _) => {
             let is_and = matches!(e, Expr::And(..));
             let mut parts = Vec::with_capacity(items.len());
@@ -235,34 +221,32 @@ pub fn condition(
             }
             parts.join(if is_and { " and " } else { " or " })
         }
-        Expr::Not(inner, span) => match (fll, inner.as_ref()) {
+        Expr::Not(inner, span) => match (fll, subject(controller, inner)) {
             (false, _) => format!("not ({})", condition(controller, inner, fll)?),
-            (
-                true,
-                Expr::Is {
-                    input,
-                    hedges,
-                    term,
-                    ..
-                },
-            ) => proposition(&controller.inputs[input.index()], hedges, *term, true),
-            (
-                true,
-                Expr::Concluded {
-                    output,
-                    hedges,
-                    term,
-                    ..
-                },
-            ) => proposition(
-                &controller.outputs[output.index()].variable,
-                hedges,
-                *term,
-                true,
-            ),
-            (true, _) => return Err(*span),
+            (true, Some((v, hedges, term))) => proposition(v, hedges, term, true),
+            (true, None) => return Err(*span),
         },
+        Expr::Is { .. } | Expr::Concluded { .. } => unreachable!("a proposition, written above"),
     })
+}
+
+/// The variable, hedges and term of a proposition on an input or an output; `None` for a group.
+fn subject<'c>(c: &'c Controller, e: &'c Expr) -> Option<(&'c Variable, &'c [Hedge], TermId)> {
+    match e {
+        Expr::Is {
+            input,
+            hedges,
+            term,
+            ..
+        } => Some((&c.inputs[input.index()], hedges, *term)),
+        Expr::Concluded {
+            output,
+            hedges,
+            term,
+            ..
+        } => Some((&c.outputs[output.index()].variable, hedges, *term)),
+        _ => None,
+    }
 }
 
 fn proposition(v: &Variable, hedges: &[Hedge], term: TermId, negated: bool) -> String {
