@@ -37,6 +37,9 @@ pub(super) fn generate(
     };
     let ops = c.operators;
     if let Some(n) = o.resolution {
+        if sampled_in_closed_form(c, o) {
+            return Ok(sampled_closed_form(e, c, o, conclusions, n));
+        }
         return Ok(sampled(
             e,
             o,
@@ -81,11 +84,51 @@ pub(super) fn generate(
     }
     let range = o.variable.range;
     let default = e.lit(o.default);
+    let Some(pieces) = aggregated_pieces(e, c, o, conclusions) else {
+        return Ok(e.bind(default));
+    };
+    let zero = e.lit(0.0);
+    let lo = e.lit(range.lo);
+    let (lo_v, hi_v) = (lo.clone(), e.lit(range.hi));
+    let value = match o.defuzzifier {
+        Defuzzifier::Centroid => {
+            // Twice the area and six times the moment about `lo`: the constant factors of the
+            // trapezoid formulas are applied once, at the end.
+            let (two, three) = (e.lit(2.0), e.lit(3.0));
+            let mut area2 = e.bind(quote!(#zero));
+            let mut moment6 = e.bind(quote!(#zero));
+            for Piece { u, v, mu_u, mu_v } in &pieces {
+                let h = e.bind(quote!(#v - #u));
+                area2 = e.bind(quote!(#area2 + #h * (#mu_u + #mu_v)));
+                moment6 = e.bind(quote!(
+                    #moment6 + #h * ((#u - #lo) * (#two * #mu_u + #mu_v) + (#v - #lo) * (#mu_u + #two * #mu_v))
+                ));
+            }
+            let centroid = e.bind(quote!(#lo + #moment6 / (#three * #area2)));
+            quote!(select(#area2 > #zero, #centroid, #default))
+        }
+        Defuzzifier::Bisector => bisector(e, &pieces, &lo_v, &hi_v, &default),
+        _ => maxima(e, &pieces, o.defuzzifier, &default),
+    };
+    let value = e.bind(value);
+    Ok(clamped(e, o, value))
+}
+
+/// The aggregated set of a piecewise-linear output as linear pieces that tile its range, in
+/// order (`None` when no rule concludes any of its terms).
+fn aggregated_pieces(
+    e: &mut Emitter,
+    c: &Controller,
+    o: &Output,
+    conclusions: &[(usize, Slot)],
+) -> Option<Vec<Piece>> {
+    let ops = c.operators;
+    let range = o.variable.range;
     let mut used: Vec<usize> = conclusions.iter().map(|(t, _)| *t).collect();
     used.sort_unstable();
     used.dedup();
     if used.is_empty() {
-        return Ok(e.bind(default));
+        return None;
     }
 
     // With max aggregation, conclusions naming one term combine into one degree first:
@@ -109,7 +152,6 @@ pub(super) fn generate(
     // Crossings of the terms' lines are candidates inside the cuts, not cuts of their own:
     // half as many cuts to integrate for a partition of triangles.
     let cuts = static_cuts(range.lo, range.hi, &used, &shapes);
-    let lo = e.lit(range.lo);
     let mut pieces: Vec<Piece> = Vec::new();
     for w in cuts.windows(2) {
         let (p, q) = (w[0], w[1]);
@@ -198,29 +240,7 @@ pub(super) fn generate(
         }
     }
 
-    let (lo_v, hi_v) = (lo.clone(), e.lit(range.hi));
-    let value = match o.defuzzifier {
-        Defuzzifier::Centroid => {
-            // Twice the area and six times the moment about `lo`: the constant factors of the
-            // trapezoid formulas are applied once, at the end.
-            let (two, three) = (e.lit(2.0), e.lit(3.0));
-            let mut area2 = e.bind(quote!(#zero));
-            let mut moment6 = e.bind(quote!(#zero));
-            for Piece { u, v, mu_u, mu_v } in &pieces {
-                let h = e.bind(quote!(#v - #u));
-                area2 = e.bind(quote!(#area2 + #h * (#mu_u + #mu_v)));
-                moment6 = e.bind(quote!(
-                    #moment6 + #h * ((#u - #lo) * (#two * #mu_u + #mu_v) + (#v - #lo) * (#mu_u + #two * #mu_v))
-                ));
-            }
-            let centroid = e.bind(quote!(#lo + #moment6 / (#three * #area2)));
-            quote!(select(#area2 > #zero, #centroid, #default))
-        }
-        Defuzzifier::Bisector => bisector(e, &pieces, &lo_v, &hi_v, &default),
-        _ => maxima(e, &pieces, o.defuzzifier, &default),
-    };
-    let value = e.bind(value);
-    Ok(clamped(e, o, value))
+    Some(pieces)
 }
 
 /// Cut points known at compile time: the range's ends and the used terms' vertices inside it.
@@ -610,6 +630,131 @@ fn maxima(e: &mut Emitter, pieces: &[Piece], d: Defuzzifier, default: &TokenStre
     };
     let value = e.bind(value);
     quote!(select(#height > #zero, #value, #default))
+}
+
+/// Whether a sampled output's centroid is summed in closed form ([`sampled_closed_form`]):
+/// every term piecewise linear and continuous, and min or prod implication with max, sum or
+/// bounded-sum aggregation, so that the aggregated set is linear between knots.
+pub(super) fn sampled_in_closed_form(c: &Controller, o: &Output) -> bool {
+    let ops = c.operators;
+    let Some(n) = o.resolution else {
+        return false;
+    };
+    // The grid index is found by rounding with 2^52 (2^23 in f32): far below that.
+    let few_enough = (2..=1 << 22).contains(&n);
+    few_enough
+        && o.defuzzifier == Defuzzifier::Centroid
+        && ops.implication.is_closed_form()
+        && ops.aggregation.is_closed_form()
+        && ops.aggregation != Aggregation::ProbSum
+        && o.variable.terms.iter().all(|t| {
+            continuous_piecewise_linear(&t.shape, o.variable.range.lo, o.variable.range.hi)
+        })
+}
+
+/// Whether `shape` is piecewise linear and continuous on `[lo, hi]`: at every vertex the lines
+/// on both sides meet its membership, so a sample exactly at a vertex reads what its line says.
+fn continuous_piecewise_linear(shape: &Shape, lo: f64, hi: f64) -> bool {
+    if !shape.is_piecewise_linear() {
+        return false;
+    }
+    let mut cuts = vec![lo, hi];
+    cuts.extend(
+        shape
+            .breakpoints()
+            .into_iter()
+            .filter(|x| *x > lo && *x < hi),
+    );
+    sort_unique(&mut cuts);
+    cuts.windows(2).all(|w| {
+        let l = line(shape, 0, w[0], w[1]);
+        (l.at_p - shape.membership(w[0])).abs() <= 1e-12
+            && (l.at_q - shape.membership(w[1])).abs() <= 1e-12
+    })
+}
+
+/// A sampled centroid in closed form: the aggregated set is linear on each piece, so its sum
+/// and first moment over the grid points inside a piece are arithmetic series, found from the
+/// grid indices of the piece's ends (rounded without a branch). The same grid and weights as
+/// [`sampled`], so the same answer to rounding, at the cost of the exact path.
+fn sampled_closed_form(
+    e: &mut Emitter,
+    c: &Controller,
+    o: &Output,
+    conclusions: &[(usize, Slot)],
+    n: u32,
+) -> Slot {
+    let range = o.variable.range;
+    let default = e.lit(o.default);
+    let Some(pieces) = aggregated_pieces(e, c, o, conclusions) else {
+        return e.bind(default);
+    };
+    let ty = e.float_type();
+    let (zero, one, half, sixth) = (e.lit(0.0), e.lit(1.0), e.lit(0.5), e.lit(1.0 / 6.0));
+    let lo = e.lit(range.lo);
+    // Midpoints: x_i = lo + (i + 1/2) h, i < n. Endpoints: x_i = lo + i h, i < n - 1, here,
+    // and the sample at `hi` (the last piece's end) added on its own, since an index computed
+    // from `hi` may round below n - 1.
+    let (cells, offset, last_index) = match o.grid {
+        Grid::Midpoints => (f64::from(n), 0.5, f64::from(n)),
+        Grid::Endpoints => (f64::from(n - 1), 0.0, f64::from(n - 1)),
+    };
+    let h_value = (range.hi - range.lo) / cells;
+    let (h, per_h, offset_l, last) = (
+        e.lit(h_value),
+        e.lit(1.0 / h_value),
+        e.lit(offset),
+        e.lit(last_index),
+    );
+    // Adding and subtracting 2^52 (2^23) rounds a non-negative float to an integer.
+    let magic = e.lit(match e.float() {
+        super::Float::F64 => 4_503_599_627_370_496.0,
+        super::Float::F32 => 8_388_608.0,
+    });
+    // The first grid index at or after each knot; a knot shared by two pieces is one slot.
+    let mut indices: Vec<(Slot, Slot)> = Vec::new();
+    let mut index_of = |e: &mut Emitter, x: Slot| -> Slot {
+        if let Some((_, k)) = indices.iter().find(|(y, _)| *y == x) {
+            return *k;
+        }
+        let t = e.bind(quote!(((#x - #lo) * #per_h - #offset_l).at_least(#zero).at_most(#last)));
+        let nearest = e.bind(quote!((#t + #magic) - #magic));
+        let k = e.bind(quote!(#nearest + ((#nearest < #t) as u8 as #ty)));
+        indices.push((x, k));
+        k
+    };
+    let mut area = e.bind(quote!(#zero));
+    let mut moment = e.bind(quote!(#zero));
+    for Piece { u, v, mu_u, mu_v } in &pieces {
+        let (a, b) = (index_of(e, *u), index_of(e, *v));
+        let count = e.bind(quote!(#b - #a));
+        let width = e.bind(quote!(#v - #u));
+        // A zero-width piece has no sample and no slope.
+        let slope = e.bind(quote!(select(#width > #zero, (#mu_v - #mu_u) / #width, #zero)));
+        // Distances of the piece's samples from `u`: d0, d0 + h, ...; their sum and sum of
+        // squares, with sum j = c (c - 1) / 2 and sum j^2 = (c - 1) c (2c - 1) / 6.
+        let d0 = e.bind(quote!(#lo + (#a + #offset_l) * #h - #u));
+        let pairs = e.bind(quote!(#count * (#count - #one)));
+        let t1 = e.bind(quote!(#count * #d0 + #h * #pairs * #half));
+        let t2 = e.bind(quote!(
+            #count * #d0 * #d0 + #d0 * #h * #pairs + #h * #h * #pairs * (#count + #count - #one) * #sixth
+        ));
+        let piece_area = e.bind(quote!(#count * #mu_u + #slope * #t1));
+        area = e.bind(quote!(#area + #piece_area));
+        moment = e.bind(quote!(#moment + (#u - #lo) * #piece_area + #mu_u * #t1 + #slope * #t2));
+    }
+    if o.grid == Grid::Endpoints {
+        // The trapezoid rule: the sample at `lo` counts half, the one at `hi` (not counted
+        // above) half.
+        let first = pieces.first().expect("the pieces tile the range").mu_u;
+        let end = pieces.last().expect("the pieces tile the range").mu_v;
+        let width = e.lit(range.hi - range.lo);
+        area = e.bind(quote!(#area - #half * #first + #half * #end));
+        moment = e.bind(quote!(#moment + #half * #width * #end));
+    }
+    let centroid = e.bind(quote!(#lo + #moment / #area));
+    let value = e.bind(quote!(select(#area > #zero, #centroid, #default)));
+    clamped(e, o, value)
 }
 
 /// The most membership values tabulated for one sampled output.

@@ -201,7 +201,8 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
         .rules
         .iter()
         .map(|r| crate::display::rule_text(controller, r));
-    // Curved terms call `exp`/`powf`; sampled outputs loop: everything else is straight-line.
+    // Curved terms call `exp`/`powf`; sampled outputs loop unless their sums have a closed
+    // form: everything else is straight-line.
     let straight_line = controller
         .inputs
         .iter()
@@ -212,10 +213,11 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
                 || t.shape.is_sugeno()
                 || matches!(t.shape, crate::ir::Shape::Singleton { .. })
         })
-        && controller
-            .outputs
-            .iter()
-            .all(|o| o.resolution.is_none() || o.defuzzifier.is_weighted());
+        && controller.outputs.iter().all(|o| {
+            o.resolution.is_none()
+                || o.defuzzifier.is_weighted()
+                || mamdani::sampled_in_closed_form(controller, o)
+        });
     let (lane_helpers, lane_methods) = if options.lanes {
         let lanes = lane_items(
             &e,
