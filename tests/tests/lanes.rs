@@ -161,8 +161,15 @@ fn check(c: &Controller, k: &Compiled<'_>) -> f64 {
                     .zip(lane.iter().zip(&scalar).zip(&reference))
                 {
                     let range = o.variable.range.width();
-                    let ulps = (g - s).abs() / (range * k.epsilon);
-                    let exact_required = !k.straight_line && g.to_bits() != s.to_bits();
+                    // Both NaN (a `default = nan` where no rule fires) agree.
+                    let both_nan = |a: &f64, b: &f64| a.is_nan() && b.is_nan();
+                    let ulps = if both_nan(g, s) {
+                        0.0
+                    } else {
+                        (g - s).abs() / (range * k.epsilon)
+                    };
+                    let exact_required =
+                        !k.straight_line && g.to_bits() != s.to_bits() && !both_nan(g, s);
                     if ulps.is_nan() || ulps > LANES_ULPS || exact_required {
                         failures.push(format!(
                             "{}.{} at {x:?}: lanes {g}, eval {s}",
@@ -176,7 +183,7 @@ fn check(c: &Controller, k: &Compiled<'_>) -> f64 {
                     // own agreement with the engine is that test's business.
                     let sampled = o.resolution.is_some() && !o.defuzzifier.is_weighted();
                     let off = (g - r).abs() / range;
-                    let within = off <= k.engine_tolerance;
+                    let within = off <= k.engine_tolerance || both_nan(g, r);
                     if !(within || (sampled && k.epsilon > 1e-10)) {
                         failures.push(format!(
                             "{}.{} at {x:?}: lanes {g}, engine {r}",
@@ -284,3 +291,5 @@ lanes!(fll_shapes: "fz/fll_shapes.fz" :: fll_shapes, wide only);
 lanes!(chained: "fz/coverage.fz" :: chained, wide only);
 lanes!(tsukamoto_ramps: "fz/coverage.fz" :: tsukamoto_ramps, wide only);
 lanes!(tsukamoto_curved: "fz/coverage.fz" :: tsukamoto_curved, wide only);
+lanes!(sampled_closed_prod_sum: "fz/coverage.fz" :: sampled_closed_prod_sum, wide only);
+lanes!(sampled_closed_prod_max: "fz/coverage.fz" :: sampled_closed_prod_max, wide only);
