@@ -6,7 +6,9 @@
 //! lines (fixed) and the points that depend on the activations (clip points, crossings of scaled
 //! sets, clamped into the cut) are ordered by a sorting network of `min`/`max`; between
 //! consecutive points the aggregated set is linear, so each piece's area and moment are exact
-//! trapezoids. Outputs with `resolution = N` are sampled at N midpoints in fixed-count loops.
+//! trapezoids. Outputs with `resolution = N` (or `samples = N`) are sampled on their grid: a
+//! centroid over continuous straight-line terms is summed per piece in closed form (straight-line
+//! code), anything else in fixed-count loops.
 //! The generated code names only `core` items; curved membership functions call `exp`/`powf`
 //! and so need `std`.
 
@@ -324,7 +326,7 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
             /// The number of rules (table cells count one each).
             pub const RULE_COUNT: usize = #n_rules;
             /// Whether every term is piecewise linear (or a Sugeno value) and no output is
-            /// sampled: then `eval` is straight-line code without a conditional jump.
+            /// sampled in a loop: then `eval` is straight-line code without a conditional jump.
             pub const STRAIGHT_LINE: bool = #straight_line;
             /// The rules as text, in the order of `eval_traced`'s strengths.
             pub const RULES: [&'static str; #n_rules] = [#(#rule_texts),*];
