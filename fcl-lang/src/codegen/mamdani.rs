@@ -1,7 +1,7 @@
 //! Exact, branch-free defuzzification of piecewise-linear Mamdani outputs.
 
 use proc_macro2::TokenStream;
-use quote::{format_ident, quote};
+use quote::quote;
 
 use super::emit::{Emitter, Slot};
 use super::CodegenError;
@@ -757,6 +757,25 @@ fn sampled_closed_form(
     clamped(e, o, value)
 }
 
+/// The same code with `at_most`/`at_least`/`select` as plain comparisons (`min_plain`, ...),
+/// which vectorise: the branch-free forms are single scalar instructions or pass through `asm!`.
+fn plain_selects(code: TokenStream) -> TokenStream {
+    use proc_macro2::{Group, Ident, TokenTree};
+    code.into_iter()
+        .map(|tree| match tree {
+            TokenTree::Group(g) => {
+                let mut inner = Group::new(g.delimiter(), plain_selects(g.stream()));
+                inner.set_span(g.span());
+                TokenTree::Group(inner)
+            }
+            TokenTree::Ident(i) if i == "at_most" => Ident::new("min_plain", i.span()).into(),
+            TokenTree::Ident(i) if i == "at_least" => Ident::new("max_plain", i.span()).into(),
+            TokenTree::Ident(i) if i == "select" => Ident::new("select_plain", i.span()).into(),
+            other => other,
+        })
+        .collect()
+}
+
 /// The most membership values tabulated for one sampled output.
 const MAX_TABULATED: usize = 20_000;
 
@@ -794,16 +813,42 @@ fn sampled(
             )
         }
     };
-    // The aggregated membership at `x`, folded in rule order as the engine does. Each step is
-    // a `let`: `probsum` names both operands twice, and folding the expressions themselves
-    // doubled the code with every rule (one 500-sample output expanded to 10 MB of Rust).
-    let mut steps = Vec::new();
-    let mut value = quote!(#zero);
+    // The aggregated set at the grid points, one pass per conclusion over an array, in rule
+    // order as the engine folds them. A conclusion whose degree is 0 adds nothing (every
+    // s-norm has 0 as identity and every t-norm gives 0 with it), so its pass is skipped; under
+    // `max` aggregation with `min`/`prod` implication, conclusions naming one term combine
+    // into one pass first (`max_r min(d_r, m) = min(max_r d_r, m)`, exactly).
+    let samples = e.fresh_item("samples");
+    e.statements
+        .push(quote!(let mut #samples: [#ty; #n_lit] = [#zero; #n_lit];));
+    let merged: Vec<(usize, Slot)> = if aggregation == Aggregation::Max
+        && matches!(implication, Implication::Min | Implication::Prod)
+    {
+        let mut terms: Vec<usize> = conclusions.iter().map(|(t, _)| *t).collect();
+        let mut seen = Vec::new();
+        terms.retain(|t| {
+            let first = !seen.contains(t);
+            seen.push(*t);
+            first
+        });
+        terms
+            .into_iter()
+            .map(|t| {
+                let mut d = e.bind(quote!(#zero));
+                for (_, degree) in conclusions.iter().filter(|(u, _)| *u == t) {
+                    d = e.bind(quote!(#d.at_least(#degree)));
+                }
+                (t, d)
+            })
+            .collect()
+    } else {
+        conclusions.to_vec()
+    };
     // A curved term's memberships at the sample points are constants: tabulated here, once
     // per term, instead of `exp`/`powf` at every sample of every evaluation.
     // Where the tables would be too large for the source (10^5 samples of many terms), the
     // loop computes the memberships instead.
-    let mut curved: Vec<usize> = conclusions
+    let mut curved: Vec<usize> = merged
         .iter()
         .map(|(t, _)| *t)
         .filter(|t| !o.variable.terms[*t].shape.is_piecewise_linear())
@@ -812,7 +857,7 @@ fn sampled(
     curved.dedup();
     let tabulate = curved.len() * n as usize <= MAX_TABULATED;
     let mut tables: Vec<(usize, proc_macro2::Ident)> = Vec::new();
-    for (k, (t, d)) in conclusions.iter().enumerate() {
+    for (t, d) in &merged {
         let shape = &o.variable.terms[*t].shape;
         let m = if shape.is_piecewise_linear() || !tabulate {
             // Grid points may round just outside the range: no domain is assumed.
@@ -838,13 +883,23 @@ fn sampled(
             };
             quote!(#table[i])
         };
-        let implied = e.implied(implication, &quote!(#d), &quote!(#m));
-        let (implied_k, value_k) = (format_ident!("implied{k}"), format_ident!("aggregated{k}"));
-        let combined = e.aggregate(aggregation, &value, &quote!(#implied_k));
-        steps.push(quote!(let #implied_k: #ty = #implied; let #value_k: #ty = #combined;));
-        value = quote!(#value_k);
+        let implied = e.implied(implication, &quote!(degree), &quote!(m));
+        let combined = e.aggregate(aggregation, &quote!(#samples[i]), &quote!(implied));
+        // Plain compare-and-select `min`/`max` here, which LLVM vectorises across samples.
+        let body = plain_selects(quote!(
+            let x: #ty = #point;
+            let m: #ty = #m;
+            let implied: #ty = #implied;
+            #samples[i] = #combined;
+        ));
+        e.statements.push(quote!(
+            if #d > #zero {
+                let degree: #ty = #d;
+                for i in 0..#n_lit { #body }
+            }
+        ));
     }
-    let at = quote!({ let x: #ty = #point; #(#steps)* #value });
+    let at = quote!(#samples[i]);
     if grid == Grid::Endpoints {
         let result = endpoint_defuzzified(e, o, &point, &at, n_lit);
         let value = e.bind(result);
@@ -852,15 +907,37 @@ fn sampled(
     }
     let result = match o.defuzzifier {
         Defuzzifier::Centroid => {
+            // Four running sums of each kind, so that the additions do not wait on each other
+            // (one chain is bound by the adder's latency, 1000 samples in about 1 us); the
+            // grid points are the same numbers, `(k + 1/2) h` with `k` counted in floats.
             let (area, moment) = (e.bind(quote!(#zero)), e.bind(quote!(#zero)));
-            e.statements.push(quote!(
-                for i in 0..#n_lit {
-                    let x: #ty = #lo + (i as #ty + #half) * #h;
-                    let m: #ty = #at;
-                    #area = #area + m;
-                    #moment = #moment + (x - #lo) * m;
+            let whole = n / 4 * 4;
+            let (whole_lit, chunks) = (
+                proc_macro2::Literal::u32_unsuffixed(whole),
+                proc_macro2::Literal::u32_unsuffixed(n / 4),
+            );
+            let four = e.lit(4.0);
+            e.statements.push(quote!({
+                let mut areas: [#ty; 4] = [#zero; 4];
+                let mut moments: [#ty; 4] = [#zero; 4];
+                let mut base: #ty = #half;
+                for chunk in 0..#chunks {
+                    for j in 0..4 {
+                        let m: #ty = #samples[4 * chunk + j];
+                        let offset: #ty = (base + j as #ty) * #h;
+                        areas[j] = areas[j] + m;
+                        moments[j] = moments[j] + offset * m;
+                    }
+                    base = base + #four;
                 }
-            ));
+                for i in #whole_lit..#n_lit {
+                    let m: #ty = #samples[i];
+                    areas[0] = areas[0] + m;
+                    moments[0] = moments[0] + (i as #ty + #half) * #h * m;
+                }
+                #area = (areas[0] + areas[1]) + (areas[2] + areas[3]);
+                #moment = (moments[0] + moments[1]) + (moments[2] + moments[3]);
+            }));
             let centroid = e.bind(quote!(#lo + #moment / #area));
             quote!(select(#area > #zero, #centroid, #default))
         }

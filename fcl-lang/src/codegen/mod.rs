@@ -279,8 +279,26 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
         trait BranchFree {
             fn at_most(self, bound: Self) -> Self;
             fn at_least(self, bound: Self) -> Self;
+            /// `at_most` as a plain comparison, for loops LLVM should vectorise.
+            fn min_plain(self, bound: Self) -> Self;
+            /// `at_least` as a plain comparison, for loops LLVM should vectorise.
+            fn max_plain(self, bound: Self) -> Self;
+        }
+        /// `select` as a plain conditional, for loops LLVM should vectorise.
+        #[allow(dead_code)]
+        #[inline(always)]
+        fn select_plain(condition: bool, a: #float, b: #float) -> #float {
+            if condition { a } else { b }
         }
         impl BranchFree for #float {
+            #[inline(always)]
+            fn min_plain(self, bound: Self) -> Self {
+                if self < bound { self } else { bound }
+            }
+            #[inline(always)]
+            fn max_plain(self, bound: Self) -> Self {
+                if self > bound { self } else { bound }
+            }
             #[inline(always)]
             fn at_most(self, bound: Self) -> Self {
                 #[cfg(target_arch = "x86_64")]
