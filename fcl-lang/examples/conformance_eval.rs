@@ -150,7 +150,9 @@ fn compare(c: &Controller, inputs: &str, peer: &str) -> Result<String, String> {
     let outputs: Vec<usize> = output_names
         .iter()
         .map(|n| {
+            // A name `.fz` cannot write was renamed on import (`output` is `output_`).
             c.output(n)
+                .or_else(|| c.output(&fcl_lang::formats::fz_name(n)))
                 .map(|id| id.index())
                 .ok_or(format!("no output {n}"))
         })

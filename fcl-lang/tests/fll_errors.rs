@@ -68,7 +68,7 @@ RuleBlock: r
 fn differences_in_meaning_are_notes() {
     let import = fll::read_with_notes(&SourceFile::new("clean.fll", CLEAN)).expect("reads");
     let messages: Vec<&str> = import.notes.iter().map(|n| n.message.as_str()).collect();
-    assert_eq!(messages.len(), 2, "{messages:#?}");
+    assert_eq!(messages.len(), 3, "{messages:#?}");
     // `default: nan` is read exactly, as `default = nan`.
     assert!(import.controllers[0].outputs[0].default.is_nan());
     assert!(messages
@@ -79,10 +79,12 @@ fn differences_in_meaning_are_notes() {
     assert!(messages.iter().any(|m| m.contains("Bisector")));
     let c = &import.controllers[0];
     // fuzzylite 5's names: `activation` was the implication, `accumulation` the aggregation;
-    // a defuzzifier without a resolution samples at fuzzylite's default, 100.
+    // a defuzzifier without a resolution samples at pyfuzzylite 8's default, 1000, with a note
+    // (fuzzylite 6 takes 100, but its writer always states the number).
     assert_eq!(c.operators.implication, fcl_lang::ir::Implication::Prod);
     assert_eq!(c.operators.aggregation, fcl_lang::ir::Aggregation::Max);
-    assert_eq!(c.outputs[0].resolution, Some(100));
+    assert_eq!(c.outputs[0].resolution, Some(1000));
+    assert!(messages.iter().any(|m| m.contains("no resolution stated")));
     assert_eq!(c.rules[0].consequents[0].weight, 0.5);
 }
 

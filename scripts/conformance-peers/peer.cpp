@@ -46,12 +46,16 @@ int main(int argc, char** argv) {
     std::getline(csv, line);
     const std::vector<std::string> names = split(line);
     std::vector<fl::InputVariable*> inputs;
-    for (const std::string& name : names) {
-        if (!engine->hasInputVariable(name)) {
-            std::fprintf(stderr, "no input variable `%s`\n", name.c_str());
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        // A column named as our reader renamed the variable (`input_`) is the one in its place.
+        if (engine->hasInputVariable(names[i])) {
+            inputs.push_back(engine->getInputVariable(names[i]));
+        } else if (i < engine->numberOfInputVariables()) {
+            inputs.push_back(engine->getInputVariable(i));
+        } else {
+            std::fprintf(stderr, "no input variable `%s`\n", names[i].c_str());
             return 2;
         }
-        inputs.push_back(engine->getInputVariable(name));
     }
     const std::vector<fl::OutputVariable*>& outputs = engine->outputVariables();
     for (std::size_t i = 0; i < outputs.size(); ++i)

@@ -28,7 +28,10 @@ def main() -> int:
         names = f.readline().strip().split(",")
         rows = np.array([[float(c) for c in line.split(",")] for line in f if line.strip()])
     for i, name in enumerate(names):
-        engine.input_variable(name).value = rows[:, i]
+        # A column named as our reader renamed the variable (`input_`) is the one in its place.
+        known = [v.name for v in engine.input_variables]
+        variable = engine.input_variable(name) if name in known else engine.input_variables[i]
+        variable.value = rows[:, i]
     try:
         engine.process()
     except Exception as e:

@@ -110,7 +110,7 @@ pub fn read_any(file: &SourceFile) -> Result<Vec<Controller>, Vec<Diagnostic>> {
 /// A name as `.fz` can write it: other characters become `_`, a leading digit gets a `_`
 /// before it, a keyword one after it (`simple-dimmer` is `simple_dimmer`, `input` is `input_`).
 /// Deterministic, so a rule's reference maps the same way as the declaration it names.
-pub(crate) fn fz_name(raw: &str) -> String {
+pub fn fz_name(raw: &str) -> String {
     let mut name: String = raw
         .chars()
         .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })

@@ -10,7 +10,7 @@
 //!
 //! | fuzzylite 6 | `.fz` | agreement |
 //! | --- | --- | --- |
-//! | `Centroid N` (N defaults to 100) | `centroid`, `resolution = N` | fuzzylite samples at the same midpoints `lo + (i + 1/2)(hi - lo)/N` (its `Centroid::defuzzify`); measured agreement 1e-15 x range |
+//! | `Centroid N` (N defaults to 1000, pyfuzzylite 8's default; fuzzylite 6 takes 100 but always writes N) | `centroid`, `resolution = N` | fuzzylite samples at the same midpoints `lo + (i + 1/2)(hi - lo)/N` (its `Centroid::defuzzify`); measured agreement 1e-15 x range |
 //! | `SmallestOfMaximum N`, `LargestOfMaximum N` | `som`/`lom`, `resolution = N` | the same midpoints; ties within fuzzylite's `macheps` (1e-6) may pick another cell |
 //! | `Bisector N`, `MeanOfMaximum N` | `bisector`/`mom`, `resolution = N` | read with a [`Note`]: fuzzylite's bisector sweeps from both ends by turns, its mean of maxima averages the first plateau only; writing them is an [`ExportError`] |
 //! | `WeightedAverage`/`WeightedSum` `TakagiSugeno` or `Automatic` | `weighted_average`/`weighted_sum` | fuzzylite adds every conclusion's activation whatever the output's aggregation: we read it as `aggregation = sum`, or as the Mamdani outputs' aggregation when no weighted term is concluded twice (the same numbers) |

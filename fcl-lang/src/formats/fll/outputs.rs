@@ -96,7 +96,12 @@ impl Builder {
                                 .with_primary("bad resolution"),
                             ),
                         },
-                        (false, None) => resolution = Some(DEFAULT_RESOLUTION),
+                        (false, None) => {
+                            resolution = Some(DEFAULT_RESOLUTION);
+                            self.note(value.span, format!(
+                                "output `{name}`: no resolution stated; read as {DEFAULT_RESOLUTION}, pyfuzzylite 8's default (fuzzylite 6 would take 100)"
+                            ));
+                        }
                         (true, Some(kind))
                             if ["TakagiSugeno", "Tsukamoto", "Automatic"].contains(&kind.text) => {}
                         (true, Some(kind)) => self.error(

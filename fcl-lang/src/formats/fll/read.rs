@@ -254,8 +254,10 @@ pub(super) const DEFUZZIFIERS: &[(&str, Defuzzifier)] = &[
     ("WeightedAverage", Defuzzifier::WeightedAverage),
     ("WeightedSum", Defuzzifier::WeightedSum),
 ];
-/// fuzzylite's default resolution of its integral defuzzifiers.
-pub(super) const DEFAULT_RESOLUTION: u32 = 100;
+/// The resolution of an integral defuzzifier that states none: pyfuzzylite 8's (and fuzzylite
+/// 7's) default, 1000, which their writers leave out. fuzzylite 6 reads 100 there, but its
+/// writer always states the number, so a file without one comes from a newer fuzzylite.
+pub(super) const DEFAULT_RESOLUTION: u32 = 1000;
 
 impl Builder {
     pub(super) fn error(&mut self, d: Diagnostic) {
