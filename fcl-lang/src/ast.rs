@@ -162,6 +162,8 @@ pub enum HedgeWord {
     Somewhat,
     /// `extremely`.
     Extremely,
+    /// `seldom`.
+    Seldom,
     /// `power(p)`, with the exponent as written.
     Power(f64),
 }

@@ -98,6 +98,7 @@ fn hedge_word(hedge: Hedge) -> String {
         Hedge::Very => "very".into(),
         Hedge::Somewhat => "somewhat".into(),
         Hedge::Extremely => "extremely".into(),
+        Hedge::Seldom => "seldom".into(),
         Hedge::Power(p) => format!("power({})", Num(p)),
     }
 }

@@ -585,6 +585,9 @@ pub enum Hedge {
     Somewhat,
     /// `extremely`: fuzzylite's contrast intensifier, `2m^2` below 0.5, `1 - 2(1 - m)^2` above.
     Extremely,
+    /// `seldom`: fuzzylite's contrast diminisher, `sqrt(m / 2)` up to 0.5, `1 - sqrt((1 - m) / 2)`
+    /// above (the inverse of `extremely`).
+    Seldom,
     /// `power(p)`: `m^p` for a finite `p > 0` (the Octave toolkit's hedges: `.3` is `m^3`).
     Power(f64),
 }

@@ -1164,6 +1164,7 @@ fn hedge(h: ast::HedgeWord) -> Hedge {
         ast::HedgeWord::Very => Hedge::Very,
         ast::HedgeWord::Somewhat => Hedge::Somewhat,
         ast::HedgeWord::Extremely => Hedge::Extremely,
+        ast::HedgeWord::Seldom => Hedge::Seldom,
         ast::HedgeWord::Power(p) => Hedge::Power(p),
     }
 }

@@ -89,6 +89,13 @@ impl Hedge {
                     1.0 - 2.0 * r * r
                 }
             }
+            Hedge::Seldom => {
+                if m <= 0.5 {
+                    (0.5 * m).sqrt()
+                } else {
+                    1.0 - (0.5 * (1.0 - m)).sqrt()
+                }
+            }
             Hedge::Power(p) => m.powf(p),
         }
     }
@@ -143,6 +150,9 @@ mod tests {
         assert_eq!(SNorm::NilpotentMax.apply(0.7, 0.4), 1.0);
         assert_eq!(Hedge::Extremely.apply(0.25), 0.125);
         assert_eq!(Hedge::Extremely.apply(0.75), 0.875);
+        assert_eq!(Hedge::Seldom.apply(0.125), 0.25);
+        assert_eq!(Hedge::Seldom.apply(0.875), 0.75);
+        assert_eq!(Hedge::Seldom.apply(Hedge::Extremely.apply(0.3)), 0.3);
     }
 
     proptest! {

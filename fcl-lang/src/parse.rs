@@ -326,6 +326,7 @@ fn expr(pair: Pair<'_, Rule>) -> Expr {
                         "not" => HedgeWord::Not,
                         "very" => HedgeWord::Very,
                         "somewhat" => HedgeWord::Somewhat,
+                        "seldom" => HedgeWord::Seldom,
                         _ => HedgeWord::Extremely,
                     };
                     hedges.push((word, p.as_span().into()));
@@ -367,6 +368,7 @@ fn consequent(pair: Pair<'_, Rule>) -> Consequent {
                 let word = match p.as_str() {
                     "very" => HedgeWord::Very,
                     "somewhat" => HedgeWord::Somewhat,
+                    "seldom" => HedgeWord::Seldom,
                     _ => HedgeWord::Extremely,
                 };
                 hedges.push((word, p.as_span().into()));
@@ -476,8 +478,10 @@ fn describe(rule: Rule) -> &'static str {
             "a condition such as `error is small`"
         }
         Rule::negation | Rule::kw_not => "`not (...)`",
-        Rule::hedge => "a hedge (`not`, `very`, `somewhat`, `extremely`)",
-        Rule::conclusion_hedge => "a hedge on a conclusion (`very`, `somewhat`, `extremely`)",
+        Rule::hedge => "a hedge (`not`, `very`, `somewhat`, `extremely`, `seldom`)",
+        Rule::conclusion_hedge => {
+            "a hedge on a conclusion (`very`, `somewhat`, `extremely`, `seldom`)"
+        }
         Rule::power_hedge => "a power hedge (`power(3)`)",
         Rule::consequent => "a conclusion such as `power is high`",
         Rule::table | Rule::kw_table => "`table OUTPUT(ROW_INPUT, COLUMN_INPUT) { ... }`",
@@ -507,7 +511,7 @@ fn describe(rule: Rule) -> &'static str {
 }
 
 /// The words of the language, which cannot be names.
-pub const KEYWORDS: [&str; 23] = [
+pub const KEYWORDS: [&str; 24] = [
     "controller",
     "input",
     "output",
@@ -523,6 +527,7 @@ pub const KEYWORDS: [&str; 23] = [
     "very",
     "somewhat",
     "extremely",
+    "seldom",
     "with",
     "implication",
     "aggregation",

@@ -88,10 +88,34 @@ fn differences_in_meaning_are_notes() {
     assert_eq!(c.rules[0].consequents[0].weight, 0.5);
 }
 
+/// One-line FLL, statements separated by `;` (fuzzylite's `FllExporter(indent, "; ")`), reads
+/// as the same controller; a `;` inside a comment stays in the comment.
+#[test]
+fn semicolons_separate_statements() {
+    let one_line = CLEAN.lines().map(str::trim).collect::<Vec<_>>().join("; ");
+    let lines = fll::read(&SourceFile::new("lines.fll", CLEAN)).expect("reads");
+    let joined = fll::read(&SourceFile::new("one.fll", one_line.as_str())).expect("reads");
+    assert_eq!(
+        fcl_lang::formats::fz::write_all(&lines),
+        fcl_lang::formats::fz::write_all(&joined)
+    );
+    let commented = CLEAN.replace("Engine: clean", "# a doc; with a semicolon\nEngine: clean");
+    let read = fll::read(&SourceFile::new("doc.fll", commented.as_str())).expect("reads");
+    assert_eq!(read[0].doc, vec!["a doc; with a semicolon".to_string()]);
+    // A statement without `:` is an error pointing at that statement, not the whole line.
+    let broken = "Engine: e; oops; InputVariable: x";
+    let errors = fll::read(&SourceFile::new("bad.fll", broken)).expect_err("refused");
+    let syntax = errors
+        .iter()
+        .find(|d| d.code == Code::ImportSyntax)
+        .expect("a syntax error");
+    assert_eq!(&broken[syntax.span.range()], "oops");
+}
+
 /// A construct refused in every rule that uses it is one error, the other places as labels.
 #[test]
 fn a_construct_refused_in_several_rules_is_one_error() {
-    let text = "Engine: seldom
+    let text = "Engine: any
 InputVariable: x
   range: 0 1
   term: lo Ramp 1 0
@@ -112,11 +136,11 @@ RuleBlock: r
   conjunction: Minimum
   implication: Minimum
   rule: if x is lo then y is hi
-  rule: if x is seldom lo then z is hi
-  rule: if x is seldom hi then z is lo
-  rule: if x is hi and x is seldom hi then z is hi
+  rule: if x is any then z is hi
+  rule: if x is lo or x is any then z is lo
+  rule: if x is hi and x is any then z is hi
 ";
-    let errors = fll::read(&SourceFile::new("seldom.fll", text)).expect_err("refused");
+    let errors = fll::read(&SourceFile::new("any.fll", text)).expect_err("refused");
     assert_eq!(errors.len(), 1, "{errors:#?}");
     assert!(
         errors[0].message.contains("(3 places)"),

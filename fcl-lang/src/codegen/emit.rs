@@ -339,6 +339,13 @@ impl Emitter {
                 let high = self.bind(quote!(#one - #two * #r * #r));
                 quote!(select(#m <= #half, #low, #high))
             }
+            Hedge::Seldom => {
+                let low = self.sqrt(quote!(#half * #m));
+                let low = self.bind(low);
+                let high = self.sqrt(quote!(#half * (#one - #m)));
+                let high = self.bind(quote!(#one - #high));
+                quote!(select(#m <= #half, #low, #high))
+            }
             // Small whole powers multiply (branch-free, no `std`); a half is `sqrt`; any
             // other power calls `powf` (like curved terms, it needs `std`).
             Hedge::Power(p) if p == p.trunc() && (1.0..=8.0).contains(&p) => {

@@ -44,6 +44,7 @@ pub(super) fn hedge_word(h: HedgeWord) -> String {
         HedgeWord::Very => "very".into(),
         HedgeWord::Somewhat => "somewhat".into(),
         HedgeWord::Extremely => "extremely".into(),
+        HedgeWord::Seldom => "seldom".into(),
         HedgeWord::Power(p) => format!("power({})", crate::display::number(p)),
     }
 }

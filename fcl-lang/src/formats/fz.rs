@@ -269,6 +269,7 @@ pub fn hedge_word(h: Hedge) -> String {
         Hedge::Very => "very".into(),
         Hedge::Somewhat => "somewhat".into(),
         Hedge::Extremely => "extremely".into(),
+        Hedge::Seldom => "seldom".into(),
         Hedge::Power(p) => format!("power({})", number(p)),
     }
 }

@@ -93,6 +93,7 @@ fn proposition(input: usize, hedges: &[Hedge], term: usize, negated: bool) -> St
             Hedge::Very => "v".to_string(),
             Hedge::Somewhat => "s".to_string(),
             Hedge::Extremely => "e".to_string(),
+            Hedge::Seldom => "l".to_string(),
             // Bit-exact: `power(2)` is `very` in value but another atom here (no false merge).
             Hedge::Power(p) => format!("p{:x};", p.to_bits()),
         };

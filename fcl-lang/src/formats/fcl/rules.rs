@@ -14,7 +14,7 @@ const HEDGES: &[(&str, Option<HedgeWord>)] = &[
     ("VERY", Some(HedgeWord::Very)),
     ("SOMEWHAT", Some(HedgeWord::Somewhat)),
     ("EXTREMELY", Some(HedgeWord::Extremely)),
-    ("SELDOM", None),
+    ("SELDOM", Some(HedgeWord::Seldom)),
     ("ANY", None),
 ];
 
@@ -219,7 +219,9 @@ impl Parser<'_> {
                         span,
                     )
                     .with_primary("unsupported hedge")
-                    .with_help("the hedges are `not`, `very`, `somewhat` and `extremely`"))
+                    .with_help(
+                        "the hedges are `not`, `very`, `somewhat`, `extremely` and `seldom`",
+                    ))
                 }
             }
         }

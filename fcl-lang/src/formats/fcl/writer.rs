@@ -398,6 +398,7 @@ impl Writer<'_> {
                         Hedge::Very => "VERY",
                         Hedge::Somewhat => "SOMEWHAT",
                         Hedge::Extremely => "EXTREMELY",
+                        Hedge::Seldom => "SELDOM",
                         Hedge::Power(_) => {
                             return Err(self.err(
                                 "hedge `power(p)`".to_string(),

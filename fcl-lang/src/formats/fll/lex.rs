@@ -3,6 +3,8 @@
 //! fuzzylite cuts each line at its first `#`, trims it, skips it when empty or when it starts
 //! with `%` or `//`, and splits it at its first `:`. We do the same, and keep the text of
 //! whole-line `#` comments so that they can become the documentation of the item they precede.
+//! A line may hold several statements separated by `;`, as fuzzylite reads one-line FLL when
+//! its importer's separator is set to `;` (the part after a `#` is a comment first).
 
 use crate::diag::{Code, Diagnostic};
 use crate::span::Span;
@@ -99,25 +101,35 @@ pub(super) fn lines(text: &str) -> (Vec<Line<'_>>, Vec<Diagnostic>) {
         if content.text.starts_with('%') || content.text.starts_with("//") {
             continue;
         }
-        let Some(colon) = content.text.find(':') else {
-            errors.push(
-                Diagnostic::new(
-                    Code::ImportSyntax,
-                    "expected `key: value`",
-                    content.span,
-                )
-                .with_primary("no `:` on this line")
-                .with_help(
-                    "every FLL line is `key: value`, such as `range: 0 10` or `term: low Ramp 5 0`",
-                ),
-            );
-            continue;
-        };
-        out.push(Line::Entry {
-            key: content.sub(0, colon).trim(),
-            value: content.sub(colon + 1, content.text.len()).trim(),
-            span: content.span,
-        });
+        // Statements may also be separated by `;` (fuzzylite's exporter writes one-line FLL
+        // with `FllExporter(indent, "; ")`); `;` appears nowhere else in the language.
+        let mut from = 0;
+        for piece in content.text.split(';') {
+            let statement = content.sub(from, from + piece.len()).trim();
+            from += piece.len() + 1;
+            if statement.text.is_empty() {
+                continue;
+            }
+            let Some(colon) = statement.text.find(':') else {
+                errors.push(
+                    Diagnostic::new(
+                        Code::ImportSyntax,
+                        "expected `key: value`",
+                        statement.span,
+                    )
+                    .with_primary("no `:` here")
+                    .with_help(
+                        "every FLL line (or `;`-separated statement) is `key: value`, such as `range: 0 10` or `term: low Ramp 5 0`",
+                    ),
+                );
+                continue;
+            };
+            out.push(Line::Entry {
+                key: statement.sub(0, colon).trim(),
+                value: statement.sub(colon + 1, statement.text.len()).trim(),
+                span: statement.span,
+            });
+        }
     }
     (out, errors)
 }

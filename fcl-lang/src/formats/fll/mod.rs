@@ -23,7 +23,8 @@
 //! | `lock-previous: true` | - | error: a `.fz` controller has no memory |
 //! | `enabled: false` | - | error |
 //! | rule `with W` | every conclusion of the rule `with W` | the same product `W x strength` |
-//! | hedges `not very somewhat extremely` | the same hedges | the same functions; `seldom`, `any` and `not` on a conclusion are errors |
+//! | hedges `not very somewhat extremely seldom` | the same hedges | the same functions; `any` (`x is any`, always 1) and `not` on a conclusion are errors |
+//! | statements separated by `;` | lines | the same (fuzzylite reads them when its importer's separator is `;`) |
 //! | `then y is very a and z is b` | `y is very a, z is very b` | fuzzylite hedges the rule's activation in place, so later conclusions carry earlier hedges: read so, with a [`Note`] |
 //! | a NaN input | membership 0 in every term | fuzzylite propagates NaN; not compared |
 //! | `fuzzylite::macheps` (1e-6) | exact comparisons | fuzzylite skips rules firing at or below 1e-6 and rounds to vertices within 1e-6; set it to 0 in the peer for bit-close comparison (see `scripts/conformance`) |

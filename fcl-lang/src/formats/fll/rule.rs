@@ -97,7 +97,7 @@ const HEDGES: &[(&str, Option<Hedge>)] = &[
     ("very", Some(Hedge::Very)),
     ("somewhat", Some(Hedge::Somewhat)),
     ("extremely", Some(Hedge::Extremely)),
-    ("seldom", None),
+    ("seldom", Some(Hedge::Seldom)),
     ("any", None),
 ];
 
@@ -289,17 +289,37 @@ impl<'t> Parser<'t, '_> {
                         )
                         .with_primary("unsupported hedge")
                         .with_help(
-                            "`.fz` has the hedges `not`, `very`, `somewhat` and `extremely`",
+                            "`.fz` has the hedges `not`, `very`, `somewhat`, `extremely` and `seldom`",
                         ),
                     );
                 }
             }
         }
         let term = self.name("a term")?;
+        let scope = self.scope;
+        // `x is any` (no term: fuzzylite's `any` hedge, 1 whatever `x` is), unless `x` has a
+        // term of that name.
+        let declares_any = scope
+            .inputs
+            .iter()
+            .chain(scope.outputs.iter().map(|o| &o.variable))
+            .find(|v| v.name == fz_name(variable.text))
+            .is_some_and(|v| v.terms.iter().any(|t| t.name == "any"));
+        if term.text == "any" && !declares_any {
+            self.errors.push(
+                Diagnostic::new(
+                    Code::ImportUnsupported,
+                    "hedge `any` cannot be expressed",
+                    term.span,
+                )
+                .with_primary("unsupported hedge")
+                .with_help("`x is any` is 1 whatever `x` is: the rule without this proposition (or with `x is a or x is not a`, at least 1/2) is the closest `.fz` can say"),
+            );
+            return None;
+        }
         let span = variable.span.join(term.span);
         // fuzzylite reads an output in a condition as the degree its term has been concluded
         // by the rules above: `.fz`'s chained rules (`Expr::Concluded`).
-        let scope = self.scope;
         if let Some(index) = scope
             .outputs
             .iter()
