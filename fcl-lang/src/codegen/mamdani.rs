@@ -21,6 +21,33 @@ struct Piece {
     v: Slot,
     mu_u: Slot,
     mu_v: Slot,
+    /// The set's slope on the piece when it is known at compile time (a plateau, or a piece
+    /// that lies on one term's line): the sampled sums then need no division.
+    slope: Option<f64>,
+    /// No used term reaches the piece: the set is 0 on it whatever the degrees.
+    empty: bool,
+}
+
+impl Piece {
+    /// A piece whose slope is only known from its ends.
+    fn new(u: Slot, v: Slot, mu_u: Slot, mu_v: Slot) -> Piece {
+        Piece {
+            u,
+            v,
+            mu_u,
+            mu_v,
+            slope: None,
+            empty: false,
+        }
+    }
+
+    /// A piece with a slope known at compile time.
+    fn sloped(u: Slot, v: Slot, mu_u: Slot, mu_v: Slot, slope: f64) -> Piece {
+        Piece {
+            slope: Some(slope),
+            ..Piece::new(u, v, mu_u, mu_v)
+        }
+    }
 }
 
 /// The value of this Mamdani output (area or maximum defuzzifier), bound to a slot.
@@ -97,7 +124,10 @@ pub(super) fn generate(
             let (two, three) = (e.lit(2.0), e.lit(3.0));
             let mut area2 = e.bind(quote!(#zero));
             let mut moment6 = e.bind(quote!(#zero));
-            for Piece { u, v, mu_u, mu_v } in &pieces {
+            for Piece {
+                u, v, mu_u, mu_v, ..
+            } in &pieces
+            {
                 let h = e.bind(quote!(#v - #u));
                 area2 = e.bind(quote!(#area2 + #h * (#mu_u + #mu_v)));
                 moment6 = e.bind(quote!(
@@ -166,10 +196,8 @@ fn aggregated_pieces(
         if lines.is_empty() {
             let z = e.bind(quote!(#zero));
             pieces.push(Piece {
-                u: p_id,
-                v: q_id,
-                mu_u: z,
-                mu_v: z,
+                empty: true,
+                ..Piece::sloped(p_id, q_id, z, z, 0.0)
             });
             continue;
         }
@@ -222,20 +250,10 @@ fn aggregated_pieces(
                 let at_cross = e.bind(quote!((#mu_u + (#mu_v - #mu_u) * #fraction).at_most(#one)));
                 let bu = e.bind(quote!(#mu_u.at_most(#one)));
                 let bv = e.bind(quote!(#mu_v.at_most(#one)));
-                pieces.push(Piece {
-                    u,
-                    v: cross,
-                    mu_u: bu,
-                    mu_v: at_cross,
-                });
-                pieces.push(Piece {
-                    u: cross,
-                    v,
-                    mu_u: at_cross,
-                    mu_v: bv,
-                });
+                pieces.push(Piece::new(u, cross, bu, at_cross));
+                pieces.push(Piece::new(cross, v, at_cross, bv));
             } else {
-                pieces.push(Piece { u, v, mu_u, mu_v });
+                pieces.push(Piece::new(u, v, mu_u, mu_v));
             }
         }
     }
@@ -302,17 +320,23 @@ fn lone_line(
     let (at_p, at_q) = (e.lit(l.at_p), e.lit(l.at_q));
     let mu_p = e.bind(quote!(#d.at_most(#at_p)));
     let mu_q = e.bind(quote!(#d.at_most(#at_q)));
-    let piece = |u, v, mu_u, mu_v| Piece { u, v, mu_u, mu_v };
     if l.at_p == l.at_q {
-        return Some(vec![piece(p_id, q_id, mu_p, mu_q)]);
+        return Some(vec![Piece::sloped(p_id, q_id, mu_p, mu_q, 0.0)]);
     }
+    let slope = (l.at_q - l.at_p) / (q - p);
     let (p_l, q_l) = (e.lit(p), e.lit(q));
     let per_unit = e.lit((q - p) / (l.at_q - l.at_p));
     let clip = e.bind(quote!((#p_l + (#d - #at_p) * #per_unit).at_least(#p_l).at_most(#q_l)));
     Some(if l.at_q > l.at_p {
-        vec![piece(p_id, clip, mu_p, mu_q), piece(clip, q_id, mu_q, mu_q)]
+        vec![
+            Piece::sloped(p_id, clip, mu_p, mu_q, slope),
+            Piece::sloped(clip, q_id, mu_q, mu_q, 0.0),
+        ]
     } else {
-        vec![piece(p_id, clip, mu_p, mu_p), piece(clip, q_id, mu_p, mu_q)]
+        vec![
+            Piece::sloped(p_id, clip, mu_p, mu_p, 0.0),
+            Piece::sloped(clip, q_id, mu_p, mu_q, slope),
+        ]
     })
 }
 
@@ -390,12 +414,12 @@ fn valley(
         .at_most(#lines_meet)
         .at_least(#d_a.at_most(#a_q))
         .at_least(#d_b.at_most(#b_p))));
-    let piece = |u, v, mu_u, mu_v| Piece { u, v, mu_u, mu_v };
+    let slope = |l: &Line| (l.at_q - l.at_p) / (q - p);
     Some(vec![
-        piece(p_id, a_end, f_p, f_p),
-        piece(a_end, x, f_p, top),
-        piece(x, b_start, top, g_q),
-        piece(b_start, q_id, g_q, g_q),
+        Piece::sloped(p_id, a_end, f_p, f_p, 0.0),
+        Piece::sloped(a_end, x, f_p, top, slope(a)),
+        Piece::sloped(x, b_start, top, g_q, slope(b)),
+        Piece::sloped(b_start, q_id, g_q, g_q, 0.0),
     ])
 }
 
@@ -557,13 +581,17 @@ fn bisector(
     let shrink = e.lit(1.0 - 1e-12);
     let areas: Vec<(Slot, Slot, Slot)> = pieces
         .iter()
-        .map(|Piece { u, v, mu_u, mu_v }| {
-            let w = e.bind(quote!(#v - #u));
-            let area = e.bind(quote!(#w * (#mu_u + #mu_v) * #half));
-            // The slope; a zero-width piece has none.
-            let slope = e.bind(quote!(select(#w > #zero, (#mu_v - #mu_u) / #w, #zero)));
-            (w, area, slope)
-        })
+        .map(
+            |Piece {
+                 u, v, mu_u, mu_v, ..
+             }| {
+                let w = e.bind(quote!(#v - #u));
+                let area = e.bind(quote!(#w * (#mu_u + #mu_v) * #half));
+                // The slope; a zero-width piece has none.
+                let slope = e.bind(quote!(select(#w > #zero, (#mu_v - #mu_u) / #w, #zero)));
+                (w, area, slope)
+            },
+        )
         .collect();
     let mut total = e.bind(quote!(#zero));
     for (_, a, _) in &areas {
@@ -725,12 +753,24 @@ fn sampled_closed_form(
     };
     let mut area = e.bind(quote!(#zero));
     let mut moment = e.bind(quote!(#zero));
-    for Piece { u, v, mu_u, mu_v } in &pieces {
+    for piece in &pieces {
+        let Piece {
+            u, v, mu_u, mu_v, ..
+        } = piece;
+        if piece.empty {
+            continue;
+        }
         let (a, b) = (index_of(e, *u), index_of(e, *v));
         let count = e.bind(quote!(#b - #a));
-        let width = e.bind(quote!(#v - #u));
-        // A zero-width piece has no sample and no slope.
-        let slope = e.bind(quote!(select(#width > #zero, (#mu_v - #mu_u) / #width, #zero)));
+        let slope = match piece.slope {
+            Some(known) => e.lit(known),
+            None => {
+                // A zero-width piece has no sample and no slope.
+                let width = e.bind(quote!(#v - #u));
+                let s = e.bind(quote!(select(#width > #zero, (#mu_v - #mu_u) / #width, #zero)));
+                quote!(#s)
+            }
+        };
         // Distances of the piece's samples from `u`: d0, d0 + h, ...; their sum and sum of
         // squares, with sum j = c (c - 1) / 2 and sum j^2 = (c - 1) c (2c - 1) / 6.
         let d0 = e.bind(quote!(#lo + (#a + #offset_l) * #h - #u));
