@@ -6,13 +6,23 @@
 //! aggregation folds with, or only one rule concludes it), the lints analyse the controller
 //! with the condition replaced by that `or` of the rules' conditions: the same firing strength
 //! at every point. Otherwise [`flatten`] gives up and the lints that reason over the input
-//! space skip the controller: a finding there could be false.
+//! space skip the controller (a finding there could be false), which FZN0107 says.
 
 use crate::ir::{Aggregation, Controller, Expr, SNorm};
+use crate::span::Span;
+
+/// Why a controller's chained rules cannot be seen as conditions on inputs, and where.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Unflattened {
+    /// The condition on an output that has no equivalent on the inputs.
+    pub span: Span,
+    /// Why, as a clause: "a rule above concludes it with a weight or hedges".
+    pub reason: &'static str,
+}
 
 /// The controller with every condition on an output replaced by the same condition on the
-/// inputs, or `None` where the strengths would differ.
-pub(crate) fn flatten(c: &Controller) -> Option<Controller> {
+/// inputs, or where and why the strengths would differ.
+pub(crate) fn flatten(c: &Controller) -> Result<Controller, Unflattened> {
     let same_fold = matches!(
         (c.operators.aggregation, c.operators.or),
         (Aggregation::Max, SNorm::Max)
@@ -39,11 +49,15 @@ pub(crate) fn flatten(c: &Controller) -> Option<Controller> {
                 .push(plain.then(|| rule.antecedent.clone()));
         }
     }
-    Some(flat)
+    Ok(flat)
 }
 
-fn substitute(e: &Expr, concluded: &[Vec<Vec<Option<Expr>>>], same_fold: bool) -> Option<Expr> {
-    Some(match e {
+fn substitute(
+    e: &Expr,
+    concluded: &[Vec<Vec<Option<Expr>>>],
+    same_fold: bool,
+) -> Result<Expr, Unflattened> {
+    Ok(match e {
         Expr::Is { .. } => e.clone(),
         Expr::Concluded {
             output,
@@ -51,33 +65,43 @@ fn substitute(e: &Expr, concluded: &[Vec<Vec<Option<Expr>>>], same_fold: bool) -
             term,
             span,
         } => {
+            let refuse = |reason| Unflattened {
+                span: *span,
+                reason,
+            };
             let sources: Vec<Expr> = concluded[output.index()][term.index()]
                 .iter()
                 .cloned()
-                .collect::<Option<_>>()?;
-            if sources.is_empty() || !hedges.is_empty() {
-                return None;
+                .collect::<Option<_>>()
+                .ok_or_else(|| refuse("a rule above concludes it with a weight or hedges"))?;
+            if sources.is_empty() {
+                return Err(refuse("no rule above concludes it, so it reads 0"));
+            }
+            if !hedges.is_empty() {
+                return Err(refuse("the read is hedged"));
             }
             if sources.len() == 1 {
                 sources[0].clone()
             } else if same_fold {
                 Expr::Or(sources, *span)
             } else {
-                return None;
+                return Err(refuse(
+                    "several rules above conclude it and the aggregation does not fold like `or`",
+                ));
             }
         }
         Expr::And(items, span) => Expr::And(
             items
                 .iter()
                 .map(|i| substitute(i, concluded, same_fold))
-                .collect::<Option<_>>()?,
+                .collect::<Result<_, _>>()?,
             *span,
         ),
         Expr::Or(items, span) => Expr::Or(
             items
                 .iter()
                 .map(|i| substitute(i, concluded, same_fold))
-                .collect::<Option<_>>()?,
+                .collect::<Result<_, _>>()?,
             *span,
         ),
         Expr::Not(inner, span) => {

@@ -25,6 +25,8 @@ pub enum LintCode {
     WeakDecision,
     /// FZN0106: coverage decided by probing, where the cell analysis cannot be exact.
     CoverageApproximate,
+    /// FZN0107: a controller with chained rules the input-space lints cannot analyse.
+    ChainNotAnalysed,
     /// FZW0201: points of an input's range where every term is 0.
     PartitionHole,
     /// FZW0202: a term that never reaches full membership inside its variable's range.
@@ -76,13 +78,14 @@ pub const MAX_RULES: usize = 1000;
 
 impl LintCode {
     /// Every lint code, in code order.
-    pub const ALL: [LintCode; 27] = [
+    pub const ALL: [LintCode; 28] = [
         LintCode::CoverageGap,
         LintCode::NeverFires,
         LintCode::ZeroWeight,
         LintCode::AlwaysFires,
         LintCode::WeakDecision,
         LintCode::CoverageApproximate,
+        LintCode::ChainNotAnalysed,
         LintCode::PartitionHole,
         LintCode::TermOutsideRange,
         LintCode::OutputTermClipped,
@@ -175,6 +178,11 @@ impl LintCode {
                 "FZN0106",
                 "coverage-approximate",
                 "an output whose coverage was decided by probing, so a small gap can be missed",
+            ),
+            LintCode::ChainNotAnalysed => (
+                "FZN0107",
+                "chain-not-analysed",
+                "a controller whose reads of outputs have no equivalent on its inputs, so the input-space lints skip it",
             ),
             LintCode::PartitionHole => (
                 "FZW0201",

@@ -61,6 +61,20 @@ missed. It names how many boxes were probed and the weakest point found.\n\n\
 `and = min` and `or = max` (or any operators whose result is 0 only when an operand is) make \
 the analysis exact; otherwise allow the note with a reason once the weakest point is acceptable."
         }
+        LintCode::ChainNotAnalysed => {
+            "A condition may read an output (`if power is low then inverse is high`): how far the \
+rules above have concluded that term so far. The lints that reason over the input space (FZW0101 \
+coverage gaps, FZW0105 weak decisions, FZW0201 and the partition notes, the rule relations of \
+FZW0401-FZW0403) see such a read as the condition of the rules above that conclude the term, which \
+gives the same firing strength at every input when each of them concludes it at weight 1 without \
+hedges and, if there are several, the aggregation folds them as `or` does (`max` with `max`, \
+`probsum` with `probsum`, ...). When that does not hold (a weight or a hedge on one of those \
+conclusions, a hedged read, no rule above concluding the term, or an aggregation unlike `or`), the \
+strength is not a condition on the inputs, so those lints skip the controller rather than report \
+what could be false, and this note says so, at the first such read, with the reason. The term, \
+table and operator lints still run.\n\n\
+Drop the weight or hedge, set `or` to match the aggregation, or allow the note with a reason."
+        }
         LintCode::TableNotMonotone => {
             "Opt-in (`--warn FZW0503`, `--deny FZW0503` or `// fuzzc: deny(FZW0503)`): a rule table \
 whose conclusions do not move one way along an input. With each input's terms and the output's \
@@ -206,6 +220,7 @@ pub fn lint_example(code: LintCode) -> Option<&'static str> {
         LintCode::AlwaysFires => include_str!("examples/W0104.fz"),
         LintCode::WeakDecision => include_str!("examples/W0105.fz"),
         LintCode::CoverageApproximate => include_str!("examples/N0106.fz"),
+        LintCode::ChainNotAnalysed => include_str!("examples/N0107.fz"),
         LintCode::PartitionHole => include_str!("examples/W0201.fz"),
         LintCode::TermOutsideRange => include_str!("examples/W0202.fz"),
         LintCode::OutputTermClipped => include_str!("examples/W0203.fz"),

@@ -471,7 +471,26 @@ pub fn lint_controller_with(
         .then(|| chain::flatten(controller));
     let analysed = match &flat {
         None => Some(controller),
-        Some(flat) => flat.as_ref(),
+        Some(Ok(flat)) => Some(flat),
+        Some(Err(why)) => {
+            found.push(
+                Lint::new(
+                    LintCode::ChainNotAnalysed,
+                    format!(
+                        "`{}` is not analysed over its inputs: a condition on an output has no equivalent on them",
+                        controller.name
+                    ),
+                    why.span,
+                )
+                .with_primary(format!("here {}", why.reason))
+                .with_help(
+                    "coverage gaps, weak decisions, partitions and rule relations are not checked in this controller; \
+                     a read of an output that rules above conclude at weight 1 without hedges (one rule, or \
+                     several folded by an `or` that matches the aggregation) is analysed",
+                ),
+            );
+            None
+        }
     };
     if let Some(analysed) = analysed {
         let analysis = cells::Analysis::new(analysed);
