@@ -36,6 +36,8 @@ pub(super) struct Emitter {
     /// `let` statements of the inputs' NaN flags, to come before the statements.
     pub flags: Vec<TokenStream>,
     needs_sqrt: bool,
+    /// Slots holding a value known at compile time ([`Emitter::bind_constant`]).
+    constants: Vec<(Slot, f64)>,
 }
 
 /// What the body computes, as expressions over its statements' names.
@@ -54,6 +56,7 @@ impl Emitter {
             statements: Vec::new(),
             flags: Vec::new(),
             needs_sqrt: false,
+            constants: Vec::new(),
         }
     }
 
@@ -100,6 +103,22 @@ impl Emitter {
         self.next += 1;
         self.statements.push(quote!(#slot = #value;));
         slot
+    }
+
+    /// Stores a value known at compile time in a fresh slot, remembering it ([`Self::constant`]).
+    pub fn bind_constant(&mut self, value: f64) -> Slot {
+        let literal = self.lit(value);
+        let slot = self.bind(literal);
+        self.constants.push((slot, value));
+        slot
+    }
+
+    /// The value of a slot bound with [`Self::bind_constant`].
+    pub fn constant(&self, slot: Slot) -> Option<f64> {
+        self.constants
+            .iter()
+            .find(|(s, _)| *s == slot)
+            .map(|(_, v)| *v)
     }
 
     /// The declarations of the scratch arrays, to come before the statements.

@@ -190,9 +190,8 @@ fn aggregated_pieces(
             .map(|t| line(shapes[*t], *t, p, q))
             .filter(|l| l.at_p != 0.0 || l.at_q != 0.0)
             .collect();
-        let (p_lit, q_lit) = (e.lit(p), e.lit(q));
-        let p_id = e.bind(quote!(#p_lit));
-        let q_id = e.bind(quote!(#q_lit));
+        let p_id = e.bind_constant(p);
+        let q_id = e.bind_constant(q);
         if lines.is_empty() {
             let z = e.bind(quote!(#zero));
             pieces.push(Piece {
@@ -718,7 +717,7 @@ fn sampled_closed_form(
         return e.bind(default);
     };
     let ty = e.float_type();
-    let (zero, one, half, sixth) = (e.lit(0.0), e.lit(1.0), e.lit(0.5), e.lit(1.0 / 6.0));
+    let (zero, one, half) = (e.lit(0.0), e.lit(1.0), e.lit(0.5));
     let lo = e.lit(range.lo);
     // Midpoints: x_i = lo + (i + 1/2) h, i < n. Endpoints: x_i = lo + i h, i < n - 1, here,
     // and the sample at `hi` (the last piece's end) added on its own, since an index computed
@@ -734,21 +733,49 @@ fn sampled_closed_form(
         e.lit(offset),
         e.lit(last_index),
     );
+    let (half_h, h2_sixth) = (e.lit(h_value * 0.5), e.lit(h_value * h_value / 6.0));
+    // A knot known at compile time is a literal, so that what depends on it folds.
+    let value = |e: &Emitter, x: Slot| match e.constant(x) {
+        Some(known) => e.lit(known),
+        None => quote!(#x),
+    };
     // Adding and subtracting 2^52 (2^23) rounds a non-negative float to an integer.
     let magic = e.lit(match e.float() {
         super::Float::F64 => 4_503_599_627_370_496.0,
         super::Float::F32 => 8_388_608.0,
     });
     // The first grid index at or after each knot; a knot shared by two pieces is one slot.
-    let mut indices: Vec<(Slot, Slot)> = Vec::new();
-    let mut index_of = |e: &mut Emitter, x: Slot| -> Slot {
-        if let Some((_, k)) = indices.iter().find(|(y, _)| *y == x) {
-            return *k;
+    // For a knot known at compile time the same arithmetic runs here, in the same precision,
+    // so that it agrees with a knot computed at run time that lands on it.
+    let float = e.float();
+    let static_index = |x: f64| -> f64 {
+        match float {
+            super::Float::F64 => ((x - range.lo) * (1.0 / h_value) - offset)
+                .max(0.0)
+                .min(last_index)
+                .ceil(),
+            super::Float::F32 => {
+                let t = (x as f32 - range.lo as f32) * (1.0 / h_value) as f32 - offset as f32;
+                f64::from(t.max(0.0).min(last_index as f32).ceil())
+            }
         }
-        let t = e.bind(quote!(((#x - #lo) * #per_h - #offset_l).at_least(#zero).at_most(#last)));
-        let nearest = e.bind(quote!((#t + #magic) - #magic));
-        let k = e.bind(quote!(#nearest + ((#nearest < #t) as u8 as #ty)));
-        indices.push((x, k));
+    };
+    let mut indices: Vec<(Slot, TokenStream)> = Vec::new();
+    let mut index_of = |e: &mut Emitter, x: Slot| -> TokenStream {
+        if let Some((_, k)) = indices.iter().find(|(y, _)| *y == x) {
+            return k.clone();
+        }
+        let k = match e.constant(x) {
+            Some(known) => e.lit(static_index(known)),
+            None => {
+                let t = e
+                    .bind(quote!(((#x - #lo) * #per_h - #offset_l).at_least(#zero).at_most(#last)));
+                let nearest = e.bind(quote!((#t + #magic) - #magic));
+                let k = e.bind(quote!(#nearest + ((#nearest < #t) as u8 as #ty)));
+                quote!(#k)
+            }
+        };
+        indices.push((x, k.clone()));
         k
     };
     let mut area = e.bind(quote!(#zero));
@@ -773,15 +800,17 @@ fn sampled_closed_form(
         };
         // Distances of the piece's samples from `u`: d0, d0 + h, ...; their sum and sum of
         // squares, with sum j = c (c - 1) / 2 and sum j^2 = (c - 1) c (2c - 1) / 6.
-        let d0 = e.bind(quote!(#lo + (#a + #offset_l) * #h - #u));
+        let u_value = value(e, *u);
+        let d0 = e.bind(quote!(#lo + (#a + #offset_l) * #h - #u_value));
         let pairs = e.bind(quote!(#count * (#count - #one)));
-        let t1 = e.bind(quote!(#count * #d0 + #h * #pairs * #half));
+        let t1 = e.bind(quote!(#count * #d0 + #pairs * #half_h));
         let t2 = e.bind(quote!(
-            #count * #d0 * #d0 + #d0 * #h * #pairs + #h * #h * #pairs * (#count + #count - #one) * #sixth
+            #count * #d0 * #d0 + #d0 * #pairs * #h + #pairs * (#count + #count - #one) * #h2_sixth
         ));
         let piece_area = e.bind(quote!(#count * #mu_u + #slope * #t1));
         area = e.bind(quote!(#area + #piece_area));
-        moment = e.bind(quote!(#moment + (#u - #lo) * #piece_area + #mu_u * #t1 + #slope * #t2));
+        moment =
+            e.bind(quote!(#moment + (#u_value - #lo) * #piece_area + #mu_u * #t1 + #slope * #t2));
     }
     if o.grid == Grid::Endpoints {
         // The trapezoid rule: the sample at `lo` counts half, the one at `hi` (not counted
