@@ -165,15 +165,7 @@ fn aggregated_pieces(
     // max_r min(d_r, m) = min(max_r d_r, m), and likewise for the product.
     let zero = e.lit(0.0);
     let merged: Vec<(usize, Slot)> = if ops.aggregation == Aggregation::Max {
-        used.iter()
-            .map(|t| {
-                let mut d = e.bind(quote!(#zero));
-                for (_, degree) in conclusions.iter().filter(|(ti, _)| ti == t) {
-                    d = e.bind(quote!(#d.at_least(#degree)));
-                }
-                (*t, d)
-            })
-            .collect()
+        strongest_per_term(e, conclusions)
     } else {
         conclusions.to_vec()
     };
@@ -258,6 +250,26 @@ fn aggregated_pieces(
     }
 
     Some(pieces)
+}
+
+/// One degree per concluded term, in term order: the largest of the conclusions naming it.
+/// Under `max` aggregation with `min` or `prod` implication this changes no value:
+/// `max_r min(d_r, m) = min(max_r d_r, m)`, and likewise for the product.
+fn strongest_per_term(e: &mut Emitter, conclusions: &[(usize, Slot)]) -> Vec<(usize, Slot)> {
+    let mut terms: Vec<usize> = conclusions.iter().map(|(t, _)| *t).collect();
+    terms.sort_unstable();
+    terms.dedup();
+    let zero = e.lit(0.0);
+    terms
+        .into_iter()
+        .map(|t| {
+            let mut d = e.bind(quote!(#zero));
+            for (_, degree) in conclusions.iter().filter(|(u, _)| *u == t) {
+                d = e.bind(quote!(#d.at_least(#degree)));
+            }
+            (t, d)
+        })
+        .collect()
 }
 
 /// Cut points known at compile time: the range's ends and the used terms' vertices inside it.
@@ -893,23 +905,7 @@ fn sampled(
     let merged: Vec<(usize, Slot)> = if aggregation == Aggregation::Max
         && matches!(implication, Implication::Min | Implication::Prod)
     {
-        let mut terms: Vec<usize> = conclusions.iter().map(|(t, _)| *t).collect();
-        let mut seen = Vec::new();
-        terms.retain(|t| {
-            let first = !seen.contains(t);
-            seen.push(*t);
-            first
-        });
-        terms
-            .into_iter()
-            .map(|t| {
-                let mut d = e.bind(quote!(#zero));
-                for (_, degree) in conclusions.iter().filter(|(u, _)| *u == t) {
-                    d = e.bind(quote!(#d.at_least(#degree)));
-                }
-                (t, d)
-            })
-            .collect()
+        strongest_per_term(e, conclusions)
     } else {
         conclusions.to_vec()
     };
