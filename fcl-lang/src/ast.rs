@@ -18,6 +18,35 @@ pub struct Number {
     pub value: f64,
     /// Where it was written.
     pub span: Span,
+    /// `in [lo, hi]` after it: the interval a tuner may move it in (shape parameters and
+    /// weights only).
+    pub bounds: Option<Bounds>,
+}
+
+impl Number {
+    /// A number with no tuning bounds.
+    pub fn plain(value: f64, span: Span) -> Number {
+        Number {
+            value,
+            span,
+            bounds: None,
+        }
+    }
+}
+
+/// `in [lo, hi]` after a number: a tunable number's interval, as written.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounds {
+    /// The lowest value a tuner may give the number.
+    pub lo: f64,
+    /// The highest value a tuner may give the number.
+    pub hi: f64,
+    /// Where the first end was written (in a sum, before a `-` is folded into `lo` and `hi`).
+    pub lo_span: Span,
+    /// Where the second end was written.
+    pub hi_span: Span,
+    /// The `in [lo, hi]` text.
+    pub span: Span,
 }
 
 /// A whole file.
@@ -125,6 +154,14 @@ impl Arg {
 pub struct SumTerm {
     /// The coefficient (or constant).
     pub coefficient: f64,
+    /// Where the coefficient's number was written (without a `-` before the term).
+    pub number_span: Span,
+    /// Its tuning bounds, with the sign of a `-` before the term folded in like `coefficient`.
+    pub bounds: Option<Bounds>,
+    /// Whether a `-` before a bounded term negated the number written (and its bounds); false
+    /// without bounds, where the formatter may rewrite `- -1` as `+ 1` and the sign is all in
+    /// `coefficient`.
+    pub negated: bool,
     /// The input it multiplies, if any.
     pub variable: Option<Name>,
     /// Where it was written.

@@ -28,6 +28,7 @@ pub fn check(controllers: &[Controller]) -> Vec<Diagnostic> {
             check_variable(&o.variable, &mut errors);
             check_output(o, &mut errors);
         }
+        check_tunables(c, &mut errors);
         for r in &c.rules {
             for q in &r.consequents {
                 if !(0.0..=1.0).contains(&q.weight) {
@@ -136,6 +137,150 @@ fn check_output(o: &Output, errors: &mut Vec<Diagnostic>) {
             .with_help("the value when no rule fires must lie in the output's range"),
         );
     }
+}
+
+/// Tuning bounds: each a finite, non-empty interval around its number, and no value inside
+/// them (several moved at once) able to break a term or a weight.
+fn check_tunables(c: &Controller, errors: &mut Vec<Diagnostic>) {
+    let mut sound = Vec::new();
+    for t in &c.tunables {
+        let value = c.value_at(t.site);
+        let why = if !t.lo.is_finite() || !t.hi.is_finite() {
+            Some("are not finite")
+        } else if t.lo >= t.hi {
+            Some(if t.lo == t.hi {
+                "are empty"
+            } else {
+                "are inverted"
+            })
+        } else if !(t.lo..=t.hi).contains(&value) {
+            Some("do not contain the number")
+        } else {
+            None
+        };
+        match why {
+            Some(why) => errors.push(
+                Diagnostic::new(
+                    Code::BadBounds,
+                    format!("the bounds of `{}` {why}", t.name),
+                    t.bounds_span,
+                )
+                .with_primary(format!(
+                    "[{}, {}] around {}",
+                    Num(t.lo),
+                    Num(t.hi),
+                    Num(value)
+                ))
+                .with_help("write `NUMBER in [lo, hi]` with finite lo < hi and lo <= NUMBER <= hi"),
+            ),
+            None => sound.push(t),
+        }
+    }
+    for t in &sound {
+        if let Site::Weight { .. } = t.site {
+            if t.lo < 0.0 || t.hi > 1.0 {
+                errors.push(
+                    Diagnostic::new(
+                        Code::WeightOutOfRange,
+                        format!("the bounds of `{}` reach outside [0, 1]", t.name),
+                        t.bounds_span,
+                    )
+                    .with_primary("weight bounds out of range")
+                    .with_help("a weight must lie in [0, 1] for every value a tuner may give it"),
+                );
+            }
+        }
+    }
+    // The tunables of each term, with the term: every pair of its numbers is tried at the
+    // values where a term's conditions (orders, signs, distinct ends) can first fail.
+    let mut terms: Vec<(&Term, Vec<&Tunable>)> = Vec::new();
+    for t in &sound {
+        let term = match t.site {
+            Site::Input { variable, term, .. } => &c.inputs[variable.index()].terms[term.index()],
+            Site::Output { variable, term, .. } => {
+                &c.outputs[variable.index()].variable.terms[term.index()]
+            }
+            Site::Weight { .. } => continue,
+        };
+        match terms
+            .iter_mut()
+            .find(|(known, _)| std::ptr::eq(*known, term))
+        {
+            Some((_, list)) => list.push(t),
+            None => terms.push((term, vec![t])),
+        }
+    }
+    for (term, tunables) in terms {
+        if shape_error(&term.shape, term).is_some() {
+            continue; // reported for the numbers as written
+        }
+        if let Some(d) = bounds_break_term(term, &tunables) {
+            errors.push(d);
+        }
+    }
+}
+
+/// The first pair of values inside the bounds of a term's tunables that makes it invalid.
+fn bounds_break_term(term: &Term, tunables: &[&Tunable]) -> Option<Diagnostic> {
+    let base = term.shape.parameters();
+    let mut bounds: Vec<(f64, f64, Option<&Tunable>)> =
+        base.iter().map(|&v| (v, v, None)).collect();
+    for t in tunables {
+        if let Site::Input { slot, .. } | Site::Output { slot, .. } = t.site {
+            bounds[slot] = (t.lo, t.hi, Some(*t));
+        }
+    }
+    // Where a condition on slots i and j can first fail: the ends of i's interval, and j's
+    // ends and 0 where they fall inside it (orders fail at corners, `!=` where the intervals
+    // meet, signs at 0).
+    let candidates = |i: usize, j: usize| {
+        let (lo, hi, _) = bounds[i];
+        [
+            lo,
+            hi,
+            bounds[j].0.clamp(lo, hi),
+            bounds[j].1.clamp(lo, hi),
+            0.0_f64.clamp(lo, hi),
+        ]
+    };
+    for i in 0..bounds.len() {
+        let Some(moved) = bounds[i].2 else { continue };
+        // The number alone first, so that a message names a second one only when it takes two.
+        for j in std::iter::once(i).chain(0..bounds.len()) {
+            for vi in candidates(i, j) {
+                for vj in candidates(j, i) {
+                    let mut shape = term.shape.clone();
+                    {
+                        let mut p = shape.parameters_mut();
+                        *p[j] = vj;
+                        *p[i] = vi;
+                    }
+                    let Some(d) = shape_error(&shape, term) else {
+                        continue;
+                    };
+                    let mut at = format!("at {} = {}", moved.name, Num(vi));
+                    let mut out = Diagnostic::new(
+                        d.code,
+                        format!(
+                            "the bounds of `{}` allow an invalid term: {}",
+                            moved.name, d.message
+                        ),
+                        moved.bounds_span,
+                    );
+                    if let (Some(other), true) = (bounds[j].2, j != i) {
+                        at.push_str(&format!(", {} = {}", other.name, Num(vj)));
+                        out = out.with_label(other.bounds_span, "with these bounds");
+                    }
+                    return Some(
+                        out.with_primary(at)
+                            .with_label(term.shape_span, "the term")
+                            .with_help("narrow the bounds so that every value inside them keeps the term valid (the order of its numbers cannot change while it is tuned)"),
+                    );
+                }
+            }
+        }
+    }
+    None
 }
 
 /// The first problem with a shape's parameters, if any.

@@ -35,6 +35,8 @@ pub enum Code {
     MisplacedSetting,
     /// FZE0112: a controller without inputs or without outputs.
     MissingVariables,
+    /// FZE0113: two tunable numbers whose generated names are the same.
+    DuplicateTunable,
     /// FZE0201: an empty, inverted or non-finite range.
     BadRange,
     /// FZE0202: shape parameters out of order.
@@ -59,6 +61,8 @@ pub enum Code {
     NonFinite,
     /// FZE0212: a `resolution` that is not a whole number from 2 to 100000.
     BadResolution,
+    /// FZE0213: tuning bounds that are empty, inverted, not finite or without their number.
+    BadBounds,
     /// FZE0301: a table row whose cell count differs from the header's.
     TableShape,
     /// FZE0302: a table naming the same row or column term twice.
@@ -81,7 +85,7 @@ pub enum Code {
 
 impl Code {
     /// Every code, in order.
-    pub const ALL: [Code; 34] = [
+    pub const ALL: [Code; 36] = [
         Code::Syntax,
         Code::DuplicateController,
         Code::DuplicateVariable,
@@ -95,6 +99,7 @@ impl Code {
         Code::UnknownSettingValue,
         Code::MisplacedSetting,
         Code::MissingVariables,
+        Code::DuplicateTunable,
         Code::BadRange,
         Code::ShapeOrder,
         Code::DegenerateShape,
@@ -107,6 +112,7 @@ impl Code {
         Code::SugenoTermOnInput,
         Code::NonFinite,
         Code::BadResolution,
+        Code::BadBounds,
         Code::TableShape,
         Code::TableDuplicate,
         Code::TableSameInput,
@@ -134,6 +140,7 @@ impl Code {
             Code::UnknownSettingValue => "FZE0110",
             Code::MisplacedSetting => "FZE0111",
             Code::MissingVariables => "FZE0112",
+            Code::DuplicateTunable => "FZE0113",
             Code::BadRange => "FZE0201",
             Code::ShapeOrder => "FZE0202",
             Code::DegenerateShape => "FZE0203",
@@ -146,6 +153,7 @@ impl Code {
             Code::SugenoTermOnInput => "FZE0210",
             Code::NonFinite => "FZE0211",
             Code::BadResolution => "FZE0212",
+            Code::BadBounds => "FZE0213",
             Code::TableShape => "FZE0301",
             Code::TableDuplicate => "FZE0302",
             Code::TableSameInput => "FZE0303",

@@ -51,6 +51,8 @@ pub struct Controller {
     pub operators: Operators,
     /// Rules in the order written; table cells row by row, column by column.
     pub rules: Vec<Rule>,
+    /// The numbers declared tunable (`in [lo, hi]` after them), in the order written.
+    pub tunables: Vec<Tunable>,
     /// The whole `controller { ... }` block.
     pub span: Span,
 }
@@ -692,4 +694,53 @@ pub struct Rule {
     pub span: Span,
     /// Written or from a table.
     pub origin: RuleOrigin,
+}
+
+/// A number of the controller that a tuner may move: `0.2 in [0.1, 0.4]` in the text.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tunable {
+    /// A Rust-field-like name, unique in the controller: `ez_near_b`, `rule3_thrust_weight`.
+    pub name: String,
+    /// Which number of the IR it is.
+    pub site: Site,
+    /// The lowest value it may take.
+    pub lo: f64,
+    /// The highest value it may take.
+    pub hi: f64,
+    /// Where its number was written.
+    pub span: Span,
+    /// Where `in [lo, hi]` was written.
+    pub bounds_span: Span,
+    /// Whether the text holds its negation (`- 2 in [1, 3] * ez` is the coefficient -2).
+    pub negated: bool,
+}
+
+/// Where a tunable number lives in the IR.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Site {
+    /// A parameter of an input term's shape.
+    Input {
+        /// The input.
+        variable: InputId,
+        /// Its term.
+        term: TermId,
+        /// The parameter's index in [`Shape::parameters`].
+        slot: usize,
+    },
+    /// A parameter of an output term's shape (a singleton's value, a `linear` coefficient).
+    Output {
+        /// The output.
+        variable: OutputId,
+        /// Its term.
+        term: TermId,
+        /// The parameter's index in [`Shape::parameters`].
+        slot: usize,
+    },
+    /// A conclusion's weight.
+    Weight {
+        /// The rule.
+        rule: RuleId,
+        /// The conclusion's index in the rule.
+        consequent: usize,
+    },
 }

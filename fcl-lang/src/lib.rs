@@ -37,6 +37,7 @@ pub mod parse;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod span;
+pub mod tune;
 
 pub use diag::{Code, Diagnostic};
 pub use engine::{Engine, EngineError, Evaluation};

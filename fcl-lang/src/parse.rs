@@ -89,10 +89,43 @@ fn name(pair: Pair<'_, Rule>) -> Name {
 fn number(pair: Pair<'_, Rule>) -> Number {
     // The grammar only admits decimal literals, which Rust's parser always accepts.
     let value = pair.as_str().parse().unwrap_or(f64::NAN);
-    Number {
-        value,
-        span: pair.as_span().into(),
+    Number::plain(value, pair.as_span().into())
+}
+
+/// `in [lo, hi]`.
+fn bounds(pair: Pair<'_, Rule>) -> Bounds {
+    let span = pair.as_span().into();
+    let range = pair
+        .into_inner()
+        .find(|p| p.as_rule() == Rule::range)
+        .expect("grammar requires a range");
+    let mut ends = range.into_inner().map(number);
+    let lo = ends.next().expect("grammar requires lo");
+    let hi = ends.next().expect("grammar requires hi");
+    Bounds {
+        lo: lo.value,
+        hi: hi.value,
+        lo_span: lo.span,
+        hi_span: hi.span,
+        span,
     }
+}
+
+/// Numbers each with the `in [lo, hi]` that follows it, if any.
+fn numbers_with_bounds<'i>(pairs: impl Iterator<Item = Pair<'i, Rule>>) -> Vec<Number> {
+    let mut out: Vec<Number> = Vec::new();
+    for p in pairs {
+        match p.as_rule() {
+            Rule::number => out.push(number(p)),
+            Rule::bounds => {
+                if let Some(last) = out.last_mut() {
+                    last.bounds = Some(bounds(p));
+                }
+            }
+            _ => {}
+        }
+    }
+    out
 }
 
 fn doc_text(pair: Pair<'_, Rule>) -> String {
@@ -209,7 +242,7 @@ fn arg(pair: Pair<'_, Rule>) -> Arg {
     let span: Span = pair.as_span().into();
     match pair.as_rule() {
         Rule::point => {
-            let mut coords = pair.into_inner().map(number);
+            let mut coords = numbers_with_bounds(pair.into_inner()).into_iter();
             let x = coords.next().expect("grammar requires x");
             let y = coords.next().expect("grammar requires y");
             Arg::Point(x, y, span)
@@ -221,17 +254,30 @@ fn arg(pair: Pair<'_, Rule>) -> Arg {
                 match p.as_rule() {
                     Rule::add_op => negate = p.as_str() == "-",
                     Rule::linear_term => {
-                        let mut parts = p.into_inner();
-                        let coefficient = number(parts.next().expect("grammar requires a number"));
-                        let variable = parts.next().map(name);
+                        let parts: Vec<_> = p.into_inner().collect();
+                        let variable = parts
+                            .iter()
+                            .find(|p| p.as_rule() == Rule::ident)
+                            .cloned()
+                            .map(name);
+                        let coefficient = numbers_with_bounds(parts.into_iter())
+                            .pop()
+                            .expect("grammar requires a number");
                         // Ends at the number or name, not at the blanks the pair runs on over.
                         let term_span = variable
                             .as_ref()
                             .map_or(coefficient.span, |v| coefficient.span.join(v.span));
-                        let coefficient = coefficient.value;
-                        let coefficient = if negate { -coefficient } else { coefficient };
+                        let sign = if negate { -1.0 } else { 1.0 };
                         terms.push(SumTerm {
-                            coefficient,
+                            coefficient: sign * coefficient.value,
+                            number_span: coefficient.span,
+                            // `- c in [lo, hi]` moves `-c` in `[-hi, -lo]`.
+                            bounds: coefficient.bounds.map(|b| Bounds {
+                                lo: if negate { -b.hi } else { b.lo },
+                                hi: if negate { -b.lo } else { b.hi },
+                                ..b
+                            }),
+                            negated: negate && coefficient.bounds.is_some(),
                             variable,
                             span: term_span,
                         });
@@ -377,6 +423,11 @@ fn consequent(pair: Pair<'_, Rule>) -> Consequent {
             Rule::ident if variable.is_none() => variable = Some(name(p)),
             Rule::ident => term = Some(name(p)),
             Rule::number => weight = Some(number(p)),
+            Rule::bounds => {
+                if let Some(w) = weight.as_mut() {
+                    w.bounds = Some(bounds(p));
+                }
+            }
             _ => {}
         }
     }
@@ -385,7 +436,7 @@ fn consequent(pair: Pair<'_, Rule>) -> Consequent {
     // Ends at the term or weight, not at the blanks and comments the pair runs on over.
     let span = variable
         .span
-        .join(weight.map_or(term.span, |w: Number| w.span));
+        .join(weight.map_or(term.span, |w: Number| w.bounds.map_or(w.span, |b| b.span)));
     Consequent {
         variable,
         hedges,
@@ -468,6 +519,7 @@ fn describe(rule: Rule) -> &'static str {
         Rule::term => "a term such as `cold = triangle(0, 10, 20)`",
         Rule::shape => "a term shape such as `triangle(a, b, c)`",
         Rule::point => "a point `(x, y)`",
+        Rule::bounds => "`in [lo, hi]`",
         Rule::linear | Rule::linear_term => "a number",
         // Only reported after a shape parameter, where `,` and `)` (which pest does not list) fit.
         Rule::add_op => "`,` or `)`",

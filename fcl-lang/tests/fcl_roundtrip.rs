@@ -386,6 +386,7 @@ fn controller() -> impl Strategy<Value = Controller> {
                             origin: RuleOrigin::Written,
                         })
                         .collect(),
+                    tunables: Vec::new(),
                     span: Span::default(),
                 }
             })

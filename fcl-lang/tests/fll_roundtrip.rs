@@ -462,6 +462,7 @@ fn controller(negations: bool) -> impl Strategy<Value = Controller> {
                         },
                     },
                     rules,
+                    tunables: Vec::new(),
                     span: Span::default(),
                 })
             },

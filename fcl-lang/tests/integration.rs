@@ -40,3 +40,4 @@ mod lint_cli;
 mod lint_planted;
 mod parser_fuzz;
 mod plot;
+mod tunables;

@@ -464,6 +464,24 @@ impl<'t> Printer<'t> {
         &self.text[n.span.range()]
     }
 
+    /// A shape parameter or weight as written, with its tuning bounds if it has them.
+    fn param(&self, n: Number) -> String {
+        let mut text = self.number(n).to_string();
+        if let Some(b) = n.bounds {
+            text.push_str(&self.bounds(b));
+        }
+        text
+    }
+
+    /// ` in [lo, hi]`, each end as written.
+    fn bounds(&self, b: Bounds) -> String {
+        format!(
+            " in [{}, {}]",
+            &self.text[b.lo_span.range()],
+            &self.text[b.hi_span.range()]
+        )
+    }
+
     fn setting(&self, s: &Setting) -> String {
         let value = match &s.value {
             SettingValue::Name(n) => n.text.as_str(),
@@ -477,7 +495,7 @@ impl<'t> Printer<'t> {
             .args
             .iter()
             .map(|a| match a {
-                Arg::Point(x, y, _) => format!("({}, {})", self.number(*x), self.number(*y)),
+                Arg::Point(x, y, _) => format!("({}, {})", self.param(*x), self.param(*y)),
                 Arg::Sum(terms, _) => self.sum(terms),
             })
             .collect();
@@ -492,6 +510,10 @@ impl<'t> Printer<'t> {
             let literal = number_literal(self.text, term.span.start);
             if k == 0 {
                 text.push_str(literal);
+            } else if term.bounds.is_some() {
+                // As written: the bounds are written for the literal after the operator.
+                text.push_str(if term.negated { " - " } else { " + " });
+                text.push_str(literal);
             } else {
                 let magnitude = literal.trim_start_matches(['+', '-']);
                 let op = if term.coefficient.is_sign_negative() {
@@ -501,6 +523,9 @@ impl<'t> Printer<'t> {
                 };
                 text.push_str(op);
                 text.push_str(magnitude);
+            }
+            if let Some(b) = term.bounds {
+                text.push_str(&self.bounds(b));
             }
             if let Some(v) = &term.variable {
                 text.push_str(" * ");
@@ -525,7 +550,7 @@ impl<'t> Printer<'t> {
                         "{} is {hedged}{} with {}",
                         q.variable.text,
                         q.term.text,
-                        self.number(w)
+                        self.param(w)
                     ),
                     None => format!("{} is {hedged}{}", q.variable.text, q.term.text),
                 }

@@ -15,10 +15,25 @@ pub fn write(controller: &Controller) -> String {
     doc(&mut out, "", &controller.doc);
     let _ = writeln!(out, "controller {} {{", controller.name);
     let inputs: Vec<&str> = controller.inputs.iter().map(|v| v.name.as_str()).collect();
-    for v in &controller.inputs {
-        variable(&mut out, "input", v, &inputs, &[]);
+    let tunable = |wanted: Site| {
+        controller
+            .tunables
+            .iter()
+            .find(|t| t.site == wanted)
+            .map(|t| (t.lo, t.hi))
+    };
+    for (i, v) in controller.inputs.iter().enumerate() {
+        let variable_id = InputId(i as u32);
+        let bounds = |term, slot| {
+            tunable(Site::Input {
+                variable: variable_id,
+                term,
+                slot,
+            })
+        };
+        variable(&mut out, "input", v, &inputs, &[], &bounds);
     }
-    for o in &controller.outputs {
+    for (i, o) in controller.outputs.iter().enumerate() {
         let mut settings = vec![
             format!("defuzzify = {}", defuzzifier(o.defuzzifier)),
             match o.default.is_nan() {
@@ -34,7 +49,15 @@ pub fn write(controller: &Controller) -> String {
         if !o.clamp {
             settings.push("clamp = false".to_string());
         }
-        variable(&mut out, "output", &o.variable, &inputs, &settings);
+        let variable_id = OutputId(i as u32);
+        let bounds = |term, slot| {
+            tunable(Site::Output {
+                variable: variable_id,
+                term,
+                slot,
+            })
+        };
+        variable(&mut out, "output", &o.variable, &inputs, &settings, &bounds);
     }
     let ops = controller.operators;
     let _ = writeln!(
@@ -47,9 +70,15 @@ pub fn write(controller: &Controller) -> String {
     );
     if !controller.rules.is_empty() {
         out.push_str("\n    rules {\n");
-        for r in &controller.rules {
+        for (k, r) in controller.rules.iter().enumerate() {
             doc(&mut out, "        ", &r.doc);
-            for line in rule(controller, r) {
+            let weight_bounds = |consequent| {
+                tunable(Site::Weight {
+                    rule: RuleId(k as u32),
+                    consequent,
+                })
+            };
+            for line in rule(controller, r, &weight_bounds) {
                 let _ = writeln!(out, "        {line}");
             }
         }
@@ -72,7 +101,17 @@ fn doc(out: &mut String, indent: &str, lines: &[String]) {
     }
 }
 
-fn variable(out: &mut String, kind: &str, v: &Variable, inputs: &[&str], settings: &[String]) {
+/// The tuning bounds of a term's parameter slot, if it is tunable.
+type TermBounds<'a> = &'a dyn Fn(TermId, usize) -> Option<(f64, f64)>;
+
+fn variable(
+    out: &mut String,
+    kind: &str,
+    v: &Variable,
+    inputs: &[&str],
+    settings: &[String],
+    bounds: TermBounds<'_>,
+) {
     doc(out, "    ", &v.doc);
     let unit = v.unit.as_ref().map_or(String::new(), |u| format!(" {u}"));
     let _ = writeln!(
@@ -82,9 +121,10 @@ fn variable(out: &mut String, kind: &str, v: &Variable, inputs: &[&str], setting
         number(v.range.lo),
         number(v.range.hi)
     );
-    for t in &v.terms {
+    for (id, t) in v.terms.iter().enumerate() {
         doc(out, "        ", &t.doc);
-        let _ = writeln!(out, "        {} = {}", t.name, shape_text(&t.shape, inputs));
+        let shape = shape_text_with(&t.shape, inputs, &|slot| bounds(TermId(id as u32), slot));
+        let _ = writeln!(out, "        {} = {shape}", t.name);
     }
     for s in settings {
         let _ = writeln!(out, "        {s}");
@@ -94,65 +134,69 @@ fn variable(out: &mut String, kind: &str, v: &Variable, inputs: &[&str], setting
 
 /// A shape call as `.fz` text, such as `triangle(0, 0.5, 1)`.
 pub fn shape_text(shape: &Shape, input_names: &[&str]) -> String {
-    let n = |v: &[f64]| v.iter().map(|x| number(*x)).collect::<Vec<_>>().join(", ");
+    shape_text_with(shape, input_names, &|_| None)
+}
+
+/// The tuning bounds of a parameter slot, if it is tunable.
+type SlotBounds<'a> = &'a dyn Fn(usize) -> Option<(f64, f64)>;
+
+/// [`shape_text`] with `in [lo, hi]` after each number that `bounds` gives bounds for.
+fn shape_text_with(shape: &Shape, input_names: &[&str], bounds: SlotBounds<'_>) -> String {
+    let param = |slot: usize, value: f64| match bounds(slot) {
+        Some((lo, hi)) => format!("{} in [{}, {}]", number(value), number(lo), number(hi)),
+        None => number(value),
+    };
     let args = match shape {
-        Shape::Triangle { a, b, c } => n(&[*a, *b, *c]),
-        Shape::Trapezoid { a, b, c, d } | Shape::Pi { a, b, c, d } => n(&[*a, *b, *c, *d]),
-        Shape::Rectangle { start, end }
-        | Shape::Ramp { start, end }
-        | Shape::S { start, end }
-        | Shape::Z { start, end } => n(&[*start, *end]),
         Shape::Points(p) => p
             .iter()
-            .map(|(x, y)| format!("({}, {})", number(*x), number(*y)))
+            .enumerate()
+            .map(|(k, (x, y))| format!("({}, {})", param(2 * k, *x), param(2 * k + 1, *y)))
             .collect::<Vec<_>>()
             .join(", "),
-        Shape::Gauss { mean, sigma } => n(&[*mean, *sigma]),
-        Shape::Gauss2 {
-            mean1,
-            sigma1,
-            mean2,
-            sigma2,
-        } => n(&[*mean1, *sigma1, *mean2, *sigma2]),
-        Shape::Bell {
-            center,
-            width,
-            slope,
-        } => n(&[*center, *width, *slope]),
-        Shape::Sigmoid { inflection, slope } => n(&[*inflection, *slope]),
-        Shape::DSigmoid {
-            left,
-            rising,
-            falling,
-            right,
-        }
-        | Shape::PSigmoid {
-            left,
-            rising,
-            falling,
-            right,
-        } => n(&[*left, *rising, *falling, *right]),
-        Shape::Concave { inflection, end } => n(&[*inflection, *end]),
-        Shape::Cosine { center, width } | Shape::Spike { center, width } => n(&[*center, *width]),
-        Shape::Singleton { x } => number(*x),
-        Shape::Constant { value } => number(*value),
         Shape::Linear {
             coefficients,
             constant,
-        } => linear(coefficients, *constant, input_names),
+        } => linear(coefficients, *constant, input_names, bounds),
+        other => other
+            .parameters()
+            .iter()
+            .enumerate()
+            .map(|(slot, v)| param(slot, *v))
+            .collect::<Vec<_>>()
+            .join(", "),
     };
     format!("{}({args})", shape.keyword())
 }
 
-fn linear(coefficients: &[f64], constant: f64, input_names: &[&str]) -> String {
+fn linear(
+    coefficients: &[f64],
+    constant: f64,
+    input_names: &[&str],
+    bounds: SlotBounds<'_>,
+) -> String {
+    // A negative number is written as its magnitude after `-`, and so are its bounds.
+    let part = |slot: usize, value: f64| {
+        let negative = value < 0.0;
+        let mut text = number(value.abs());
+        if let Some((lo, hi)) = bounds(slot) {
+            let (lo, hi) = if negative { (-hi, -lo) } else { (lo, hi) };
+            text.push_str(&format!(" in [{}, {}]", number(lo), number(hi)));
+        }
+        (negative, text)
+    };
     let mut parts: Vec<(bool, String)> = coefficients
         .iter()
         .zip(input_names)
-        .filter(|(c, _)| **c != 0.0)
-        .map(|(c, name)| (*c < 0.0, format!("{} * {name}", number(c.abs()))))
+        .enumerate()
+        .filter(|(slot, (c, _))| **c != 0.0 || bounds(*slot).is_some())
+        .map(|(slot, (c, name))| {
+            let (negative, text) = part(slot, *c);
+            (negative, format!("{text} * {name}"))
+        })
         .collect();
-    if constant != 0.0 || parts.is_empty() {
-        parts.push((constant < 0.0, number(constant.abs())));
+    let constant_slot = coefficients.len();
+    if constant != 0.0 || parts.is_empty() || bounds(constant_slot).is_some() {
+        parts.push(part(constant_slot, constant));
     }
     let mut text = String::new();
     for (i, (negative, part)) in parts.iter().enumerate() {
@@ -168,7 +212,7 @@ fn linear(coefficients: &[f64], constant: f64, input_names: &[&str]) -> String {
 }
 
 /// A rule as lines of `.fz` text: one per group of [`super::conclusion_groups`].
-fn rule(controller: &Controller, r: &Rule) -> Vec<String> {
+fn rule(controller: &Controller, r: &Rule, weight_bounds: SlotBounds<'_>) -> Vec<String> {
     let condition = condition(controller, &r.antecedent, false)
         .unwrap_or_else(|_| unreachable!("`.fz` writes every condition"));
     super::conclusion_groups(r)
@@ -181,10 +225,21 @@ fn rule(controller: &Controller, r: &Rule) -> Vec<String> {
                     let term = &o.terms[q.term.index()].name;
                     let hedged: String = q.hedges.iter().map(|h| hedge_word(*h) + " ").collect();
                     let term = format!("{hedged}{term}");
-                    if q.weight == 1.0 {
-                        format!("{} is {term}", o.name)
-                    } else {
-                        format!("{} is {term} with {}", o.name, number(q.weight))
+                    let k = r
+                        .consequents
+                        .iter()
+                        .position(|c| std::ptr::eq(c, *q))
+                        .unwrap_or(usize::MAX);
+                    match weight_bounds(k) {
+                        Some((lo, hi)) => format!(
+                            "{} is {term} with {} in [{}, {}]",
+                            o.name,
+                            number(q.weight),
+                            number(lo),
+                            number(hi)
+                        ),
+                        None if q.weight == 1.0 => format!("{} is {term}", o.name),
+                        None => format!("{} is {term} with {}", o.name, number(q.weight)),
                     }
                 })
                 .collect();

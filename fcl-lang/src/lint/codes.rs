@@ -42,6 +42,8 @@ pub enum LintCode {
     WeakOverlap,
     /// FZN0207: neighbouring terms of an input that are almost the same.
     HeavyOverlap,
+    /// FZW0208: tuning bounds that let a term's position leave its variable's range.
+    BoundsOutsideRange,
     /// FZW0301: a term no rule uses.
     UnusedTerm,
     /// FZW0302: an input no rule uses.
@@ -78,7 +80,7 @@ pub const MAX_RULES: usize = 1000;
 
 impl LintCode {
     /// Every lint code, in code order.
-    pub const ALL: [LintCode; 28] = [
+    pub const ALL: [LintCode; 29] = [
         LintCode::CoverageGap,
         LintCode::NeverFires,
         LintCode::ZeroWeight,
@@ -93,6 +95,7 @@ impl LintCode {
         LintCode::PartitionSum,
         LintCode::WeakOverlap,
         LintCode::HeavyOverlap,
+        LintCode::BoundsOutsideRange,
         LintCode::UnusedTerm,
         LintCode::UnusedInput,
         LintCode::OutputNeverConcluded,
@@ -218,6 +221,11 @@ impl LintCode {
                 "FZN0207",
                 "heavy-overlap",
                 "neighbouring terms of an input that are almost the same",
+            ),
+            LintCode::BoundsOutsideRange => (
+                "FZW0208",
+                "bounds-outside-range",
+                "tuning bounds that let a term's position leave its variable's range",
             ),
             LintCode::UnusedTerm => ("FZW0301", "unused-term", "a term no rule uses"),
             LintCode::UnusedInput => ("FZW0302", "unused-input", "an input no rule uses"),

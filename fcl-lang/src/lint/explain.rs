@@ -138,6 +138,12 @@ them, FZW0201 reports it instead.)"
             "A note: two neighbouring terms of an input are both at least 0.9 somewhere. Terms that \
 are true together cannot tell inputs apart; rules on them tend to fight."
         }
+        LintCode::BoundsOutsideRange => {
+            "Tuning bounds (`in [lo, hi]` after a number) that let a foot, a peak, a centre or a \
+singleton's value leave the variable's range, further than the number as written already is. \
+A tuner may then spend its budget where an input never is or an output is clamped. Keep the \
+bounds inside the range; a shoulder's foot written outside the range may move outside it."
+        }
         LintCode::UnusedTerm => {
             "A term of an input that no condition mentions, or of an output that no rule \
 concludes. Either a rule is missing or the term is dead weight. (An input or output that no \
@@ -228,6 +234,7 @@ pub fn lint_example(code: LintCode) -> Option<&'static str> {
         LintCode::PartitionSum => include_str!("examples/N0205.fz"),
         LintCode::WeakOverlap => include_str!("examples/N0206.fz"),
         LintCode::HeavyOverlap => include_str!("examples/N0207.fz"),
+        LintCode::BoundsOutsideRange => include_str!("examples/W0208.fz"),
         LintCode::UnusedTerm => include_str!("examples/W0301.fz"),
         LintCode::UnusedInput => include_str!("examples/W0302.fz"),
         LintCode::OutputNeverConcluded => include_str!("examples/W0303.fz"),
@@ -261,6 +268,7 @@ pub fn error_summary(code: Code) -> &'static str {
         "FZE0110" => "a setting whose value is not one of its allowed names",
         "FZE0111" => "a setting written where it does not apply, or written twice",
         "FZE0112" => "a controller without inputs or without outputs",
+        "FZE0113" => "two tunable numbers whose generated names are the same",
         "FZE0201" => "an empty, inverted or non-finite range",
         "FZE0202" => "shape parameters out of order",
         "FZE0203" => "a degenerate shape (zero width, sigma <= 0, slope 0, ...)",
@@ -273,6 +281,7 @@ pub fn error_summary(code: Code) -> &'static str {
         "FZE0210" => "a Sugeno term (constant, linear) on an input",
         "FZE0211" => "a non-finite number",
         "FZE0212" => "a resolution that is not a whole number from 2 to 100000",
+        "FZE0213" => "tuning bounds that are empty, inverted, not finite or without their number",
         "FZE0301" => "a table row whose cell count differs from the header's",
         "FZE0302" => "a table naming the same row or column term twice",
         "FZE0303" => "a table whose row and column inputs are the same variable",
@@ -304,6 +313,7 @@ pub fn error_example(code: Code) -> Option<&'static str> {
         "FZE0110" => include_str!("../../tests/bad/unknown_setting_value.fz"),
         "FZE0111" => include_str!("../../tests/bad/misplaced_setting.fz"),
         "FZE0112" => include_str!("../../tests/bad/missing_input.fz"),
+        "FZE0113" => include_str!("../../tests/bad/duplicate_tunable.fz"),
         "FZE0201" => include_str!("../../tests/bad/bad_range.fz"),
         "FZE0202" => include_str!("../../tests/bad/shape_order.fz"),
         "FZE0203" => include_str!("../../tests/bad/degenerate_shape.fz"),
@@ -316,6 +326,7 @@ pub fn error_example(code: Code) -> Option<&'static str> {
         "FZE0210" => include_str!("../../tests/bad/sugeno_on_input.fz"),
         "FZE0211" => include_str!("../../tests/bad/non_finite.fz"),
         "FZE0212" => include_str!("../../tests/bad/bad_resolution.fz"),
+        "FZE0213" => include_str!("../../tests/bad/bounds_empty.fz"),
         "FZE0301" => include_str!("../../tests/bad/table_shape.fz"),
         "FZE0302" => include_str!("../../tests/bad/table_duplicate.fz"),
         "FZE0303" => include_str!("../../tests/bad/table_same_input.fz"),
@@ -343,6 +354,12 @@ som, lom) need fuzzy sets; weighted ones (weighted_average, weighted_sum) need v
         "FZE0202" | "FZE0203" => {
             "Shape parameters follow fuzzylite's order; the README's shape table \
 lists the constraints (`triangle(a, b, c)` with a <= b <= c and a < c, sigma > 0, ...)."
+        }
+        "FZE0113" | "FZE0213" => {
+            "A number followed by `in [lo, hi]` is tunable: `quadsim tune` and \
+`fuzzy_controller!(..., tunable)` may move it anywhere in [lo, hi]. The bounds must hold the \
+number, and every value inside them must keep its term valid (orders, positive widths), \
+several numbers moved at once. Names are variable_term_parameter or rule<n>_<output>_weight."
         }
         "FZE0301" | "FZE0302" | "FZE0303" => {
             "A table has a header of column terms and one row per row \

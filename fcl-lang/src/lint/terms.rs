@@ -1,7 +1,8 @@
-//! Terms against their ranges (FZW0202, FZW0203, FZN0204) and what no rule uses (FZW0301-FZW0303).
+//! Terms against their ranges (FZW0202, FZW0203, FZN0204), tuning bounds against them
+//! (FZW0208) and what no rule uses (FZW0301-FZW0303).
 
 use super::{num, Lint, LintCode};
-use crate::ir::{Controller, Defuzzifier, Expr, Output, Shape, Term, Variable};
+use crate::ir::{Controller, Defuzzifier, Expr, Output, Shape, Site, Term, Variable};
 
 /// Evenly spaced points for a term's largest degree and a clipped term's centroid.
 const GRID: usize = 2000;
@@ -23,7 +24,88 @@ pub(crate) fn lint(c: &Controller) -> Vec<Lint> {
             found.extend(output_term(o, t));
         }
     }
+    found.extend(bounds_outside(c));
     found.extend(unused(c));
+    found
+}
+
+/// Whether a shape's parameter slot is a position on the variable's axis (a foot, a peak, a
+/// centre, a value), as opposed to a width, a slope, a degree or a coefficient.
+fn is_position(shape: &Shape, slot: usize) -> bool {
+    match shape {
+        Shape::Triangle { .. }
+        | Shape::Trapezoid { .. }
+        | Shape::Rectangle { .. }
+        | Shape::Ramp { .. }
+        | Shape::S { .. }
+        | Shape::Z { .. }
+        | Shape::Pi { .. }
+        | Shape::Concave { .. }
+        | Shape::Singleton { .. }
+        | Shape::Constant { .. } => true,
+        Shape::Points(_) => slot.is_multiple_of(2),
+        Shape::Gauss2 { .. } => slot == 0 || slot == 2,
+        Shape::DSigmoid { .. } | Shape::PSigmoid { .. } => slot == 0 || slot == 3,
+        Shape::Gauss { .. }
+        | Shape::Bell { .. }
+        | Shape::Sigmoid { .. }
+        | Shape::Cosine { .. }
+        | Shape::Spike { .. } => slot == 0,
+        Shape::Linear { .. } => false,
+    }
+}
+
+/// FZW0208: bounds that reach past the range from a number written inside it (a shoulder's
+/// foot written outside the range may move anywhere on that side).
+fn bounds_outside(c: &Controller) -> Vec<Lint> {
+    let mut found = Vec::new();
+    for t in &c.tunables {
+        let (v, term, slot) = match t.site {
+            Site::Input {
+                variable,
+                term,
+                slot,
+            } => (&c.inputs[variable.index()], term, slot),
+            Site::Output {
+                variable,
+                term,
+                slot,
+            } => (&c.outputs[variable.index()].variable, term, slot),
+            Site::Weight { .. } => continue,
+        };
+        let shape = &v.terms[term.index()].shape;
+        if !is_position(shape, slot) {
+            continue;
+        }
+        let value = c.value_at(t.site);
+        let past = if t.lo < v.range.lo && value >= v.range.lo {
+            t.lo
+        } else if t.hi > v.range.hi && value <= v.range.hi {
+            t.hi
+        } else {
+            continue;
+        };
+        found.push(
+            Lint::new(
+                LintCode::BoundsOutsideRange,
+                format!(
+                    "the bounds of `{}` reach {}, outside the range [{}, {}] of `{}`",
+                    t.name,
+                    num(past),
+                    num(v.range.lo),
+                    num(v.range.hi),
+                    v.name
+                ),
+                t.bounds_span,
+            )
+            .with_primary("reaches outside the range")
+            .with_label(v.range.span, "the range")
+            .with_help(
+                "a tuner may move the number there, where an input never is and an output is \
+                 clamped; keep the bounds inside the range",
+            ),
+        );
+    }
     found
 }
 

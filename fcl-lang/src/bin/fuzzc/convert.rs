@@ -149,6 +149,22 @@ fn convert(args: &Args) -> Result<(), ExitCode> {
             text
         }
     };
+    if to != Format::Fz {
+        // The other formats have no syntax for tuning bounds: the numbers stand as written.
+        for c in controllers.iter().filter(|c| !c.tunables.is_empty()) {
+            errln!(
+                "note: `{}` has {} tunable number{}; {} has no tuning bounds, so their `in [lo, hi]` are not written",
+                c.name,
+                c.tunables.len(),
+                if c.tunables.len() == 1 { "" } else { "s" },
+                match to {
+                    Format::Fcl => "FCL",
+                    Format::Fll => "FLL",
+                    _ => ".fis",
+                }
+            );
+        }
+    }
     if target == stdout {
         out!("{text}");
     } else if let Err(e) = std::fs::write(target, text) {

@@ -70,8 +70,8 @@ fn placeholder(v: &Var<'_>) -> ast::Variable {
             ast::VarKind::Input
         },
         name: v.name.clone(),
-        lo: Number { value: 0.0, span },
-        hi: Number { value: 1.0, span },
+        lo: Number::plain(0.0, span),
+        hi: Number::plain(1.0, span),
         range_span: span,
         unit: None,
         terms: Vec::new(),
@@ -286,8 +286,8 @@ impl Builder<'_> {
         let range = self.range(v, block, universe, all_read).unwrap_or_else(|| {
             let span = block.name.span;
             RangeDecl {
-                lo: Number { value: 0.0, span },
-                hi: Number { value: 1.0, span },
+                lo: Number::plain(0.0, span),
+                hi: Number::plain(1.0, span),
                 span,
             }
         });
@@ -341,8 +341,8 @@ impl Builder<'_> {
             Some((lo, hi)) if lo < hi => {
                 let span = block.name.span;
                 Some(RangeDecl {
-                    lo: Number { value: lo, span },
-                    hi: Number { value: hi, span },
+                    lo: Number::plain(lo, span),
+                    hi: Number::plain(hi, span),
                     span,
                 })
             }
@@ -436,10 +436,7 @@ impl Builder<'_> {
         };
         Some(ast::Setting {
             key: name("default", s.key.span),
-            value: ast::SettingValue::Number(Number {
-                value,
-                span: n.span,
-            }),
+            value: ast::SettingValue::Number(Number::plain(value, n.span)),
             span: s.span,
         })
     }

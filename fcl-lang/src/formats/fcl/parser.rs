@@ -281,10 +281,10 @@ impl<'t> Parser<'t> {
             _ => return Err(self.error("a number", help)),
         };
         self.bump();
-        Ok(Number {
-            value: sign * value,
-            span: Span::new(start, self.prev_end()),
-        })
+        Ok(Number::plain(
+            sign * value,
+            Span::new(start, self.prev_end()),
+        ))
     }
 
     fn starts_number(&self) -> bool {

@@ -10,6 +10,9 @@ fn number_arg(n: Number) -> ast::Arg {
     ast::Arg::Sum(
         vec![ast::SumTerm {
             coefficient: n.value,
+            number_span: n.span,
+            bounds: None,
+            negated: false,
             variable: None,
             span: n.span,
         }],
@@ -174,6 +177,9 @@ impl Builder<'_> {
                 .zip(inputs)
                 .map(|(c, input)| ast::SumTerm {
                     coefficient: c.value,
+                    number_span: c.span,
+                    bounds: None,
+                    negated: false,
                     variable: Some(name(input, c.span)),
                     span: c.span,
                 })
@@ -181,6 +187,9 @@ impl Builder<'_> {
             let c0 = numbers[inputs.len()];
             terms.push(ast::SumTerm {
                 coefficient: c0.value,
+                number_span: c0.span,
+                bounds: None,
+                negated: false,
                 variable: None,
                 span: c0.span,
             });

@@ -125,6 +125,7 @@ pub(super) fn read(file: &SourceFile) -> Result<Import, Vec<Diagnostic>> {
             ..operators
         },
         rules,
+        tunables: Vec::new(),
         span: Span::new(0, file.text.len()),
     };
     let mut errors = b.errors;

@@ -10,6 +10,8 @@ use crate::diag::{did_you_mean, Code, Diagnostic};
 use crate::ir::*;
 use crate::span::Span;
 
+mod tunables;
+
 /// Lowers a parsed file to controllers, with every naming and structure error found.
 pub fn lower(file: &ast::File) -> (Vec<Controller>, Vec<Diagnostic>) {
     let mut errors = Vec::new();
@@ -220,13 +222,23 @@ impl Lowerer<'_> {
             scope.lowered_terms.insert(v.name.clone(), names);
         }
         let mut rules = Vec::new();
+        // The written rules that were lowered: their place among the written and in `rules`.
+        let mut written = Vec::new();
+        let mut ordinal = 0;
         for item in &c.items {
             match item {
-                ast::Item::Rule(r) => rules.extend(self.rule(r, &scope)),
+                ast::Item::Rule(r) => {
+                    ordinal += 1;
+                    if let Some(lowered) = self.rule(r, &scope) {
+                        written.push((ordinal, r, RuleId(rules.len() as u32)));
+                        rules.push(lowered);
+                    }
+                }
                 ast::Item::Table(t) => rules.extend(self.table(t, &scope)),
                 ast::Item::Variable(_) | ast::Item::Setting(_) => {}
             }
         }
+        let tunables = self.tunables(&scope, &inputs, &outputs, &written);
         Controller {
             name: c.name.text.clone(),
             name_span: c.name.span,
@@ -235,6 +247,7 @@ impl Lowerer<'_> {
             outputs,
             operators: settings.operators,
             rules,
+            tunables,
             span: c.span,
         }
     }
