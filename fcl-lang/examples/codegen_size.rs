@@ -20,6 +20,7 @@ fn main() {
         visibility: Default::default(),
         float: Default::default(),
         lanes: false,
+        tunable: false,
         source_path: None,
     };
     let tokens = fcl_lang::codegen::generate(c, &options)

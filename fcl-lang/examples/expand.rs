@@ -25,6 +25,7 @@ fn main() {
         visibility: Default::default(),
         float,
         lanes: false,
+        tunable: false,
         source_path: None,
     };
     print!(

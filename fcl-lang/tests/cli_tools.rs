@@ -510,6 +510,78 @@ fn expand_prints_rust_that_parses_and_names_the_type() {
 }
 
 #[test]
+fn expand_tunable_adds_the_parameter_struct_and_eval_with() {
+    let out = fuzzc()
+        .args([
+            "expand",
+            "tests/fz/tunable.fz",
+            "-c",
+            "tunable_straight",
+            "--tunable",
+            "--lanes",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let code = text(&out.stdout);
+    syn::parse_file(&code).expect("the expansion parses");
+    assert!(code.contains("pub struct TunableStraightParams"), "{code}");
+    assert!(code.contains("pub e_zero_a: f64"), "{code}");
+    assert!(code.contains("pub fn eval_with("), "{code}");
+    assert!(
+        code.contains("pub fn eval_lanes_with<const N: usize>("),
+        "{code}"
+    );
+    // Without the flag, nothing of it.
+    let out = fuzzc()
+        .args(["expand", "tests/fz/tunable.fz", "-c", "tunable_straight"])
+        .output()
+        .unwrap();
+    assert!(!text(&out.stdout).contains("eval_with"));
+
+    // A tunable number in a centroid output's term is refused, with the reason.
+    let out = fuzzc()
+        .args(["expand", "tests/ui/tunable_mamdani_output.fz", "--tunable"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("tunable numbers in the terms of an output defuzzified by area"),
+        "{}",
+        text(&out.stderr)
+    );
+}
+
+#[test]
+fn converting_a_tunable_file_drops_the_bounds_with_a_note() {
+    let out = fuzzc()
+        .args(["convert", "tests/fz/lateral_tunable.fz", "--to", "fll"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(!text(&out.stdout).contains(" in ["));
+    // The numbers as they stand.
+    assert!(
+        text(&out.stdout).contains("term: ns Triangle -1.2 -0.25 0"),
+        "{}",
+        text(&out.stdout)
+    );
+    assert!(
+        text(&out.stderr)
+            .contains("note: `lateral_tunable` has 8 tunable numbers; FLL has no tuning bounds"),
+        "{}",
+        text(&out.stderr)
+    );
+    let out = fuzzc()
+        .args(["convert", "tests/fz/lateral_tunable.fz", "--to", "fz"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert!(text(&out.stdout).contains("ns = triangle(-1.2, -0.25 in [-0.6, -0.1], 0)"));
+    assert!(text(&out.stderr).is_empty(), "{}", text(&out.stderr));
+}
+
+#[test]
 fn expand_rejects_a_bad_type_name() {
     let out = fuzzc()
         .args(["expand", "rules/pd.fz", "--name", "not a type"])

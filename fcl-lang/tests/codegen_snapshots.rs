@@ -18,6 +18,7 @@ fn expansion(file: &str, type_name: &str, float: Float) -> String {
         visibility: quote_pub(),
         float,
         lanes: true,
+        tunable: false,
         source_path: Some(format!("rules/{file}")),
     };
     let tokens = generate(&controllers[0], &options).unwrap();
@@ -54,6 +55,7 @@ fn generated(text: &str) -> String {
         visibility: quote_pub(),
         float: Float::F64,
         lanes: false,
+        tunable: false,
         source_path: None,
     };
     generate(&controllers[0], &options).unwrap().to_string()

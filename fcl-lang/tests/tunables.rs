@@ -219,3 +219,33 @@ fn bounds_a_tuner_could_leave_the_term_valid_in_are_accepted() {
     }";
     assert_eq!(controller(text).tunables.len(), 5);
 }
+
+#[test]
+fn a_negative_first_coefficient_keeps_its_bounds_through_the_fz_writer() {
+    // The first term's `-` is the literal's sign, a later one an operator: the writer must
+    // write the bounds each way (a fuzzing find).
+    let text = "controller c {
+        input x in [0, 10] { a = triangle(0, 5, 10) }
+        output u in [-20, 20] {
+            l = linear(-1 in [-2, 0] * x - 3 in [1, 4])
+            defuzzify = weighted_average
+        }
+        rules { if x is a then u is l }
+    }";
+    let c = controller(text);
+    let written = fcl_lang::formats::fz::write(&c);
+    assert!(
+        written.contains("l = linear(-1 in [-2, 0] * x - 3 in [1, 4])"),
+        "{written}"
+    );
+    let again = controller(&written);
+    assert_eq!(again.tunable_values(), c.tunable_values());
+    assert_eq!(
+        again
+            .tunables
+            .iter()
+            .map(|t| (t.lo, t.hi))
+            .collect::<Vec<_>>(),
+        [(-2.0, 0.0), (-4.0, -1.0)]
+    );
+}

@@ -4,6 +4,7 @@
 //! fuzzy_controller!(pub Tipper = "rules/tipper.fz");              // the file's only controller
 //! fuzzy_controller!(pub Pd32 = "rules/pd.fz" :: pd, f32);          // a named controller, in f32
 //! fuzzy_controller!(pub Many = "rules/pd.fz", lanes);             // with eval_lanes::<N> too
+//! fuzzy_controller!(pub Tuned = "tuned.fz", tunable);             // with TunedParams, eval_with
 //! ```
 //!
 //! Paths are relative to the invoking crate's `CARGO_MANIFEST_DIR`; `.fcl` and `.fll` files are
@@ -14,13 +15,13 @@ use proc_macro::TokenStream;
 use syn::parse::{Parse, ParseStream};
 use syn::{Ident, LitStr, Token, Visibility};
 
-/// `VIS NAME = "PATH" [:: CONTROLLER] [, f32 | f64] [, lanes]`.
+/// `VIS NAME = "PATH" [:: CONTROLLER] [, f32 | f64] [, lanes] [, tunable]`.
 struct Invocation {
     visibility: Visibility,
     name: Ident,
     path: LitStr,
     controller: Option<Ident>,
-    /// The flags after the path: a float type and/or `lanes`.
+    /// The flags after the path: a float type, `lanes` and/or `tunable`.
     flags: Vec<Ident>,
 }
 
@@ -163,6 +164,7 @@ fn expand(
 ) -> Result<proc_macro2::TokenStream, Failure> {
     let mut float = None;
     let mut lanes = false;
+    let mut tunable = false;
     for flag in &inv.flags {
         let chosen = match flag.to_string().as_str() {
             "f64" => fcl_lang::codegen::Float::F64,
@@ -171,11 +173,15 @@ fn expand(
                 lanes = true;
                 continue;
             }
+            "tunable" if !tunable => {
+                tunable = true;
+                continue;
+            }
             other => {
                 return Err(Failure::new(
                     flag.span(),
                     format!(
-                        "expected `f32`, `f64` or `lanes` (each at most once), found `{other}`"
+                        "expected `f32`, `f64`, `lanes` or `tunable` (each at most once), found `{other}`"
                     ),
                 ))
             }
@@ -253,6 +259,7 @@ fn expand(
         visibility: visibility.clone(),
         float,
         lanes,
+        tunable,
         source_path: Some(path.display().to_string()),
     };
     let generated = fcl_lang::codegen::generate(controller, &options)

@@ -3,10 +3,11 @@
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
+use super::shapes::{membership, Value};
 use super::{CodegenError, Float};
 use crate::ir::{
-    Aggregation, Consequent, Controller, Expr, Hedge, Implication, Operators, Output, SNorm, Shape,
-    TNorm,
+    Aggregation, Consequent, Controller, Expr, Hedge, Implication, InputId, Operators, Output,
+    OutputId, SNorm, Shape, Site, TNorm, TermId,
 };
 
 /// Values per scratch array: small enough for LLVM to keep every slot in a register.
@@ -38,6 +39,8 @@ pub(super) struct Emitter {
     needs_sqrt: bool,
     /// Slots holding a value known at compile time ([`Emitter::bind_constant`]).
     constants: Vec<(Slot, f64)>,
+    /// The numbers read at run time (`eval_with`): where each lives, its expression and bounds.
+    params: Vec<(Site, TokenStream, f64, f64)>,
 }
 
 /// What the body computes, as expressions over its statements' names.
@@ -57,7 +60,52 @@ impl Emitter {
             flags: Vec::new(),
             needs_sqrt: false,
             constants: Vec::new(),
+            params: Vec::new(),
         }
+    }
+
+    /// An emitter whose numbers at these sites are read at run time, from `expression`
+    /// (such as `params.e_zero_a`), each within its bounds.
+    pub fn with_params(float: Float, params: Vec<(Site, TokenStream, f64, f64)>) -> Self {
+        Emitter {
+            params,
+            ..Emitter::new(float)
+        }
+    }
+
+    /// Whether any number of the output is read at run time.
+    pub fn has_params_in(&self, output: OutputId) -> bool {
+        self.params
+            .iter()
+            .any(|(site, ..)| matches!(site, Site::Output { variable, .. } if *variable == output))
+    }
+
+    /// The number at a site with the value written in the file.
+    fn number_at(&self, site: Site, nominal: f64) -> Value {
+        match self.params.iter().find(|(s, ..)| *s == site) {
+            Some((_, tokens, lo, hi)) => Value::Run {
+                tokens: tokens.clone(),
+                nominal,
+                lo: *lo,
+                hi: *hi,
+            },
+            None => Value::Known(nominal),
+        }
+    }
+
+    /// A shape's numbers, in slot order, with `site` naming the place of each slot.
+    fn shape_values(&self, shape: &Shape, site: impl Fn(usize) -> Site) -> Vec<Value> {
+        shape
+            .parameters()
+            .into_iter()
+            .enumerate()
+            .map(|(slot, nominal)| self.number_at(site(slot), nominal))
+            .collect()
+    }
+
+    /// Whether `sqrt` helpers are needed by either emitter (they share one `impl`).
+    pub fn needs_sqrt_with(&mut self, other: &Emitter) {
+        self.needs_sqrt |= other.needs_sqrt;
     }
 
     pub fn float(&self) -> Float {
@@ -195,8 +243,13 @@ impl Emitter {
             let x = self.bind(quote!(#raw.at_least(#lo).at_most(#hi)));
             linear_inputs.push(self.bind(quote!(#x * #ok)));
             let mut terms = Vec::new();
-            for t in &v.terms {
-                let m = membership(self, &t.shape, &quote!(#x), (v.range.lo, v.range.hi));
+            for (k, t) in v.terms.iter().enumerate() {
+                let p = self.shape_values(&t.shape, |slot| Site::Input {
+                    variable: InputId(index as u32),
+                    term: TermId(k as u32),
+                    slot,
+                });
+                let m = membership(self, &t.shape, &p, &quote!(#x), (v.range.lo, v.range.hi));
                 terms.push(self.bind(quote!((#m) * #ok)));
             }
             memberships.push(terms);
@@ -211,13 +264,13 @@ impl Emitter {
             .collect();
         let mut activations: Vec<Vec<Slot>> = Vec::new();
         let mut strengths = Vec::new();
-        for r in &c.rules {
+        for (k, r) in c.rules.iter().enumerate() {
             let s = self.expr(&r.antecedent, &memberships, &concluded, c.operators);
             let s = self.bind(s);
             if chained {
                 let mut rule_activations = Vec::new();
-                for q in &r.consequents {
-                    let degree = self.activation(q, &s);
+                for (j, q) in r.consequents.iter().enumerate() {
+                    let degree = self.activation(q, &s, weight_site(k, j));
                     let slot = &mut concluded[q.output.index()][q.term.index()];
                     let sum = match slot.take() {
                         None => quote!(#degree),
@@ -245,13 +298,28 @@ impl Emitter {
                     }
                     let degree = match activations.get(k) {
                         Some(rule_activations) => rule_activations[j],
-                        None => self.activation(q, s),
+                        None => self.activation(q, s, weight_site(k, j)),
                     };
                     conclusions.push((q.term.index(), degree));
                 }
             }
             let value = if o.defuzzifier.is_weighted() {
-                self.sugeno(o, &conclusions, c.operators.aggregation, &linear_inputs)
+                self.sugeno(
+                    o,
+                    index,
+                    &conclusions,
+                    c.operators.aggregation,
+                    &linear_inputs,
+                )
+            } else if self.has_params_in(OutputId(index as u32)) {
+                return Err(CodegenError::Unsupported {
+                    controller: c.name.clone(),
+                    output: o.variable.name.clone(),
+                    what: "tunable numbers in the terms of an output defuzzified by area or \
+                           maximum are not compiled yet: tune its input terms and weights, or \
+                           use a weighted output"
+                        .to_string(),
+                });
             } else {
                 super::mamdani::generate(self, c, o, &conclusions)?
             };
@@ -265,12 +333,13 @@ impl Emitter {
 
     /// A conclusion's activation: its rule's strength times the weight, then its hedges,
     /// innermost (last written) first, as the engine.
-    fn activation(&mut self, q: &Consequent, strength: &Slot) -> Slot {
-        let degree = if q.weight == 1.0 {
-            quote!(#strength)
-        } else {
-            let w = self.lit(q.weight);
-            quote!(#strength * #w)
+    fn activation(&mut self, q: &Consequent, strength: &Slot, site: Site) -> Slot {
+        let degree = match self.number_at(site, q.weight) {
+            Value::Known(1.0) => quote!(#strength),
+            weight => {
+                let w = self.value(&weight);
+                quote!(#strength * #w)
+            }
         };
         let mut degree = self.bind(degree);
         for h in q.hedges.iter().rev() {
@@ -486,18 +555,25 @@ impl Emitter {
 
     /// Tsukamoto: where a monotonic term's membership equals its weight `w` (at most 1), as
     /// [`Shape::tsukamoto`] computes it; the caller masks the value where `w` is 0.
-    fn tsukamoto(&mut self, shape: &Shape, w: &Slot, range: crate::ir::Range) -> TokenStream {
+    fn tsukamoto(
+        &mut self,
+        shape: &Shape,
+        p: &[Value],
+        w: &Slot,
+        range: crate::ir::Range,
+    ) -> TokenStream {
         let one = self.lit(1.0);
         let half = self.lit(0.5);
         let w = self.bind(quote!(#w.at_most(#one)));
-        match *shape {
-            Shape::Ramp { start, end } => {
-                let (s, d) = (self.lit(start), self.lit(end - start));
+        match shape {
+            Shape::Ramp { .. } => {
+                let (s, d) = (self.value(&p[0]), self.value(&self.minus(&p[1], &p[0])));
                 quote!(#s + #w * #d)
             }
-            Shape::S { start, end } | Shape::Z { start, end } => {
+            Shape::S { .. } | Shape::Z { .. } => {
                 let rising = matches!(shape, Shape::S { .. });
-                let (s, e, d) = (self.lit(start), self.lit(end), self.lit(end - start));
+                let (s, e) = (self.value(&p[0]), self.value(&p[1]));
+                let d = self.value(&self.minus(&p[1], &p[0]));
                 let low = self.sqrt(quote!(#half * #w));
                 let low = self.bind(low);
                 let high = self.sqrt(quote!(#half * (#one - #w)));
@@ -508,22 +584,40 @@ impl Emitter {
                     quote!(select(#w >= #half, #s + #d * #high, #e - #d * #low))
                 }
             }
-            Shape::Concave { inflection, end } => {
-                let base = self.lit(2.0 * end - inflection);
-                let reach = self.lit((end - inflection).abs());
-                if inflection <= end {
+            Shape::Concave { .. } => {
+                let (inflection, end) = (&p[0], &p[1]);
+                let base = self.derive(
+                    &[end, inflection],
+                    |v| 2.0 * v[0] - v[1],
+                    |t| {
+                        let (end, inflection) = (&t[0], &t[1]);
+                        quote!(2.0 * #end - #inflection)
+                    },
+                );
+                let reach = self.derive(
+                    &[end, inflection],
+                    |v| (v[0] - v[1]).abs(),
+                    |t| {
+                        let (end, inflection) = (&t[0], &t[1]);
+                        quote!((#end - #inflection).abs())
+                    },
+                );
+                let (base, reach) = (self.value(&base), self.value(&reach));
+                // The side is fixed by the bounds (inflection and end cannot meet).
+                if inflection.nominal() <= end.nominal() {
                     quote!(#base - #reach / #w)
                 } else {
                     quote!(#base + #reach / #w)
                 }
             }
-            Shape::Sigmoid { inflection, slope } => {
-                let (at_one, at_zero) = if slope >= 0.0 {
+            Shape::Sigmoid { .. } => {
+                // The slope's sign is fixed by the bounds (they exclude 0).
+                let (at_one, at_zero) = if p[1].nominal() >= 0.0 {
                     (range.hi, range.lo)
                 } else {
                     (range.lo, range.hi)
                 };
-                let (c, a) = (self.lit(inflection), self.lit(slope));
+                let (c, a) = (self.value(&p[0]), self.value(&p[1]));
                 let (at_one, at_zero) = (self.lit(at_one), self.lit(at_zero));
                 let zero = self.lit(0.0);
                 let inner = self.bind(quote!(#c - (#one / #w - #one).ln() / #a));
@@ -536,6 +630,7 @@ impl Emitter {
     fn sugeno(
         &mut self,
         o: &Output,
+        index: usize,
         conclusions: &[(usize, Slot)],
         agg: Aggregation,
         inputs: &[Slot],
@@ -549,25 +644,26 @@ impl Emitter {
                 let combined = self.aggregate(agg, &quote!(#w), &quote!(#d));
                 w = self.bind(combined);
             }
+            let p = self.shape_values(&term.shape, |slot| Site::Output {
+                variable: OutputId(index as u32),
+                term: TermId(t as u32),
+                slot,
+            });
             let value = match &term.shape {
-                Shape::Constant { value } => self.lit(*value),
-                Shape::Singleton { x } => self.lit(*x),
-                Shape::Linear {
-                    coefficients,
-                    constant,
-                } => {
-                    let c0 = self.lit(*constant);
+                Shape::Constant { .. } | Shape::Singleton { .. } => self.value(&p[0]),
+                Shape::Linear { coefficients, .. } => {
+                    let c0 = self.value(&p[coefficients.len()]);
                     let mut acc = quote!(#c0);
-                    for (c, x) in coefficients.iter().zip(inputs) {
-                        if *c != 0.0 {
-                            let c = self.lit(*c);
+                    for (c, x) in p.iter().zip(inputs) {
+                        if c.known() != Some(0.0) {
+                            let c = self.value(c);
                             acc = quote!(#c * #x + (#acc));
                         }
                     }
                     acc
                 }
                 shape if shape.is_monotonic() => {
-                    let z = self.tsukamoto(shape, &w, o.variable.range);
+                    let z = self.tsukamoto(shape, &p, &w, o.variable.range);
                     quote!(select(#w > #zero, #z, #zero))
                 }
                 _ => quote!(#zero),
@@ -593,184 +689,10 @@ impl Emitter {
     }
 }
 
-/// The membership of the non-NaN value `x` in `shape`, as an expression; `x` is known to lie in
-/// `domain` (the input's range once clamped), so a vertical edge at or beyond it is a constant 1.
-pub(super) fn membership(
-    e: &mut Emitter,
-    shape: &Shape,
-    x: &TokenStream,
-    domain: (f64, f64),
-) -> TokenStream {
-    let l = |v: f64| e.lit(v);
-    let (zero, one, half) = (l(0.0), l(1.0), l(0.5));
-    // A shoulder at the range's end (`triangle(lo, lo, b)`, the usual outer term) would
-    // otherwise compare the clamped value with its own bound, in every evaluation.
-    let step_up = |a: f64, e: &Emitter| {
-        if a <= domain.0 {
-            return one.clone();
-        }
-        let a_l = e.lit(a);
-        quote!(select(#x >= #a_l, #one, #zero))
-    };
-    let rising = |a: f64, b: f64, e: &Emitter| {
-        if a == b {
-            step_up(a, e)
-        } else {
-            let (a, ba) = (e.lit(a), e.lit(b - a));
-            quote!((#x - #a) / #ba)
-        }
-    };
-    let falling = |c: f64, d: f64, e: &Emitter| {
-        if c == d {
-            if d >= domain.1 {
-                return one.clone();
-            }
-            let d = e.lit(d);
-            quote!(select(#x <= #d, #one, #zero))
-        } else {
-            let (d_l, dc) = (e.lit(d), e.lit(d - c));
-            quote!((#d_l - #x) / #dc)
-        }
-    };
-    match *shape {
-        Shape::Triangle { a, b, c } => {
-            let (r, f) = (rising(a, b, e), falling(b, c, e));
-            quote!((#r).at_most(#f).at_least(#zero))
-        }
-        Shape::Trapezoid { a, b, c, d } => {
-            let (r, f) = (rising(a, b, e), falling(c, d, e));
-            quote!((#r).at_most(#f).at_most(#one).at_least(#zero))
-        }
-        Shape::Rectangle { start, end } => {
-            let (s, t) = (l(start), l(end));
-            quote!(select(#x >= #s, select(#x <= #t, #one, #zero), #zero))
-        }
-        Shape::Ramp { start, end } => {
-            let (s, w) = (l(start), l(end - start));
-            quote!(((#x - #s) / #w).at_least(#zero).at_most(#one))
-        }
-        Shape::Points(ref p) => {
-            // y0 + sum of each segment's rise times the clamped fraction of it covered.
-            let y0 = l(p[0].1);
-            let mut acc = quote!(#y0);
-            for w in p.windows(2) {
-                let ((x0, y0), (x1, y1)) = (w[0], w[1]);
-                if y1 == y0 {
-                    continue;
-                }
-                let (x0, dx, dy) = (l(x0), l(x1 - x0), l(y1 - y0));
-                acc = quote!(#acc + #dy * ((#x - #x0) / #dx).at_least(#zero).at_most(#one));
-            }
-            acc
-        }
-        Shape::Gauss { mean, sigma } => {
-            let (m, s) = (l(mean), l(sigma));
-            quote!({ let z = (#x - #m) / #s; (-#half * z * z).exp() })
-        }
-        Shape::Gauss2 {
-            mean1,
-            sigma1,
-            mean2,
-            sigma2,
-        } => {
-            let (m1, s1, m2, s2) = (l(mean1), l(sigma1), l(mean2), l(sigma2));
-            quote!({
-                let z1 = (#x - #m1) / #s1;
-                let z2 = (#x - #m2) / #s2;
-                let left = select(#x < #m1, (-#half * z1 * z1).exp(), #one);
-                let right = select(#x > #m2, (-#half * z2 * z2).exp(), #one);
-                left * right
-            })
-        }
-        Shape::Bell {
-            center,
-            width,
-            slope,
-        } => {
-            let (c, w, s) = (l(center), l(width), l(2.0 * slope));
-            quote!(#one / (#one + ((#x - #c) / #w).abs().powf(#s)))
-        }
-        Shape::Sigmoid { inflection, slope } => sigmoid(e, x, inflection, slope),
-        Shape::DSigmoid {
-            left,
-            rising,
-            falling,
-            right,
-        } => {
-            let (a, b) = (sigmoid(e, x, left, rising), sigmoid(e, x, right, falling));
-            quote!(((#a) - (#b)).abs())
-        }
-        Shape::PSigmoid {
-            left,
-            rising,
-            falling,
-            right,
-        } => {
-            let (a, b) = (sigmoid(e, x, left, rising), sigmoid(e, x, right, falling));
-            quote!((#a) * (#b))
-        }
-        Shape::S { start, end } => s_curve(e, x, start, end),
-        Shape::Z { start, end } => {
-            let s = s_curve(e, x, start, end);
-            quote!(#one - (#s))
-        }
-        Shape::Pi { a, b, c, d } => {
-            let (rise, fall) = (s_curve(e, x, a, b), s_curve(e, x, c, d));
-            let c = l(c);
-            quote!(select(#x <= #c, #rise, #one - (#fall)))
-        }
-        Shape::Concave { inflection, end } => {
-            // The same operations, in the same order, as `Shape::membership`.
-            let end_l = l(end);
-            if inflection <= end {
-                let (num, den) = (l(end - inflection), l(2.0 * end - inflection));
-                quote!(select(#x < #end_l, #num / (#den - #x), #one))
-            } else {
-                let (num, den) = (l(inflection - end), l(inflection - 2.0 * end));
-                quote!(select(#x > #end_l, #num / (#den + #x), #one))
-            }
-        }
-        Shape::Cosine { center, width } => {
-            let (c, w, hw, two_pi) = (
-                l(center),
-                l(width),
-                l(0.5 * width),
-                l(2.0 * std::f64::consts::PI),
-            );
-            quote!(select(
-                (#x - #c).abs() > #hw,
-                #zero,
-                #half * (#one + (#two_pi * (#x - #c) / #w).cos())
-            ))
-        }
-        Shape::Spike { center, width } => {
-            let (c, w, ten) = (l(center), l(width), l(10.0));
-            quote!((-((#ten * (#x - #c) / #w).abs())).exp())
-        }
-        Shape::Singleton { x: at } => {
-            let at = l(at);
-            quote!(select(#x == #at, #one, #zero))
-        }
-        Shape::Constant { .. } | Shape::Linear { .. } => quote!(#zero),
+/// The site of a conclusion's weight.
+fn weight_site(rule: usize, consequent: usize) -> Site {
+    Site::Weight {
+        rule: crate::ir::RuleId(rule as u32),
+        consequent,
     }
-}
-
-fn sigmoid(e: &Emitter, x: &TokenStream, inflection: f64, slope: f64) -> TokenStream {
-    let (one, c, a) = (e.lit(1.0), e.lit(inflection), e.lit(slope));
-    quote!(#one / (#one + (-#a * (#x - #c)).exp()))
-}
-
-fn s_curve(e: &Emitter, x: &TokenStream, start: f64, end: f64) -> TokenStream {
-    let (zero, one, two) = (e.lit(0.0), e.lit(1.0), e.lit(2.0));
-    let (a, b, m, w) = (
-        e.lit(start),
-        e.lit(end),
-        e.lit(0.5 * (start + end)),
-        e.lit(end - start),
-    );
-    quote!({
-        let t1 = (#x - #a) / #w;
-        let t2 = (#x - #b) / #w;
-        select(#x <= #a, #zero, select(#x >= #b, #one, select(#x <= #m, #two * t1 * t1, #one - #two * t2 * t2)))
-    })
 }

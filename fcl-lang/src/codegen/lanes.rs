@@ -145,6 +145,19 @@ impl Rewriter<'_> {
                     let at = if negated { i + 2 } else { i + 1 };
                     let reciprocal = match trees.get(at) {
                         Some(TokenTree::Literal(lit)) => self.reciprocal(lit, negated),
+                        // `/ (params.b - params.a)`: the same for every lane, so its reciprocal
+                        // is computed once, out of the lane loop.
+                        Some(TokenTree::Group(g))
+                            if !negated
+                                && g.delimiter() == Delimiter::Parenthesis
+                                && lane_invariant(&g.stream()) =>
+                        {
+                            let one = match self.float {
+                                Float::F64 => quote!(1f64),
+                                Float::F32 => quote!(1f32),
+                            };
+                            Some(quote!((#one / #g)))
+                        }
                         _ => None,
                     };
                     match reciprocal {
@@ -204,6 +217,22 @@ impl Rewriter<'_> {
     }
 }
 
+/// Whether an expression reads only the parameter struct and literals (`params.b - params.a`,
+/// `(params.e - params.i).abs()`), so that it is the same on every lane.
+fn lane_invariant(tokens: &TokenStream) -> bool {
+    let trees: Vec<TokenTree> = tokens.clone().into_iter().collect();
+    !trees.is_empty()
+        && trees.iter().enumerate().all(|(i, tree)| match tree {
+            TokenTree::Ident(id) => id == "params" || (i > 0 && is_dot(trees.get(i - 1))),
+            TokenTree::Punct(p) => matches!(p.as_char(), '.' | '+' | '-' | '*'),
+            TokenTree::Literal(_) => true,
+            TokenTree::Group(g) => {
+                g.delimiter() == Delimiter::Parenthesis
+                    && (g.stream().is_empty() || lane_invariant(&g.stream()))
+            }
+        })
+}
+
 fn is_dot(tree: Option<&TokenTree>) -> bool {
     matches!(tree, Some(TokenTree::Punct(p)) if p.as_char() == '.')
 }
@@ -259,6 +288,8 @@ pub(super) struct LaneBody<'a> {
     pub results: &'a [TokenStream],
     pub straight_line: bool,
     pub doc: String,
+    /// For `eval_lanes_with`: the parameter struct's type (the lanes share one parameter set).
+    pub params: Option<&'a Ident>,
 }
 
 /// `eval_lanes`: the rewritten statements for straight-line controllers, otherwise `eval` once
@@ -278,11 +309,19 @@ pub(super) fn eval_lanes(rw: &Rewriter<'_>, b: &LaneBody<'_>) -> TokenStream {
         Literal::usize_unsuffixed(b.n_inputs),
         Literal::usize_unsuffixed(b.n_outputs),
     );
+    let (name, params, scalar) = match b.params {
+        Some(ty) => (
+            quote!(eval_lanes_with),
+            quote!(params: &#ty,),
+            quote!(Self::eval_with(params, &input)),
+        ),
+        None => (quote!(eval_lanes), quote!(), quote!(Self::eval(&input))),
+    };
     let signature = quote! {
         #(#doc)*
         #[inline(always)]
         #[allow(clippy::all, unused_variables, unused_mut, non_snake_case)]
-        pub fn eval_lanes<const N: usize>(inputs: [[#float; N]; #n_in]) -> [[#float; N]; #n_out]
+        pub fn #name<const N: usize>(#params inputs: [[#float; N]; #n_in]) -> [[#float; N]; #n_out]
     };
     if !b.straight_line {
         return quote! {
@@ -290,7 +329,7 @@ pub(super) fn eval_lanes(rw: &Rewriter<'_>, b: &LaneBody<'_>) -> TokenStream {
                 let mut outputs = [[#zero; N]; #n_out];
                 for l in 0..N {
                     let input = #input_ty::from(::core::array::from_fn::<#float, #n_in, _>(|i| inputs[i][l]));
-                    let lane: [#float; #n_out] = Self::eval(&input).into();
+                    let lane: [#float; #n_out] = #scalar.into();
                     for (output, value) in outputs.iter_mut().zip(lane) {
                         output[l] = value;
                     }

@@ -927,7 +927,8 @@ fn sampled(
         let m = if shape.is_piecewise_linear() || !tabulate {
             // Grid points may round just outside the range: no domain is assumed.
             let unbounded = (f64::NEG_INFINITY, f64::INFINITY);
-            super::emit::membership(e, shape, &quote!(x), unbounded)
+            let p = super::shapes::known(shape);
+            super::shapes::membership(e, shape, &p, &quote!(x), unbounded)
         } else {
             let table = match tables.iter().find(|(u, _)| u == t) {
                 Some((_, name)) => name.clone(),

@@ -15,6 +15,8 @@
 mod emit;
 mod lanes;
 mod mamdani;
+mod shapes;
+mod tunable;
 
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::{format_ident, quote};
@@ -46,6 +48,9 @@ pub struct Options {
     /// Whether to generate `eval_lanes` too. Off by default: it is a second copy of the body
     /// for the compiler to optimise, which a large controller pays for in build time.
     pub lanes: bool,
+    /// Whether to generate the parameter struct `{type_name}Params` and `eval_with` (and
+    /// `eval_lanes_with` with `lanes`): the file's tunable numbers read at run time.
+    pub tunable: bool,
 }
 
 /// Why a controller cannot be compiled to code.
@@ -126,6 +131,19 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
         .collect::<Result<_, _>>()?;
 
     let body = e.body(controller, &input_fields)?;
+    let tunable = match options.tunable {
+        true => Some(tunable::TunableBody::build(
+            controller,
+            options.float,
+            &ty,
+            &input_fields,
+        )?),
+        false => None,
+    };
+    if let Some(t) = &tunable {
+        // One `__sqrt` helper serves both bodies.
+        e.needs_sqrt_with(&t.emitter);
+    }
     let results = &body.outputs;
     let strengths = &body.strengths;
     let bits = match options.float {
@@ -221,24 +239,42 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
                 || mamdani::sampled_in_closed_form(controller, o)
         });
     let (lane_helpers, lane_methods) = if options.lanes {
-        let lanes = lane_items(
-            &e,
-            &lanes::LaneBody {
-                float: &float,
-                input_ty: &input_ty,
-                n_inputs: controller.inputs.len(),
-                n_outputs: controller.outputs.len(),
-                arrays: lanes::lane_arrays(e.arrays().iter().map(|(_, len)| len).sum()),
-                statements: &e.statements,
-                results,
-                straight_line,
-                doc: String::new(),
-            },
-            &input_fields,
-        );
-        (lanes.helpers, lanes.methods)
+        let lane_body = lanes::LaneBody {
+            float: &float,
+            input_ty: &input_ty,
+            n_inputs: controller.inputs.len(),
+            n_outputs: controller.outputs.len(),
+            arrays: lanes::lane_arrays(e.arrays().iter().map(|(_, len)| len).sum()),
+            statements: &e.statements,
+            results,
+            straight_line,
+            doc: String::new(),
+            params: None,
+        };
+        let lanes = lane_items(&e, &lane_body, &input_fields);
+        let with = tunable.as_ref().map(|t| {
+            let template = lanes::LaneBody {
+                doc: lane_doc(straight_line, e.float()),
+                ..lane_body.clone()
+            };
+            t.lane_method(&lane_rewriter(&e, &input_fields), &template)
+        });
+        let methods = lanes.methods;
+        (lanes.helpers, quote!(#methods #with))
     } else {
         (TokenStream::new(), TokenStream::new())
+    };
+    let (params_items, tunable_methods) = match &tunable {
+        Some(t) => (
+            t.params_items(controller, &ty, vis),
+            t.methods(
+                &input_ty,
+                &output_ty,
+                &output_fields,
+                controller.rules.len(),
+            ),
+        ),
+        None => (TokenStream::new(), TokenStream::new()),
     };
 
     Ok(quote! {
@@ -257,6 +293,8 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
         #vis struct #output_ty {
             #( #output_docs pub #output_fields: #float, )*
         }
+
+        #params_items
 
         // A scope for the helper trait, so that several controllers can share a module.
         const _: () = {
@@ -368,6 +406,7 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
 
             #helpers
             #lane_methods
+            #tunable_methods
         }
         };
 
@@ -390,6 +429,33 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
     })
 }
 
+/// The rewriter of scalar statements into lane statements.
+fn lane_rewriter<'a>(e: &Emitter, input_fields: &'a [Ident]) -> lanes::Rewriter<'a> {
+    // Reciprocals everywhere: the maxima defuzzifiers compare with the height to 4 ulps, and the
+    // lane tests find them within the same bound as the other outputs (tests/tests/lanes.rs).
+    lanes::Rewriter {
+        inputs: input_fields,
+        float: e.float(),
+        reciprocals: true,
+    }
+}
+
+/// The documentation of `eval_lanes`.
+fn lane_doc(straight_line: bool, float: Float) -> String {
+    let (wide, narrow, name) = match float {
+        Float::F64 => ("8", "4", "f64"),
+        Float::F32 => ("16", "8", "f32"),
+    };
+    if straight_line {
+        LANES_DOC
+            .replace("WIDE", wide)
+            .replace("NARROW", narrow)
+            .replace("FLOAT", name)
+    } else {
+        LANES_FALLBACK_DOC.to_string()
+    }
+}
+
 /// The items behind `eval_lanes`: helpers for the `const _` scope and methods for the impl.
 struct LaneItems {
     helpers: TokenStream,
@@ -397,26 +463,8 @@ struct LaneItems {
 }
 
 fn lane_items(e: &Emitter, body: &lanes::LaneBody<'_>, input_fields: &[Ident]) -> LaneItems {
-    // Reciprocals everywhere: the maxima defuzzifiers compare with the height to 4 ulps, and the
-    // lane tests find them within the same bound as the other outputs (tests/tests/lanes.rs).
-    let reciprocals = true;
-    let rewriter = lanes::Rewriter {
-        inputs: input_fields,
-        float: e.float(),
-        reciprocals,
-    };
-    let (wide, narrow, float) = match e.float() {
-        Float::F64 => ("8", "4", "f64"),
-        Float::F32 => ("16", "8", "f32"),
-    };
-    let doc = if body.straight_line {
-        LANES_DOC
-            .replace("WIDE", wide)
-            .replace("NARROW", narrow)
-            .replace("FLOAT", float)
-    } else {
-        LANES_FALLBACK_DOC.to_string()
-    };
+    let rewriter = lane_rewriter(e, input_fields);
+    let doc = lane_doc(body.straight_line, e.float());
     let method = lanes::eval_lanes(
         &rewriter,
         &lanes::LaneBody {

@@ -174,39 +174,37 @@ fn linear(
     input_names: &[&str],
     bounds: SlotBounds<'_>,
 ) -> String {
-    // A negative number is written as its magnitude after `-`, and so are its bounds.
-    let part = |slot: usize, value: f64| {
-        let negative = value < 0.0;
-        let mut text = number(value.abs());
-        if let Some((lo, hi)) = bounds(slot) {
-            let (lo, hi) = if negative { (-hi, -lo) } else { (lo, hi) };
-            text.push_str(&format!(" in [{}, {}]", number(lo), number(hi)));
-        }
-        (negative, text)
-    };
-    let mut parts: Vec<(bool, String)> = coefficients
+    // (slot, value, input name) of each term written, the constant last.
+    let mut terms: Vec<(usize, f64, Option<&str>)> = coefficients
         .iter()
         .zip(input_names)
         .enumerate()
         .filter(|(slot, (c, _))| **c != 0.0 || bounds(*slot).is_some())
-        .map(|(slot, (c, name))| {
-            let (negative, text) = part(slot, *c);
-            (negative, format!("{text} * {name}"))
-        })
+        .map(|(slot, (c, name))| (slot, *c, Some(*name)))
         .collect();
     let constant_slot = coefficients.len();
-    if constant != 0.0 || parts.is_empty() || bounds(constant_slot).is_some() {
-        parts.push(part(constant_slot, constant));
+    if constant != 0.0 || terms.is_empty() || bounds(constant_slot).is_some() {
+        terms.push((constant_slot, constant, None));
     }
     let mut text = String::new();
-    for (i, (negative, part)) in parts.iter().enumerate() {
-        match (i, negative) {
-            (0, true) => text.push('-'),
-            (0, false) => {}
-            (_, true) => text.push_str(" - "),
-            (_, false) => text.push_str(" + "),
+    for (i, (slot, value, name)) in terms.into_iter().enumerate() {
+        // The first term's sign belongs to its literal; a later negative one is written as its
+        // magnitude after ` - `, and so are its bounds.
+        let after_minus = i > 0 && value < 0.0;
+        text.push_str(match (i, after_minus) {
+            (0, _) => "",
+            (_, true) => " - ",
+            (_, false) => " + ",
+        });
+        text.push_str(&number(if after_minus { -value } else { value }));
+        if let Some((lo, hi)) = bounds(slot) {
+            let (lo, hi) = if after_minus { (-hi, -lo) } else { (lo, hi) };
+            text.push_str(&format!(" in [{}, {}]", number(lo), number(hi)));
         }
-        text.push_str(part);
+        if let Some(name) = name {
+            text.push_str(" * ");
+            text.push_str(name);
+        }
     }
     text
 }

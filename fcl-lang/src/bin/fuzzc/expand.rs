@@ -22,6 +22,7 @@ use crate::common::{load, select, EXIT_ERRORS, EXIT_USAGE};
         fuzzc expand rules/pd.fz                     type `Pd`, f64\n  \
         fuzzc expand rules/pd.fz --f32 --name Pd32   as `fuzzy_controller!(pub Pd32 = \"rules/pd.fz\", f32)`\n  \
         fuzzc expand rules/pd.fz --lanes             with `eval_lanes::<N>`\n  \
+        fuzzc expand tuned.fz --tunable              with `TunedParams` and `eval_with`\n  \
         fuzzc expand many.fz --controller altitude\n\n\
         Exit codes: 0 printed, 2 the file cannot be read, has errors or uses a construct the \
         generator does not support, 64 bad arguments (unknown controller, bad type name)."
@@ -41,6 +42,9 @@ pub struct Args {
     /// Generate `eval_lanes` too (as the macro's `lanes` flag does).
     #[arg(long)]
     lanes: bool,
+    /// Generate the parameter struct and `eval_with` too (as the macro's `tunable` flag does).
+    #[arg(long)]
+    tunable: bool,
     /// The generated type's name [default: the controller's name in UpperCamelCase].
     #[arg(long, value_name = "TYPE")]
     name: Option<String>,
@@ -64,6 +68,7 @@ pub fn run(args: &Args) -> ExitCode {
         visibility: quote::quote!(pub),
         float: if args.f32 { Float::F32 } else { Float::F64 },
         lanes: args.lanes,
+        tunable: args.tunable,
         // As the macro does: the file's absolute path, tied to the build by `include_bytes!`.
         source_path: std::fs::canonicalize(&args.file)
             .ok()
