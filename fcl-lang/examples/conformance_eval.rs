@@ -204,6 +204,14 @@ fn compare(c: &Controller, inputs: &str, peer: &str) -> Result<String, String> {
     ))
 }
 
+/// One line to standard output; a reader that has gone away (`| head`) ends the output quietly.
+fn emit(out: &mut impl std::io::Write, line: &str) -> Result<(), String> {
+    match writeln!(out, "{line}") {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(format!("stdout: {e}")),
+        _ => Ok(()),
+    }
+}
+
 fn run(args: &[String]) -> Result<(), String> {
     match args {
         [mode, file, random, seed] if mode == "points" => {
@@ -211,12 +219,14 @@ fn run(args: &[String]) -> Result<(), String> {
             let random = random.parse().map_err(|_| "RANDOM is a count")?;
             let seed = seed.parse().map_err(|_| "SEED is a whole number")?;
             let names: Vec<&str> = c.inputs.iter().map(|v| v.name.as_str()).collect();
-            println!("{}", names.join(","));
-            for row in points(&c, random, seed) {
-                let cells: Vec<String> = row.iter().map(|v| format!("{v:?}")).collect();
-                println!("{}", cells.join(","));
-            }
-            Ok(())
+            let mut out = std::io::stdout().lock();
+            let mut lines = std::iter::once(names.join(",")).chain(
+                points(&c, random, seed).into_iter().map(|row| {
+                    let cells: Vec<String> = row.iter().map(|v| format!("{v:?}")).collect();
+                    cells.join(",")
+                }),
+            );
+            lines.try_for_each(|line| emit(&mut out, &line))
         }
         [mode, file, inputs, peer] if mode == "compare" || mode == "exact" => {
             let mut c = load(file)?;
@@ -226,8 +236,7 @@ fn run(args: &[String]) -> Result<(), String> {
                     o.resolution = None;
                 }
             }
-            println!("{}", compare(&c, inputs, peer)?);
-            Ok(())
+            emit(&mut std::io::stdout().lock(), &compare(&c, inputs, peer)?)
         }
         [mode, file] if mode == "check" => load(file).map(|_| ()),
         _ => Err("usage: conformance_eval points FILE RANDOM SEED | compare|exact FILE INPUTS PEER | check FILE".into()),

@@ -291,7 +291,7 @@ fn shape_error(shape: &Shape, t: &Term) -> Option<Diagnostic> {
             coefficients,
             constant,
         } => !constant.is_finite() || coefficients.iter().any(|c| !c.is_finite()),
-        other => params(other).iter().any(|p| !p.is_finite()),
+        other => other.parameters().iter().any(|p| !p.is_finite()),
     };
     if non_finite {
         return Some(
@@ -460,50 +460,4 @@ fn shape_error(shape: &Shape, t: &Term) -> Option<Diagnostic> {
         Shape::Singleton { .. } | Shape::Constant { .. } | Shape::Linear { .. } => {}
     }
     None
-}
-
-/// The numeric parameters of a fixed-arity shape.
-fn params(shape: &Shape) -> Vec<f64> {
-    match *shape {
-        Shape::Triangle { a, b, c } => vec![a, b, c],
-        Shape::Trapezoid { a, b, c, d } | Shape::Pi { a, b, c, d } => vec![a, b, c, d],
-        Shape::Rectangle { start, end }
-        | Shape::Ramp { start, end }
-        | Shape::S { start, end }
-        | Shape::Z { start, end } => {
-            vec![start, end]
-        }
-        Shape::Gauss { mean, sigma } => vec![mean, sigma],
-        Shape::Gauss2 {
-            mean1,
-            sigma1,
-            mean2,
-            sigma2,
-        } => vec![mean1, sigma1, mean2, sigma2],
-        Shape::Bell {
-            center,
-            width,
-            slope,
-        } => vec![center, width, slope],
-        Shape::Sigmoid { inflection, slope } => vec![inflection, slope],
-        Shape::DSigmoid {
-            left,
-            rising,
-            falling,
-            right,
-        }
-        | Shape::PSigmoid {
-            left,
-            rising,
-            falling,
-            right,
-        } => {
-            vec![left, rising, falling, right]
-        }
-        Shape::Concave { inflection, end } => vec![inflection, end],
-        Shape::Cosine { center, width } | Shape::Spike { center, width } => vec![center, width],
-        Shape::Singleton { x } => vec![x],
-        Shape::Constant { value } => vec![value],
-        Shape::Points(_) | Shape::Linear { .. } => Vec::new(),
-    }
 }

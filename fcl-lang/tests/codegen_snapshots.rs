@@ -47,6 +47,37 @@ fn pd_f32_expansion_differs_only_in_types_and_literals() {
     assert!(f32_code.contains("pub error: f32") && !f32_code.contains("f64"));
 }
 
+/// A tunable controller's expansion: the parameter struct, `eval_with` beside `eval`, and the
+/// select kept where the bounds let a flank become vertical.
+#[test]
+fn tunable_expansion() {
+    let text = "controller t {
+        input e in [-1, 1] {
+            n = triangle(-1, -1, 0 in [-0.5, 0.5])
+            p = triangle(0 in [-0.5, 0], 0.5 in [0, 1], 1)
+        }
+        output u in [-1, 1] {
+            lo = singleton(-0.5 in [-1, 0])
+            hi = singleton(0.5)
+            defuzzify = weighted_average
+        }
+        rules { if e is n then u is lo with 0.8 in [0.5, 1]  if e is p then u is hi }
+    }";
+    let controllers = compile(&SourceFile::new("t.fz", text)).unwrap();
+    let options = Options {
+        type_name: "T".to_string(),
+        visibility: quote_pub(),
+        float: Float::F64,
+        lanes: false,
+        tunable: true,
+        source_path: None,
+    };
+    let tokens = generate(&controllers[0], &options).unwrap();
+    let code =
+        prettyplease::unparse(&syn::parse2(tokens).expect("the generated code parses as a file"));
+    insta::assert_snapshot!(code);
+}
+
 /// The generated code of one controller of a `.fz` text.
 fn generated(text: &str) -> String {
     let controllers = compile(&SourceFile::new("sampled.fz", text)).unwrap();
