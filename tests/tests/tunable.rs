@@ -219,3 +219,32 @@ fn clamped_moves_numbers_into_their_bounds_and_nan_to_the_number_as_written() {
     assert_eq!(c.to_array()[2], StraightParams::LOWER.to_array()[2]);
     assert!(StraightParams::NOMINAL.in_bounds());
 }
+
+/// In f32, `eval` folds derived constants (`b - a`) in f64 before rounding them, while
+/// `eval_with` subtracts the rounded numbers: the two agree within the f32 tolerance of the
+/// differential tests (1e-5 x range), not bit for bit.
+#[test]
+fn f32_parameters_are_f32_and_nominal_is_eval_within_f32_rounding() {
+    fuzzy_controller!(Straight32 = "fz/tunable.fz" :: tunable_straight, f32, tunable, lanes);
+    let nominal: [f32; Straight32Params::COUNT] = Straight32Params::NOMINAL.to_array();
+    let c = load("tunable_straight");
+    let want: Vec<f32> = c.tunable_values().iter().map(|v| *v as f32).collect();
+    assert_eq!(nominal.to_vec(), want);
+    let mut rng = Rng(32);
+    for x in inputs(&c, &mut rng) {
+        let x: [f32; 2] = [x[0] as f32, x[1] as f32];
+        let a = Straight32::eval(&x.into()).u;
+        let b = Straight32::eval_with(&Straight32Params::NOMINAL, &x.into()).u;
+        assert!(
+            (a - b).abs() <= 1e-5 * 20.0,
+            "{x:?}: eval {a}, eval_with {b}"
+        );
+    }
+    // Moved numbers move the output: the `down` value at its lower bound.
+    let mut p = Straight32Params::NOMINAL;
+    p.u_down_x = -9.0;
+    let x: [f32; 2] = [-1.0, -2.0];
+    let moved = Straight32::eval_with(&p, &x.into()).u;
+    let fixed = Straight32::eval(&x.into()).u;
+    assert!(moved < fixed, "{moved} vs {fixed}");
+}
