@@ -582,6 +582,62 @@ fn converting_a_tunable_file_drops_the_bounds_with_a_note() {
 }
 
 #[test]
+fn eval_set_moves_a_tunable_number_inside_its_bounds_only() {
+    let base = [
+        "eval",
+        "tests/fz/lateral_tunable.fz",
+        "-i",
+        "ep=0.3",
+        "-i",
+        "ev=0",
+    ];
+    let run = |extra: &[&str]| fuzzc().args(base).args(extra).output().unwrap();
+    let value = |out: &std::process::Output| -> f64 {
+        text(&out.stdout)
+            .trim()
+            .strip_prefix("accel = ")
+            .expect("accel = VALUE")
+            .parse()
+            .unwrap()
+    };
+    let nominal = run(&[]);
+    assert!(nominal.status.success());
+    let moved = run(&["--set", "accel_ps_x=6"]);
+    assert!(moved.status.success(), "{}", text(&moved.stderr));
+    // The engine on the file with that number written in it.
+    let file = std::fs::read_to_string("../tests/fz/lateral_tunable.fz").unwrap();
+    let edited = file.replace(
+        "ps = singleton(4.5 in [1, 8])",
+        "ps = singleton(6 in [1, 8])",
+    );
+    assert_ne!(edited, file);
+    let c = compile(&SourceFile::new("t.fz", edited)).unwrap().remove(0);
+    let want = Engine::new(&c).eval(&[0.3, 0.0]).unwrap()[0];
+    assert_eq!(value(&moved), want);
+    assert_ne!(value(&moved), value(&nominal));
+
+    for (args, message) in [
+        (
+            &["--set", "accel_ps_x=60"][..],
+            "`accel_ps_x` = 60 is outside its bounds [1, 8]",
+        ),
+        (
+            &["--set", "nope=1"][..],
+            "has no tunable number `nope`; it has ep_ns_b, ep_ps_b",
+        ),
+        (
+            &["--set", "accel_ps_x=2", "--set", "accel_ps_x=3"][..],
+            "--set accel_ps_x is given twice",
+        ),
+    ] {
+        let out = run(args);
+        assert_eq!(out.status.code(), Some(64), "{args:?}");
+        assert!(text(&out.stderr).contains(message), "{}", text(&out.stderr));
+        assert!(out.stdout.is_empty());
+    }
+}
+
+#[test]
 fn expand_rejects_a_bad_type_name() {
     let out = fuzzc()
         .args(["expand", "rules/pd.fz", "--name", "not a type"])

@@ -19,15 +19,20 @@ use crate::common::{load, select, EXIT_ERRORS, EXIT_USAGE, STDIN};
         to it.\n\n\
         With --csv, over a batch: the CSV's header names the controller's inputs, in any order \
         (every input exactly once, no other column); each row is one point. Standard output \
-        gets a CSV with the input columns as given followed by one column per output.",
+        gets a CSV with the input columns as given followed by one column per output.\n\n\
+        With --set, a tunable number of the file (`NUMBER in [lo, hi]`, named as in the \
+        README: `e_zero_a`, `rule3_u_weight`) takes another value inside its bounds first, as a \
+        tuner would give it.",
     after_help = "Examples:\n  \
         fuzzc eval rules/tipper.fz --input service=3 --input food=8\n  \
         fuzzc eval rules/tipper.fz -i service=3 -i food=8 --trace\n  \
         fuzzc eval rules/pd.fz --csv points.csv > results.csv\n  \
-        printf 'rate,error\\n0.1,0.3\\n' | fuzzc eval rules/pd.fz --csv -\n\n\
+        printf 'rate,error\\n0.1,0.3\\n' | fuzzc eval rules/pd.fz --csv -\n  \
+        fuzzc eval tuned.fz -i e=0.2 --set e_zero_a=-0.4\n\n\
         Exit codes: 0 evaluated, 2 the rule file or the CSV cannot be read or has errors \
         (missing or extra columns, a value that is not a number: the message names the row \
-        and column), 64 bad arguments (unknown controller or input, an input missing or given twice)."
+        and column), 64 bad arguments (unknown controller, input or tunable number, an input \
+        missing or given twice, a --set value outside its bounds)."
 )]
 pub struct Args {
     /// The `.fz` file.
@@ -47,6 +52,33 @@ pub struct Args {
     /// Also print each rule's firing strength and each output term's activation.
     #[arg(long)]
     trace: bool,
+    /// A tunable number's value, `NAME=VALUE`, inside its bounds (repeat for several).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_assignment)]
+    set: Vec<(String, f64)>,
+}
+
+/// The controller with the `--set` values given to its tunable numbers.
+fn with_set(c: &Controller, set: &[(String, f64)]) -> Result<Controller, String> {
+    let mut values = c.tunable_values();
+    let mut seen = vec![false; values.len()];
+    for (name, value) in set {
+        let Some(k) = c.tunables.iter().position(|t| t.name == *name) else {
+            let names: Vec<&str> = c.tunables.iter().map(|t| t.name.as_str()).collect();
+            return Err(match names.is_empty() {
+                true => format!("--set {name}: `{}` has no tunable numbers", c.name),
+                false => format!(
+                    "--set {name}: `{}` has no tunable number `{name}`; it has {}",
+                    c.name,
+                    names.join(", ")
+                ),
+            });
+        };
+        if std::mem::replace(&mut seen[k], true) {
+            return Err(format!("--set {name} is given twice"));
+        }
+        values[k] = *value;
+    }
+    c.with_values(&values).map_err(|e| format!("--set: {e}"))
 }
 
 fn parse_assignment(text: &str) -> Result<(String, f64), String> {
@@ -68,6 +100,21 @@ pub fn run(args: &Args) -> ExitCode {
     let controller = match select(&args.file, &controllers, args.controller.as_deref()) {
         Ok(c) => c,
         Err(code) => return code,
+    };
+    let moved;
+    let controller = if args.set.is_empty() {
+        controller
+    } else {
+        match with_set(controller, &args.set) {
+            Ok(c) => {
+                moved = c;
+                &moved
+            }
+            Err(message) => {
+                errln!("error: {message}");
+                return ExitCode::from(EXIT_USAGE);
+            }
+        }
     };
     match &args.csv {
         Some(path) => match batch(controller, path) {
