@@ -12,15 +12,18 @@ pub struct Name {
 }
 
 /// A number literal and where it was written.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Number {
     /// The literal's value.
     pub value: f64,
     /// Where it was written.
     pub span: Span,
     /// `in [lo, hi]` after it: the interval a tuner may move it in (shape parameters and
-    /// weights only).
-    pub bounds: Option<Bounds>,
+    /// weights only). Boxed, as the rest: most numbers have neither.
+    pub bounds: Option<Box<Bounds>>,
+    /// When a tunable number's name stands in place of the literal (`k`, `-k`): the name. The
+    /// value is NaN until lowering resolves it.
+    pub reference: Option<Box<Reference>>,
 }
 
 impl Number {
@@ -30,12 +33,22 @@ impl Number {
             value,
             span,
             bounds: None,
+            reference: None,
         }
     }
 }
 
+/// `NAME` or `-NAME` where a number goes: the tunable number declared `... as NAME`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reference {
+    /// The name.
+    pub name: Name,
+    /// Whether it is written `-NAME`.
+    pub negated: bool,
+}
+
 /// `in [lo, hi]` after a number: a tunable number's interval, as written.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Bounds {
     /// The lowest value a tuner may give the number.
     pub lo: f64,
@@ -45,7 +58,9 @@ pub struct Bounds {
     pub lo_span: Span,
     /// Where the second end was written.
     pub hi_span: Span,
-    /// The `in [lo, hi]` text.
+    /// `as NAME` after it, if written.
+    pub name: Option<Name>,
+    /// The `in [lo, hi]` text (and `as NAME`).
     pub span: Span,
 }
 
@@ -156,12 +171,15 @@ pub struct SumTerm {
     pub coefficient: f64,
     /// Where the coefficient's number was written (without a `-` before the term).
     pub number_span: Span,
-    /// Its tuning bounds, with the sign of a `-` before the term folded in like `coefficient`.
-    pub bounds: Option<Bounds>,
-    /// Whether a `-` before a bounded term negated the number written (and its bounds); false
-    /// without bounds, where the formatter may rewrite `- -1` as `+ 1` and the sign is all in
-    /// `coefficient`.
+    /// Its tuning bounds, as written: for the number written, not for `coefficient` when a
+    /// `-` comes before the term.
+    pub bounds: Option<Box<Bounds>>,
+    /// Whether a `-` before a bounded or referring term negated the number written (and its
+    /// bounds); false for a plain literal, where the formatter may rewrite `- -1` as `+ 1` and
+    /// the sign is all in `coefficient`.
     pub negated: bool,
+    /// When the coefficient is a tunable number's name: the name (its own `-` in `negated`).
+    pub reference: Option<Box<Reference>>,
     /// The input it multiplies, if any.
     pub variable: Option<Name>,
     /// Where it was written.

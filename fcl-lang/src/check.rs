@@ -140,11 +140,11 @@ fn check_output(o: &Output, errors: &mut Vec<Diagnostic>) {
 }
 
 /// Tuning bounds: each a finite, non-empty interval around its number, and no value inside
-/// them (several moved at once) able to break a term or a weight.
+/// them (several moved at once) able to break a term or a weight, at any place that holds it.
 fn check_tunables(c: &Controller, errors: &mut Vec<Diagnostic>) {
     let mut sound = Vec::new();
     for t in &c.tunables {
-        let value = c.value_at(t.site);
+        let value = c.tunable_value(t);
         let why = if !t.lo.is_finite() || !t.hi.is_finite() {
             Some("are not finite")
         } else if t.lo >= t.hi {
@@ -176,60 +176,97 @@ fn check_tunables(c: &Controller, errors: &mut Vec<Diagnostic>) {
             None => sound.push(t),
         }
     }
+    // The tunables at each term's slots, with the interval each slot moves in: every pair of
+    // a term's numbers is tried at the values where its conditions (orders, signs, distinct
+    // ends) can first fail.
+    let mut terms: Vec<(&Term, Vec<Moving<'_>>)> = Vec::new();
     for t in &sound {
-        if let Site::Weight { .. } = t.site {
-            if t.lo < 0.0 || t.hi > 1.0 {
-                errors.push(
-                    Diagnostic::new(
-                        Code::WeightOutOfRange,
-                        format!("the bounds of `{}` reach outside [0, 1]", t.name),
-                        t.bounds_span,
-                    )
-                    .with_primary("weight bounds out of range")
-                    .with_help("a weight must lie in [0, 1] for every value a tuner may give it"),
-                );
+        for p in &t.sites {
+            let (lo, hi) = if p.negated {
+                (-t.hi, -t.lo)
+            } else {
+                (t.lo, t.hi)
+            };
+            let (term, slot) = match p.site {
+                Site::Input {
+                    variable,
+                    term,
+                    slot,
+                } => (&c.inputs[variable.index()].terms[term.index()], slot),
+                Site::Output {
+                    variable,
+                    term,
+                    slot,
+                } => (
+                    &c.outputs[variable.index()].variable.terms[term.index()],
+                    slot,
+                ),
+                Site::Weight { .. } => {
+                    if lo < 0.0 || hi > 1.0 {
+                        errors.push(
+                            Diagnostic::new(
+                                Code::WeightOutOfRange,
+                                format!("the bounds of `{}` reach outside [0, 1]", t.name),
+                                t.bounds_span,
+                            )
+                            .with_primary("weight bounds out of range")
+                            .with_help(
+                                "a weight must lie in [0, 1] for every value a tuner may give it",
+                            ),
+                        );
+                    }
+                    continue;
+                }
+            };
+            let moving = Moving {
+                slot,
+                lo,
+                hi,
+                tunable: t,
+                negated: p.negated,
+            };
+            match terms
+                .iter_mut()
+                .find(|(known, _)| std::ptr::eq(*known, term))
+            {
+                Some((_, list)) => list.push(moving),
+                None => terms.push((term, vec![moving])),
             }
         }
     }
-    // The tunables of each term, with the term: every pair of its numbers is tried at the
-    // values where a term's conditions (orders, signs, distinct ends) can first fail.
-    let mut terms: Vec<(&Term, Vec<&Tunable>)> = Vec::new();
-    for t in &sound {
-        let term = match t.site {
-            Site::Input { variable, term, .. } => &c.inputs[variable.index()].terms[term.index()],
-            Site::Output { variable, term, .. } => {
-                &c.outputs[variable.index()].variable.terms[term.index()]
-            }
-            Site::Weight { .. } => continue,
-        };
-        match terms
-            .iter_mut()
-            .find(|(known, _)| std::ptr::eq(*known, term))
-        {
-            Some((_, list)) => list.push(t),
-            None => terms.push((term, vec![t])),
-        }
-    }
-    for (term, tunables) in terms {
+    for (term, moving) in terms {
         if shape_error(&term.shape, term).is_some() {
             continue; // reported for the numbers as written
         }
-        if let Some(d) = bounds_break_term(term, &tunables) {
+        if let Some(d) = bounds_break_term(term, &moving) {
             errors.push(d);
         }
     }
 }
 
-/// The first pair of values inside the bounds of a term's tunables that makes it invalid.
-fn bounds_break_term(term: &Term, tunables: &[&Tunable]) -> Option<Diagnostic> {
+/// A slot of a term that a tunable number moves, and the interval it moves in there.
+struct Moving<'c> {
+    slot: usize,
+    lo: f64,
+    hi: f64,
+    tunable: &'c Tunable,
+    /// Whether the slot holds the number's negation (`-k`).
+    negated: bool,
+}
+
+/// A slot's interval, and the tunable moving it with whether the slot holds its negation.
+type SlotInterval<'c> = (f64, f64, Option<(&'c Tunable, bool)>);
+
+/// The first pair of values inside the bounds of a term's tunables that makes it invalid. A
+/// number that appears twice in a term is tried as two (a safe over-approximation).
+fn bounds_break_term(term: &Term, moving: &[Moving<'_>]) -> Option<Diagnostic> {
     let base = term.shape.parameters();
-    let mut bounds: Vec<(f64, f64, Option<&Tunable>)> =
-        base.iter().map(|&v| (v, v, None)).collect();
-    for t in tunables {
-        if let Site::Input { slot, .. } | Site::Output { slot, .. } = t.site {
-            bounds[slot] = (t.lo, t.hi, Some(*t));
-        }
+    let mut bounds: Vec<SlotInterval<'_>> = base.iter().map(|&v| (v, v, None)).collect();
+    for m in moving {
+        bounds[m.slot] = (m.lo, m.hi, Some((m.tunable, m.negated)));
     }
+    // The number's own value at a slot's value (a `-k` slot at -0.3 is k = 0.3).
+    let own = |v: f64, negated: bool| Num(if negated { -v } else { v });
     // Where a condition on slots i and j can first fail: the ends of i's interval, and j's
     // ends and 0 where they fall inside it (orders fail at corners, `!=` where the intervals
     // meet, signs at 0).
@@ -244,7 +281,9 @@ fn bounds_break_term(term: &Term, tunables: &[&Tunable]) -> Option<Diagnostic> {
         ]
     };
     for i in 0..bounds.len() {
-        let Some(moved) = bounds[i].2 else { continue };
+        let Some((moved, moved_negated)) = bounds[i].2 else {
+            continue;
+        };
         // The number alone first, so that a message names a second one only when it takes two.
         for j in std::iter::once(i).chain(0..bounds.len()) {
             for vi in candidates(i, j) {
@@ -258,7 +297,7 @@ fn bounds_break_term(term: &Term, tunables: &[&Tunable]) -> Option<Diagnostic> {
                     let Some(d) = shape_error(&shape, term) else {
                         continue;
                     };
-                    let mut at = format!("at {} = {}", moved.name, Num(vi));
+                    let mut at = format!("at {} = {}", moved.name, own(vi, moved_negated));
                     let mut out = Diagnostic::new(
                         d.code,
                         format!(
@@ -267,9 +306,11 @@ fn bounds_break_term(term: &Term, tunables: &[&Tunable]) -> Option<Diagnostic> {
                         ),
                         moved.bounds_span,
                     );
-                    if let (Some(other), true) = (bounds[j].2, j != i) {
-                        at.push_str(&format!(", {} = {}", other.name, Num(vj)));
-                        out = out.with_label(other.bounds_span, "with these bounds");
+                    if let (Some((other, other_negated)), true) = (bounds[j].2, j != i) {
+                        at.push_str(&format!(", {} = {}", other.name, own(vj, other_negated)));
+                        if other.bounds_span != moved.bounds_span {
+                            out = out.with_label(other.bounds_span, "with these bounds");
+                        }
                     }
                     return Some(
                         out.with_primary(at)

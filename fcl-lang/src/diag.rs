@@ -35,8 +35,10 @@ pub enum Code {
     MisplacedSetting,
     /// FZE0112: a controller without inputs or without outputs.
     MissingVariables,
-    /// FZE0113: two tunable numbers whose generated names are the same.
+    /// FZE0113: two tunable numbers with the same name (declared or generated).
     DuplicateTunable,
+    /// FZE0114: a name where a number goes that no `... as NAME` declares.
+    UnknownTunable,
     /// FZE0201: an empty, inverted or non-finite range.
     BadRange,
     /// FZE0202: shape parameters out of order.
@@ -85,7 +87,7 @@ pub enum Code {
 
 impl Code {
     /// Every code, in order.
-    pub const ALL: [Code; 36] = [
+    pub const ALL: [Code; 37] = [
         Code::Syntax,
         Code::DuplicateController,
         Code::DuplicateVariable,
@@ -100,6 +102,7 @@ impl Code {
         Code::MisplacedSetting,
         Code::MissingVariables,
         Code::DuplicateTunable,
+        Code::UnknownTunable,
         Code::BadRange,
         Code::ShapeOrder,
         Code::DegenerateShape,
@@ -141,6 +144,7 @@ impl Code {
             Code::MisplacedSetting => "FZE0111",
             Code::MissingVariables => "FZE0112",
             Code::DuplicateTunable => "FZE0113",
+            Code::UnknownTunable => "FZE0114",
             Code::BadRange => "FZE0201",
             Code::ShapeOrder => "FZE0202",
             Code::DegenerateShape => "FZE0203",

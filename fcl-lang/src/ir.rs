@@ -696,22 +696,34 @@ pub struct Rule {
     pub origin: RuleOrigin,
 }
 
-/// A number of the controller that a tuner may move: `0.2 in [0.1, 0.4]` in the text.
+/// A number of the controller that a tuner may move: `0.2 in [0.1, 0.4]` in the text, and
+/// with `as NAME` every place that names it (`NAME`, `-NAME`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tunable {
-    /// A Rust-field-like name, unique in the controller: `ez_near_b`, `rule3_thrust_weight`.
+    /// A Rust-field-like name, unique in the controller: the `as NAME` written, or one made
+    /// from the place (`ez_near_b`, `rule3_thrust_weight`).
     pub name: String,
-    /// Which number of the IR it is.
-    pub site: Site,
+    /// Whether the file names it (`as NAME`).
+    pub named: bool,
+    /// The places that hold it, the declaration first; each holds the value or its negation.
+    pub sites: Vec<Placement>,
     /// The lowest value it may take.
     pub lo: f64,
     /// The highest value it may take.
     pub hi: f64,
-    /// Where its number was written.
+    /// Where its number was written (the literal, without a `-` operator before it).
     pub span: Span,
-    /// Where `in [lo, hi]` was written.
+    /// Where `in [lo, hi]` (and `as NAME`) was written.
     pub bounds_span: Span,
-    /// Whether the text holds its negation (`- 2 in [1, 3] * ez` is the coefficient -2).
+}
+
+/// One place of a tunable number.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Placement {
+    /// Which number of the IR.
+    pub site: Site,
+    /// Whether it holds the negation (`- 2 in [1, 3] * x` is the coefficient -2 of the
+    /// number 2; `-k` refers to the negation of `k`).
     pub negated: bool,
 }
 

@@ -94,20 +94,53 @@ fn number(pair: Pair<'_, Rule>) -> Number {
 
 /// `in [lo, hi]`.
 fn bounds(pair: Pair<'_, Rule>) -> Bounds {
-    let span = pair.as_span().into();
-    let range = pair
-        .into_inner()
-        .find(|p| p.as_rule() == Rule::range)
-        .expect("grammar requires a range");
+    let mut span: Span = pair.as_span().into();
+    let mut range = None;
+    let mut declared = None;
+    for p in pair.into_inner() {
+        match p.as_rule() {
+            Rule::range => range = Some(p),
+            Rule::ident => declared = Some(name(p)),
+            _ => {}
+        }
+    }
+    let range = range.expect("grammar requires a range");
+    let range_end = range.as_span().end();
     let mut ends = range.into_inner().map(number);
     let lo = ends.next().expect("grammar requires lo");
     let hi = ends.next().expect("grammar requires hi");
+    // Ends at `]` or the name, not at the blanks the pair runs on over.
+    span.end = declared.as_ref().map_or(range_end, |n: &Name| n.span.end);
     Bounds {
         lo: lo.value,
         hi: hi.value,
         lo_span: lo.span,
         hi_span: hi.span,
+        name: declared,
         span,
+    }
+}
+
+/// `NAME` or `-NAME` where a number goes: a number whose value lowering resolves.
+fn reference(pair: Pair<'_, Rule>) -> Number {
+    let span: Span = pair.as_span().into();
+    let mut negated = false;
+    let mut referred = None;
+    for p in pair.into_inner() {
+        match p.as_rule() {
+            Rule::negative => negated = true,
+            Rule::ident => referred = Some(name(p)),
+            _ => {}
+        }
+    }
+    Number {
+        value: f64::NAN,
+        span,
+        bounds: None,
+        reference: Some(Box::new(Reference {
+            name: referred.expect("grammar requires a name"),
+            negated,
+        })),
     }
 }
 
@@ -117,9 +150,10 @@ fn numbers_with_bounds<'i>(pairs: impl Iterator<Item = Pair<'i, Rule>>) -> Vec<N
     for p in pairs {
         match p.as_rule() {
             Rule::number => out.push(number(p)),
+            Rule::reference => out.push(reference(p)),
             Rule::bounds => {
                 if let Some(last) = out.last_mut() {
-                    last.bounds = Some(bounds(p));
+                    last.bounds = Some(Box::new(bounds(p)));
                 }
             }
             _ => {}
@@ -268,16 +302,14 @@ fn arg(pair: Pair<'_, Rule>) -> Arg {
                             .as_ref()
                             .map_or(coefficient.span, |v| coefficient.span.join(v.span));
                         let sign = if negate { -1.0 } else { 1.0 };
+                        let tunable =
+                            coefficient.bounds.is_some() || coefficient.reference.is_some();
                         terms.push(SumTerm {
                             coefficient: sign * coefficient.value,
                             number_span: coefficient.span,
-                            // `- c in [lo, hi]` moves `-c` in `[-hi, -lo]`.
-                            bounds: coefficient.bounds.map(|b| Bounds {
-                                lo: if negate { -b.hi } else { b.lo },
-                                hi: if negate { -b.lo } else { b.hi },
-                                ..b
-                            }),
-                            negated: negate && coefficient.bounds.is_some(),
+                            bounds: coefficient.bounds,
+                            negated: negate && tunable,
+                            reference: coefficient.reference,
                             variable,
                             span: term_span,
                         });
@@ -423,9 +455,10 @@ fn consequent(pair: Pair<'_, Rule>) -> Consequent {
             Rule::ident if variable.is_none() => variable = Some(name(p)),
             Rule::ident => term = Some(name(p)),
             Rule::number => weight = Some(number(p)),
+            Rule::reference => weight = Some(reference(p)),
             Rule::bounds => {
                 if let Some(w) = weight.as_mut() {
-                    w.bounds = Some(bounds(p));
+                    w.bounds = Some(Box::new(bounds(p)));
                 }
             }
             _ => {}
@@ -436,7 +469,9 @@ fn consequent(pair: Pair<'_, Rule>) -> Consequent {
     // Ends at the term or weight, not at the blanks and comments the pair runs on over.
     let span = variable
         .span
-        .join(weight.map_or(term.span, |w: Number| w.bounds.map_or(w.span, |b| b.span)));
+        .join(weight.as_ref().map_or(term.span, |w: &Number| {
+            w.bounds.as_ref().map_or(w.span, |b| b.span)
+        }));
     Consequent {
         variable,
         hedges,
@@ -520,6 +555,9 @@ fn describe(rule: Rule) -> &'static str {
         Rule::shape => "a term shape such as `triangle(a, b, c)`",
         Rule::point => "a point `(x, y)`",
         Rule::bounds => "`in [lo, hi]`",
+        Rule::reference | Rule::negative => "a tunable number's name",
+        Rule::coordinate => "a number",
+        Rule::kw_as => "`as`",
         Rule::linear | Rule::linear_term => "a number",
         // Only reported after a shape parameter, where `,` and `)` (which pest does not list) fit.
         Rule::add_op => "`,` or `)`",
@@ -563,11 +601,12 @@ fn describe(rule: Rule) -> &'static str {
 }
 
 /// The words of the language, which cannot be names.
-pub const KEYWORDS: [&str; 24] = [
+pub const KEYWORDS: [&str; 25] = [
     "controller",
     "input",
     "output",
     "in",
+    "as",
     "rules",
     "table",
     "if",

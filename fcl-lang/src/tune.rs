@@ -4,10 +4,10 @@
 //! A tuner works on the vector [`Controller::tunable_values`] (one entry per
 //! [`Controller::tunables`], in the order written), evaluates candidates with
 //! [`Controller::with_values`] and writes the winner back with [`retune_text`], which changes
-//! only the numbers and keeps every comment, blank and bound as written.
+//! only the declared numbers and keeps every comment, blank, bound and name as written.
 
 use crate::display::number;
-use crate::ir::{Controller, Shape, Site, Tunable};
+use crate::ir::{Controller, Placement, Shape, Site, Tunable};
 use crate::span::Span;
 
 impl Shape {
@@ -119,12 +119,24 @@ impl std::fmt::Display for TuneError {
 impl std::error::Error for TuneError {}
 
 impl Controller {
-    /// The current value of every tunable number, in the order of [`Controller::tunables`].
+    /// The current value of every tunable number (the number as written in its declaration),
+    /// in the order of [`Controller::tunables`].
     pub fn tunable_values(&self) -> Vec<f64> {
         self.tunables
             .iter()
-            .map(|t| self.value_at(t.site))
+            .map(|t| self.tunable_value(t))
             .collect()
+    }
+
+    /// The value of one tunable number: its declaration's place, with its sign.
+    pub fn tunable_value(&self, t: &Tunable) -> f64 {
+        let first = t.sites[0];
+        let value = self.value_at(first.site);
+        if first.negated {
+            -value
+        } else {
+            value
+        }
     }
 
     /// The number a site holds.
@@ -151,7 +163,8 @@ impl Controller {
     }
 
     /// The controller with its tunable numbers set to `values` (one per
-    /// [`Controller::tunables`], each inside its bounds); everything else unchanged.
+    /// [`Controller::tunables`], each inside its bounds) at every place that holds them;
+    /// everything else unchanged.
     pub fn with_values(&self, values: &[f64]) -> Result<Controller, TuneError> {
         if values.len() != self.tunables.len() {
             return Err(TuneError::Length {
@@ -169,7 +182,9 @@ impl Controller {
                     hi: t.hi,
                 });
             }
-            *out.site_mut(t.site) = value;
+            for &Placement { site, negated } in &t.sites {
+                *out.site_mut(site) = if negated { -value } else { value };
+            }
         }
         Ok(out)
     }
@@ -203,13 +218,10 @@ impl Controller {
 /// [`crate::display::number`]'s round-trip form), everything else byte for byte as it was.
 /// `changes` pairs tunables of the file's controllers with their values.
 pub fn retune_text(text: &str, changes: &[(&Tunable, f64)]) -> String {
+    // The declaration holds the number as written; the places that name it keep the name.
     let mut edits: Vec<(Span, String)> = changes
         .iter()
-        .map(|(t, value)| {
-            // The text holds the negation of a coefficient written after a `-`.
-            let written = if t.negated { -value } else { *value };
-            (t.span, number(written))
-        })
+        .map(|(t, value)| (t.span, number(*value)))
         .collect();
     edits.sort_by_key(|(span, _)| span.start);
     let mut out = String::with_capacity(text.len());

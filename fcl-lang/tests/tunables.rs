@@ -57,20 +57,32 @@ fn every_bounded_number_is_named_and_placed_in_the_order_written() {
     );
     assert_eq!(
         c.tunable_values(),
-        [0.0, -1.0, 1.0, 1.0, 1.0, -1.0, 0.5, -0.2, -0.1, 0.9]
+        [0.0, -1.0, 1.0, 1.0, 1.0, -1.0, 0.5, 0.2, 0.1, 0.9]
     );
-    // `- 0.2 in [0.1, 0.3] * d` is the coefficient -0.2, moved in [-0.3, -0.1].
+    // `- 0.2 in [0.1, 0.3] * d` is the number 0.2 in [0.1, 0.3], whose place holds its
+    // negation: the coefficient -0.2.
     let d = &c.tunables[7];
-    assert!(d.negated);
-    assert_eq!((d.lo, d.hi), (-0.3, -0.1));
+    assert!(d.sites[0].negated);
+    assert_eq!((d.lo, d.hi), (0.1, 0.3));
+    assert_eq!(c.value_at(d.sites[0].site), -0.2);
     let k = &c.tunables[8];
-    assert!(k.negated);
+    assert!(k.sites[0].negated);
     assert_eq!((k.lo, k.hi), (-0.5, 0.5));
-    assert!(matches!(c.tunables[3].site, Site::Input { slot: 2, .. }));
-    assert!(matches!(c.tunables[4].site, Site::Input { slot: 3, .. }));
-    assert!(matches!(c.tunables[8].site, Site::Output { slot: 2, .. }));
+    assert!(c.tunables.iter().all(|t| t.sites.len() == 1 && !t.named));
     assert!(matches!(
-        c.tunables[9].site,
+        c.tunables[3].sites[0].site,
+        Site::Input { slot: 2, .. }
+    ));
+    assert!(matches!(
+        c.tunables[4].sites[0].site,
+        Site::Input { slot: 3, .. }
+    ));
+    assert!(matches!(
+        c.tunables[8].sites[0].site,
+        Site::Output { slot: 2, .. }
+    ));
+    assert!(matches!(
+        c.tunables[9].sites[0].site,
         Site::Weight { consequent: 0, .. }
     ));
 }
@@ -168,8 +180,8 @@ fn retuned_text_changes_only_the_numbers_and_compiles_to_the_moved_controller() 
     let c = controller(FILE);
     let mut values = c.tunable_values();
     values[0] = 0.125;
-    values[7] = -0.25; // written after `-`: the text gets 0.25
-    values[8] = 0.375; // after `-` too: the text gets -0.375
+    values[7] = 0.25; // the number after `-`: the coefficient is -0.25
+    values[8] = -0.375; // after `-` too: the constant is 0.375
     values[9] = 0.5;
     let changes: Vec<_> = c.tunables.iter().zip(values.iter().copied()).collect();
     let text = retune_text(FILE, &changes);
@@ -246,6 +258,166 @@ fn a_negative_first_coefficient_keeps_its_bounds_through_the_fz_writer() {
             .iter()
             .map(|t| (t.lo, t.hi))
             .collect::<Vec<_>>(),
-        [(-2.0, 0.0), (-4.0, -1.0)]
+        [(-2.0, 0.0), (1.0, 4.0)]
+    );
+}
+
+const TIED: &str = "controller c {
+    input e in [-1, 1] {
+        nb = trapezoid(-1, -1, -0.6 in [-0.8, -0.4] as outer, -0.2 in [-0.35, -0.05] as inner)
+        ns = triangle(outer, inner, 0)
+        ze = triangle(inner, 0, -inner)
+        ps = triangle(0, -inner, -outer)
+        pb = trapezoid(-inner, -outer, 1, 1)
+    }
+    output u in [-10, 10] {
+        lo   = singleton(-5 in [-8, -2] as push)
+        hi   = singleton(-push)
+        line = linear(2 in [1, 3] as gain * e - gain)
+        defuzzify = weighted_average
+    }
+
+    rules {
+        if e is nb then u is lo with 0.9 in [0.5, 1] as sure
+        if e is ns or e is ze or e is ps then u is line
+        if e is pb then u is hi with sure
+    }
+}
+";
+
+#[test]
+fn a_named_number_is_one_tunable_at_every_place_that_names_it() {
+    let c = controller(TIED);
+    let names: Vec<&str> = c.tunables.iter().map(|t| t.name.as_str()).collect();
+    assert_eq!(names, ["outer", "inner", "push", "gain", "sure"]);
+    assert!(c.tunables.iter().all(|t| t.named));
+    let places: Vec<usize> = c.tunables.iter().map(|t| t.sites.len()).collect();
+    // outer: nb, ns, ps (negated), pb (negated); inner: nb, ns, ze twice, ps, pb; push: lo,
+    // hi; gain: the coefficient and the constant; sure: two weights.
+    assert_eq!(places, [4, 6, 2, 2, 2]);
+    assert_eq!(c.tunable_values(), [-0.6, -0.2, -5.0, 2.0, 0.9]);
+    // The places hold the value or its negation, as written.
+    assert_eq!(
+        c.inputs[0].terms[2].shape,
+        Shape::Triangle {
+            a: -0.2,
+            b: 0.0,
+            c: 0.2
+        }
+    );
+    assert_eq!(
+        c.outputs[0].variable.terms[1].shape,
+        Shape::Singleton { x: 5.0 }
+    );
+    assert_eq!(
+        c.outputs[0].variable.terms[2].shape,
+        Shape::Linear {
+            coefficients: vec![2.0],
+            constant: -2.0
+        }
+    );
+    assert_eq!(c.rules[2].consequents[0].weight, 0.9);
+
+    // Moving one moves all of its places.
+    let moved = c
+        .with_values(&[-0.5, -0.1, -4.0, 1.5, 0.6])
+        .expect("inside");
+    assert_eq!(
+        moved.inputs[0].terms[4].shape,
+        Shape::Trapezoid {
+            a: 0.1,
+            b: 0.5,
+            c: 1.0,
+            d: 1.0
+        }
+    );
+    assert_eq!(
+        moved.outputs[0].variable.terms[1].shape,
+        Shape::Singleton { x: 4.0 }
+    );
+    assert_eq!(
+        moved.outputs[0].variable.terms[2].shape,
+        Shape::Linear {
+            coefficients: vec![1.5],
+            constant: -1.5
+        }
+    );
+    assert_eq!(moved.rules[2].consequents[0].weight, 0.6);
+
+    // The text keeps the names; only the declarations change.
+    let changes: Vec<_> = c
+        .tunables
+        .iter()
+        .zip([-0.5, -0.1, -4.0, 1.5, 0.6])
+        .collect();
+    let text = retune_text(TIED, &changes);
+    assert!(text.contains("-0.5 in [-0.8, -0.4] as outer, -0.1 in [-0.35, -0.05] as inner)"));
+    assert!(text.contains("ze = triangle(inner, 0, -inner)"));
+    assert!(text.contains("with 0.6 in [0.5, 1] as sure"));
+    assert_eq!(
+        controller(&text).tunable_values(),
+        [-0.5, -0.1, -4.0, 1.5, 0.6]
+    );
+
+    // The `.fz` writer writes the declarations and the names; the formatter keeps them.
+    let written = fcl_lang::formats::fz::write(&c);
+    assert!(written.contains("hi = singleton(-push)"), "{written}");
+    assert!(
+        written.contains("line = linear(2 in [1, 3] as gain * e - gain)"),
+        "{written}"
+    );
+    assert!(
+        written.contains("if e is pb then u is hi with sure"),
+        "{written}"
+    );
+    let again = controller(&written);
+    assert_eq!(again.tunable_values(), c.tunable_values());
+    assert_eq!(
+        again
+            .tunables
+            .iter()
+            .map(|t| t.sites.len())
+            .collect::<Vec<_>>(),
+        places
+    );
+    let formatted = fcl_lang::format::format(&SourceFile::new("t.fz", TIED)).expect("formats");
+    assert_eq!(formatted, TIED);
+}
+
+#[test]
+fn names_must_be_declared_once_and_bounds_hold_at_every_place() {
+    let errors = |text: &str| -> Vec<String> {
+        match compile(&SourceFile::new("t.fz", text)) {
+            Ok(_) => Vec::new(),
+            Err(e) => e
+                .iter()
+                .map(|d| format!("{}: {}", d.code.as_str(), d.message))
+                .collect(),
+        }
+    };
+    let unknown = TIED.replace("hi   = singleton(-push)", "hi   = singleton(-puhs)");
+    assert_eq!(
+        errors(&unknown),
+        ["FZE0114: `puhs` is not a declared tunable number"]
+    );
+    let twice = TIED.replace("as gain * e", "as push * e");
+    assert!(
+        errors(&twice).contains(&"FZE0113: tunable number `push` is declared twice".to_string()),
+        "{:?}",
+        errors(&twice)
+    );
+    // Inner bounds reaching -0.5 let the inner knot pass the outer one (which may be -0.4):
+    // nb's shoulder and ns's feet would cross.
+    let broken = TIED.replace(
+        "as outer, -0.2 in [-0.35, -0.05]",
+        "as outer, -0.2 in [-0.5, -0.05]",
+    );
+    let found = errors(&broken);
+    assert!(
+        found
+            .iter()
+            .any(|e| e.starts_with("FZE0202: the bounds of `")
+                && e.contains("allow an invalid term")),
+        "{found:?}"
     );
 }

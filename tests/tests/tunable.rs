@@ -202,6 +202,7 @@ tunable!(sugeno: tunable_sugeno);
 tunable!(curved: tunable_curved);
 tunable!(tsukamoto: tunable_tsukamoto);
 tunable!(mamdani: tunable_mamdani);
+tunable!(tied: tunable_tied);
 
 #[test]
 fn clamped_moves_numbers_into_their_bounds_and_nan_to_the_number_as_written() {

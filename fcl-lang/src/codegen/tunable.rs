@@ -38,7 +38,13 @@ impl TunableBody {
             .tunables
             .iter()
             .zip(&fields)
-            .map(|(t, field)| (t.site, quote!(params.#field), t.lo, t.hi))
+            .flat_map(|(t, field)| {
+                // Every place that holds the number (or its negation: `-k`).
+                t.sites.iter().map(move |p| match p.negated {
+                    false => (p.site, quote!(params.#field), t.lo, t.hi),
+                    true => (p.site, quote!((-params.#field)), -t.hi, -t.lo),
+                })
+            })
             .collect();
         let mut emitter = Emitter::with_params(float, params);
         let body = emitter.body(controller, input_fields)?;
@@ -210,17 +216,20 @@ impl TunableBody {
 fn describe(c: &Controller, t: &crate::ir::Tunable) -> String {
     let term = |v: &crate::ir::Variable, term: crate::ir::TermId, role: &str| {
         let found = &v.terms[term.index()];
-        // The name is VARIABLE_TERM_PARAMETER.
+        // An unnamed number's name is VARIABLE_TERM_PARAMETER.
         let prefix = format!("{}_{}_", v.name, found.name);
-        let parameter = t.name.strip_prefix(&prefix).unwrap_or(&t.name);
+        let parameter = match t.named {
+            true => "a number".to_string(),
+            false => format!("`{}`", t.name.strip_prefix(&prefix).unwrap_or(&t.name)),
+        };
         format!(
-            "`{parameter}` of term `{}` (`{}`) of {role} `{}`",
+            "{parameter} of term `{}` (`{}`) of {role} `{}`",
             found.name,
             found.shape.keyword(),
             v.name
         )
     };
-    match t.site {
+    let place = match t.sites[0].site {
         Site::Input {
             variable, term: id, ..
         } => term(&c.inputs[variable.index()], id, "input"),
@@ -231,6 +240,14 @@ fn describe(c: &Controller, t: &crate::ir::Tunable) -> String {
             "the weight of conclusion {} of `{}`",
             consequent + 1,
             crate::display::rule_text(c, &c.rules[rule.index()])
+        ),
+    };
+    match t.sites.len() {
+        1 => place,
+        n => format!(
+            "{place}, and {} more place{} naming it",
+            n - 1,
+            if n == 2 { "" } else { "s" }
         ),
     }
 }

@@ -306,8 +306,8 @@ impl<'t> Printer<'t> {
         let mut header = format!(
             "{kind} {} in [{}, {}]",
             v.name.text,
-            self.number(v.lo),
-            self.number(v.hi)
+            self.number(&v.lo),
+            self.number(&v.hi)
         );
         if let Some(unit) = &v.unit {
             header.push(' ');
@@ -460,23 +460,27 @@ impl<'t> Printer<'t> {
     // ---- text of the pieces
 
     /// A number as written.
-    fn number(&self, n: Number) -> &'t str {
+    fn number(&self, n: &Number) -> &'t str {
         &self.text[n.span.range()]
     }
 
     /// A shape parameter or weight as written, with its tuning bounds if it has them.
-    fn param(&self, n: Number) -> String {
-        let mut text = self.number(n).to_string();
-        if let Some(b) = n.bounds {
+    fn param(&self, n: &Number) -> String {
+        let mut text = self.text[n.span.range()].to_string();
+        if let Some(b) = &n.bounds {
             text.push_str(&self.bounds(b));
         }
         text
     }
 
-    /// ` in [lo, hi]`, each end as written.
-    fn bounds(&self, b: Bounds) -> String {
+    /// ` in [lo, hi]` (and ` as NAME`), each end as written.
+    fn bounds(&self, b: &Bounds) -> String {
+        let named = b
+            .name
+            .as_ref()
+            .map_or(String::new(), |n| format!(" as {}", n.text));
         format!(
-            " in [{}, {}]",
+            " in [{}, {}]{named}",
             &self.text[b.lo_span.range()],
             &self.text[b.hi_span.range()]
         )
@@ -485,7 +489,7 @@ impl<'t> Printer<'t> {
     fn setting(&self, s: &Setting) -> String {
         let value = match &s.value {
             SettingValue::Name(n) => n.text.as_str(),
-            SettingValue::Number(n) => self.number(*n),
+            SettingValue::Number(n) => self.number(n),
         };
         format!("{} = {value}", s.key.text)
     }
@@ -495,7 +499,7 @@ impl<'t> Printer<'t> {
             .args
             .iter()
             .map(|a| match a {
-                Arg::Point(x, y, _) => format!("({}, {})", self.param(*x), self.param(*y)),
+                Arg::Point(x, y, _) => format!("({}, {})", self.param(x), self.param(y)),
                 Arg::Sum(terms, _) => self.sum(terms),
             })
             .collect();
@@ -507,10 +511,14 @@ impl<'t> Printer<'t> {
     fn sum(&self, terms: &[SumTerm]) -> String {
         let mut text = String::new();
         for (k, term) in terms.iter().enumerate() {
-            let literal = number_literal(self.text, term.span.start);
+            // A tunable name is written as it is (`-k` included), a literal up to its end.
+            let literal = match term.reference {
+                Some(_) => &self.text[term.number_span.range()],
+                None => number_literal(self.text, term.span.start),
+            };
             if k == 0 {
                 text.push_str(literal);
-            } else if term.bounds.is_some() {
+            } else if term.bounds.is_some() || term.reference.is_some() {
                 // As written: the bounds are written for the literal after the operator.
                 text.push_str(if term.negated { " - " } else { " + " });
                 text.push_str(literal);
@@ -524,7 +532,7 @@ impl<'t> Printer<'t> {
                 text.push_str(op);
                 text.push_str(magnitude);
             }
-            if let Some(b) = term.bounds {
+            if let Some(b) = &term.bounds {
                 text.push_str(&self.bounds(b));
             }
             if let Some(v) = &term.variable {
@@ -545,7 +553,7 @@ impl<'t> Printer<'t> {
                     .iter()
                     .map(|(h, _)| super::pieces::hedge_word(*h) + " ")
                     .collect();
-                match q.weight {
+                match &q.weight {
                     Some(w) => format!(
                         "{} is {hedged}{} with {}",
                         q.variable.text,

@@ -15,13 +15,7 @@ pub fn write(controller: &Controller) -> String {
     doc(&mut out, "", &controller.doc);
     let _ = writeln!(out, "controller {} {{", controller.name);
     let inputs: Vec<&str> = controller.inputs.iter().map(|v| v.name.as_str()).collect();
-    let tunable = |wanted: Site| {
-        controller
-            .tunables
-            .iter()
-            .find(|t| t.site == wanted)
-            .map(|t| (t.lo, t.hi))
-    };
+    let tunable = |wanted: Site| tuned_at(controller, wanted);
     for (i, v) in controller.inputs.iter().enumerate() {
         let variable_id = InputId(i as u32);
         let bounds = |term, slot| {
@@ -101,8 +95,68 @@ fn doc(out: &mut String, indent: &str, lines: &[String]) {
     }
 }
 
+/// How a tunable place is written.
+#[derive(Debug, Clone)]
+enum Tuned {
+    /// `NUMBER in [lo, hi]` (`as NAME`); `negated`: the place holds the number's negation
+    /// (a sum term after ` - `).
+    Declared {
+        lo: f64,
+        hi: f64,
+        name: Option<String>,
+        negated: bool,
+    },
+    /// `NAME`, or `-NAME` when `negated`.
+    Reference { name: String, negated: bool },
+}
+
+impl Tuned {
+    /// Whether the place holds the negation of the tunable number.
+    fn negated(&self) -> bool {
+        match self {
+            Tuned::Declared { negated, .. } | Tuned::Reference { negated, .. } => *negated,
+        }
+    }
+
+    /// The text for the number `written` (the tunable number itself, not the negation).
+    fn text(&self, written: f64) -> String {
+        match self {
+            Tuned::Declared { lo, hi, name, .. } => {
+                let named = name.as_ref().map_or(String::new(), |n| format!(" as {n}"));
+                format!(
+                    "{} in [{}, {}]{named}",
+                    number(written),
+                    number(*lo),
+                    number(*hi)
+                )
+            }
+            Tuned::Reference { name, .. } => name.clone(),
+        }
+    }
+}
+
+/// How the place `wanted` is written, if a tunable number is there.
+fn tuned_at(c: &Controller, wanted: Site) -> Option<Tuned> {
+    c.tunables.iter().find_map(|t| {
+        let k = t.sites.iter().position(|p| p.site == wanted)?;
+        let negated = t.sites[k].negated;
+        Some(match k {
+            0 => Tuned::Declared {
+                lo: t.lo,
+                hi: t.hi,
+                name: t.named.then(|| t.name.clone()),
+                negated,
+            },
+            _ => Tuned::Reference {
+                name: t.name.clone(),
+                negated,
+            },
+        })
+    })
+}
+
 /// The tuning bounds of a term's parameter slot, if it is tunable.
-type TermBounds<'a> = &'a dyn Fn(TermId, usize) -> Option<(f64, f64)>;
+type TermBounds<'a> = &'a dyn Fn(TermId, usize) -> Option<Tuned>;
 
 fn variable(
     out: &mut String,
@@ -137,13 +191,16 @@ pub fn shape_text(shape: &Shape, input_names: &[&str]) -> String {
     shape_text_with(shape, input_names, &|_| None)
 }
 
-/// The tuning bounds of a parameter slot, if it is tunable.
-type SlotBounds<'a> = &'a dyn Fn(usize) -> Option<(f64, f64)>;
+/// How a parameter slot is written, if it is tunable.
+type SlotBounds<'a> = &'a dyn Fn(usize) -> Option<Tuned>;
 
-/// [`shape_text`] with `in [lo, hi]` after each number that `bounds` gives bounds for.
+/// [`shape_text`] with the tunable numbers written as declared (`in [lo, hi]`, `as NAME`) or
+/// by name.
 fn shape_text_with(shape: &Shape, input_names: &[&str], bounds: SlotBounds<'_>) -> String {
     let param = |slot: usize, value: f64| match bounds(slot) {
-        Some((lo, hi)) => format!("{} in [{}, {}]", number(value), number(lo), number(hi)),
+        // A shape parameter has no operator before it: a `-` is the reference's own.
+        Some(t @ Tuned::Reference { negated: true, .. }) => format!("-{}", t.text(-value)),
+        Some(t) => t.text(value),
         None => number(value),
     };
     let args = match shape {
@@ -188,18 +245,31 @@ fn linear(
     }
     let mut text = String::new();
     for (i, (slot, value, name)) in terms.into_iter().enumerate() {
-        // The first term's sign belongs to its literal; a later negative one is written as its
-        // magnitude after ` - `, and so are its bounds.
-        let after_minus = i > 0 && value < 0.0;
-        text.push_str(match (i, after_minus) {
-            (0, _) => "",
-            (_, true) => " - ",
-            (_, false) => " + ",
-        });
-        text.push_str(&number(if after_minus { -value } else { value }));
-        if let Some((lo, hi)) = bounds(slot) {
-            let (lo, hi) = if after_minus { (-hi, -lo) } else { (lo, hi) };
-            text.push_str(&format!(" in [{}, {}]", number(lo), number(hi)));
+        match bounds(slot) {
+            // A tunable term keeps its operator: `- 2 in [1, 3]` holds the negation of 2, and
+            // so does `- k` (or `-k` first).
+            Some(tuned) => {
+                let negated = tuned.negated();
+                let own = if negated { -value } else { value };
+                text.push_str(match (i, negated) {
+                    (0, true) => "-",
+                    (0, false) => "",
+                    (_, true) => " - ",
+                    (_, false) => " + ",
+                });
+                text.push_str(&tuned.text(own));
+            }
+            None => {
+                // The first term's sign belongs to its literal; a later negative one is
+                // written as its magnitude after ` - `.
+                let after_minus = i > 0 && value < 0.0;
+                text.push_str(match (i, after_minus) {
+                    (0, _) => "",
+                    (_, true) => " - ",
+                    (_, false) => " + ",
+                });
+                text.push_str(&number(if after_minus { -value } else { value }));
+            }
         }
         if let Some(name) = name {
             text.push_str(" * ");
@@ -229,13 +299,10 @@ fn rule(controller: &Controller, r: &Rule, weight_bounds: SlotBounds<'_>) -> Vec
                         .position(|c| std::ptr::eq(c, *q))
                         .unwrap_or(usize::MAX);
                     match weight_bounds(k) {
-                        Some((lo, hi)) => format!(
-                            "{} is {term} with {} in [{}, {}]",
-                            o.name,
-                            number(q.weight),
-                            number(lo),
-                            number(hi)
-                        ),
+                        Some(t @ Tuned::Reference { negated: true, .. }) => {
+                            format!("{} is {term} with -{}", o.name, t.text(-q.weight))
+                        }
+                        Some(t) => format!("{} is {term} with {}", o.name, t.text(q.weight)),
                         None if q.weight == 1.0 => format!("{} is {term}", o.name),
                         None => format!("{} is {term} with {}", o.name, number(q.weight)),
                     }

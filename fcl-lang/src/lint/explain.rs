@@ -268,7 +268,8 @@ pub fn error_summary(code: Code) -> &'static str {
         "FZE0110" => "a setting whose value is not one of its allowed names",
         "FZE0111" => "a setting written where it does not apply, or written twice",
         "FZE0112" => "a controller without inputs or without outputs",
-        "FZE0113" => "two tunable numbers whose generated names are the same",
+        "FZE0113" => "two tunable numbers with the same name (declared or generated)",
+        "FZE0114" => "a name where a number goes that no `... as NAME` declares",
         "FZE0201" => "an empty, inverted or non-finite range",
         "FZE0202" => "shape parameters out of order",
         "FZE0203" => "a degenerate shape (zero width, sigma <= 0, slope 0, ...)",
@@ -314,6 +315,7 @@ pub fn error_example(code: Code) -> Option<&'static str> {
         "FZE0111" => include_str!("../../tests/bad/misplaced_setting.fz"),
         "FZE0112" => include_str!("../../tests/bad/missing_input.fz"),
         "FZE0113" => include_str!("../../tests/bad/duplicate_tunable.fz"),
+        "FZE0114" => include_str!("../../tests/bad/unknown_tunable.fz"),
         "FZE0201" => include_str!("../../tests/bad/bad_range.fz"),
         "FZE0202" => include_str!("../../tests/bad/shape_order.fz"),
         "FZE0203" => include_str!("../../tests/bad/degenerate_shape.fz"),
@@ -355,11 +357,13 @@ som, lom) need fuzzy sets; weighted ones (weighted_average, weighted_sum) need v
             "Shape parameters follow fuzzylite's order; the README's shape table \
 lists the constraints (`triangle(a, b, c)` with a <= b <= c and a < c, sigma > 0, ...)."
         }
-        "FZE0113" | "FZE0213" => {
+        "FZE0113" | "FZE0114" | "FZE0213" => {
             "A number followed by `in [lo, hi]` is tunable: `quadsim tune` and \
 `fuzzy_controller!(..., tunable)` may move it anywhere in [lo, hi]. The bounds must hold the \
 number, and every value inside them must keep its term valid (orders, positive widths), \
-several numbers moved at once. Names are variable_term_parameter or rule<n>_<output>_weight."
+several numbers moved at once. Names are variable_term_parameter or rule<n>_<output>_weight, \
+or the `as NAME` written after the bounds; `NAME` or `-NAME` where a number goes is that \
+number (or its negation), moved with it."
         }
         "FZE0301" | "FZE0302" | "FZE0303" => {
             "A table has a header of column terms and one row per row \

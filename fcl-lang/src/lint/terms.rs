@@ -59,8 +59,12 @@ fn is_position(shape: &Shape, slot: usize) -> bool {
 /// foot written outside the range may move anywhere on that side).
 fn bounds_outside(c: &Controller) -> Vec<Lint> {
     let mut found = Vec::new();
-    for t in &c.tunables {
-        let (v, term, slot) = match t.site {
+    for (t, p) in c
+        .tunables
+        .iter()
+        .flat_map(|t| t.sites.iter().map(move |p| (t, p)))
+    {
+        let (v, term, slot) = match p.site {
             Site::Input {
                 variable,
                 term,
@@ -77,11 +81,17 @@ fn bounds_outside(c: &Controller) -> Vec<Lint> {
         if !is_position(shape, slot) {
             continue;
         }
-        let value = c.value_at(t.site);
-        let past = if t.lo < v.range.lo && value >= v.range.lo {
-            t.lo
-        } else if t.hi > v.range.hi && value <= v.range.hi {
-            t.hi
+        // The interval this place moves in (`-k` moves in [-hi, -lo]).
+        let (lo, hi) = if p.negated {
+            (-t.hi, -t.lo)
+        } else {
+            (t.lo, t.hi)
+        };
+        let value = c.value_at(p.site);
+        let past = if lo < v.range.lo && value >= v.range.lo {
+            lo
+        } else if hi > v.range.hi && value <= v.range.hi {
+            hi
         } else {
             continue;
         };

@@ -155,6 +155,9 @@ impl Lowerer<'_> {
     }
 
     fn controller(&mut self, c: &ast::Controller) -> Controller {
+        // Names of tunable numbers (`NAME`, `-NAME`) stand for their values from here on.
+        let resolved = self.resolve_references(c);
+        let c = &resolved;
         let mut scope = Scope {
             inputs: Vec::new(),
             outputs: Vec::new(),
@@ -518,6 +521,19 @@ impl Lowerer<'_> {
     }
 
     fn shape(&mut self, t: &ast::Term, scope: &Scope<'_>) -> Option<Shape> {
+        // A name no `as` declares has its error; the term is left out rather than built on NaN.
+        let unresolved = |n: f64, r: bool| r && n.is_nan();
+        if t.args.iter().any(|a| match a {
+            ast::Arg::Point(x, y, _) => {
+                unresolved(x.value, x.reference.is_some())
+                    || unresolved(y.value, y.reference.is_some())
+            }
+            ast::Arg::Sum(terms, _) => terms
+                .iter()
+                .any(|s| unresolved(s.coefficient, s.reference.is_some())),
+        }) {
+            return None;
+        }
         let keyword = t.shape.text.as_str();
         let Some((_, params)) = SHAPES.iter().find(|(k, _)| *k == keyword) else {
             let mut d = Diagnostic::new(
@@ -989,7 +1005,7 @@ impl Lowerer<'_> {
                 output,
                 hedges: self.hedges(&c.hedges),
                 term,
-                weight: c.weight.map_or(1.0, |w| w.value),
+                weight: c.weight.as_ref().map_or(1.0, |w| w.value),
                 span: c.span,
             });
         }

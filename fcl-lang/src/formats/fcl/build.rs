@@ -142,7 +142,7 @@ impl Builder<'_> {
                 output: d.output,
                 doc: d.doc.clone(),
                 unit: d.unit.clone(),
-                decl_range: d.range,
+                decl_range: d.range.clone(),
                 block: None,
             });
         }
@@ -317,8 +317,8 @@ impl Builder<'_> {
         universe: Option<(f64, f64)>,
         all_read: bool,
     ) -> Option<RangeDecl> {
-        let mut written: Vec<RangeDecl> = v.decl_range.into_iter().collect();
-        written.extend(block.ranges.iter().copied());
+        let mut written: Vec<RangeDecl> = v.decl_range.iter().cloned().collect();
+        written.extend(block.ranges.iter().cloned());
         if let Some(first) = written.first() {
             for other in &written[1..] {
                 if other.lo.value != first.lo.value || other.hi.value != first.hi.value {
@@ -334,7 +334,7 @@ impl Builder<'_> {
                     );
                 }
             }
-            return Some(*first);
+            return Some(first.clone());
         }
         // jFuzzyLogic's universe: the union of the terms' extents (see `extent`).
         match universe {

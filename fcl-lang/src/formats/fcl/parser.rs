@@ -40,7 +40,7 @@ pub(crate) struct VarDecl {
 }
 
 /// `RANGE := (lo .. hi);`.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub(crate) struct RangeDecl {
     pub lo: Number,
     pub hi: Number,

@@ -79,7 +79,7 @@ impl Parser<'_> {
         }
         if let Some(w) = rule_weight {
             for c in &mut consequents {
-                let own = c.weight.map_or(1.0, |n| n.value);
+                let own = c.weight.as_ref().map_or(1.0, |n| n.value);
                 c.weight = Some(Number::plain(own * w.value, w.span));
             }
         }

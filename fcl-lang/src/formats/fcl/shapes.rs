@@ -13,6 +13,7 @@ fn number_arg(n: Number) -> ast::Arg {
             number_span: n.span,
             bounds: None,
             negated: false,
+            reference: None,
             variable: None,
             span: n.span,
         }],
@@ -36,11 +37,15 @@ impl Builder<'_> {
                 );
                 let args = points
                     .iter()
-                    .map(|(x, y, span)| ast::Arg::Point(*x, *y, *span))
+                    .map(|(x, y, span)| ast::Arg::Point(x.clone(), y.clone(), *span))
                     .collect();
                 ("points", args, Some(extent))
             }
-            ShapeDecl::Number(n) => ("singleton", vec![number_arg(*n)], Some((n.value, n.value))),
+            ShapeDecl::Number(n) => (
+                "singleton",
+                vec![number_arg(n.clone())],
+                Some((n.value, n.value)),
+            ),
             ShapeDecl::Call { function, args } => self.call(t, function, args, inputs)?,
         };
         Some((
@@ -158,7 +163,7 @@ impl Builder<'_> {
         let numbers: Option<Vec<Number>> = args
             .iter()
             .map(|a| match a {
-                ShapeArg::Number(n) => Some(*n),
+                ShapeArg::Number(n) => Some(n.clone()),
                 ShapeArg::Point(_) => None,
             })
             .collect();
@@ -180,16 +185,18 @@ impl Builder<'_> {
                     number_span: c.span,
                     bounds: None,
                     negated: false,
+                    reference: None,
                     variable: Some(name(input, c.span)),
                     span: c.span,
                 })
                 .collect();
-            let c0 = numbers[inputs.len()];
+            let c0 = &numbers[inputs.len()];
             terms.push(ast::SumTerm {
                 coefficient: c0.value,
                 number_span: c0.span,
                 bounds: None,
                 negated: false,
+                reference: None,
                 variable: None,
                 span: c0.span,
             });
@@ -229,7 +236,7 @@ impl Builder<'_> {
                 return None;
             }
         };
-        let mut fz: Vec<Number> = order.iter().map(|i| numbers[*i]).collect();
+        let mut fz: Vec<Number> = order.iter().map(|i| numbers[*i].clone()).collect();
         if upper == "COSINE" {
             // jFuzzyLogic: (1 + cos(pi (x - offset) / net_max)) / 2 on offset +- net_max.
             fz[1].value *= 2.0;
