@@ -1001,6 +1001,13 @@ impl Lowerer<'_> {
                     .with_help("split it into two rules if both conclusions are meant"),
                 );
             }
+            // A weight naming no declared number has its error; the rule is left out.
+            if c.weight
+                .as_ref()
+                .is_some_and(|w| w.reference.is_some() && w.value.is_nan())
+            {
+                ok = false;
+            }
             consequents.push(Consequent {
                 output,
                 hedges: self.hedges(&c.hedges),
