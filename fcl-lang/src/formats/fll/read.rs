@@ -374,7 +374,13 @@ impl Builder {
                     )
                     .with_primary("second definition")
                     .with_label(first, "first defined here")
-                    .with_help("give each term of a variable its own name"),
+                    // Measured on pyfuzzylite 8's juggler.fll (nine `out1mf`): its .fld follows
+                    // the last; fuzzylite 6's `Variable::getTerm` returns the first.
+                    .with_help(
+                        "the tools disagree on such a file (fuzzylite 6 binds a rule to the first \
+                         term of the name, pyfuzzylite 8 to the last; a MATLAB .fis numbers them): \
+                         give each term its own name and each rule the term it means",
+                    ),
                 );
                 continue;
             }
