@@ -2,7 +2,7 @@
 //! goal, and rejecting a steady force.
 
 use nalgebra::{UnitQuaternion, Vector3, Vector4};
-use sim::control::fuzzy::{Lateral, LateralInput, Tilt, TiltInput};
+use sim::control::fuzzy::{Lateral, LateralInput, Tilt, TiltInput, Vertical, Yaw};
 use sim::control::paper::paper_settings;
 use sim::control::{
     Cascade, CascadeLaws, CascadeSettings, Controller, FuzzyCascade, FuzzyLaws, Mixer, PaperLaws,
@@ -235,7 +235,7 @@ fn both_controllers_reach_the_goal_without_wind() {
 fn hover_error_under_force(settings: CascadeSettings) -> f64 {
     let vehicle = Vehicle::paper();
     let at = Vector3::new(0.0, 0.0, 10.0);
-    let mut controller = Cascade::new(&vehicle, FuzzyLaws, settings).unwrap();
+    let mut controller = Cascade::new(&vehicle, FuzzyLaws::default(), settings).unwrap();
     let mut push = ConstantForce {
         force: Vector3::new(30.0, -40.0, 0.0),
     };
@@ -404,5 +404,87 @@ fn paper_fuzzy_in_flight_is_the_reference_engine() {
         saturated[0] > 100,
         "approach far sets used {} times",
         saturated[0]
+    );
+}
+
+/// The cascade's surfaces through the constant-folded `eval_lanes`, as they flew before the
+/// files declared tunable numbers.
+struct ConstantFolded;
+
+impl CascadeLaws for ConstantFolded {
+    fn lateral(&self, e: f64, rate: f64) -> f64 {
+        Lateral::eval_lanes::<1>([[e], [rate]])[0][0]
+    }
+    fn vertical(&self, e: f64, rate: f64) -> f64 {
+        Vertical::eval_lanes::<1>([[e], [rate]])[0][0]
+    }
+    fn tilt(&self, e: f64, rate: f64) -> f64 {
+        Tilt::eval_lanes::<1>([[e], [rate]])[0][0]
+    }
+    fn yaw(&self, e: f64, rate: f64) -> f64 {
+        Yaw::eval_lanes::<1>([[e], [rate]])[0][0]
+    }
+}
+
+#[test]
+fn surfaces_at_the_files_numbers_are_the_constant_folded_ones_bit_for_bit() {
+    let laws = FuzzyLaws::default();
+    let ranges = [
+        Lateral::INPUT_RANGES,
+        Vertical::INPUT_RANGES,
+        Tilt::INPUT_RANGES,
+        Yaw::INPUT_RANGES,
+    ];
+    for (s, ranges) in ranges.iter().enumerate() {
+        // A grid over 1.5 times each range (outside it, the inputs are clamped), and NaN.
+        let at = |k: usize, i: usize| {
+            let (lo, hi) = ranges[k];
+            lo * 1.5 + (hi - lo) * 1.5 * (i as f64) / 39.0
+        };
+        for i in 0..40 {
+            for j in 0..41 {
+                let (a, b) = (at(0, i), if j == 40 { f64::NAN } else { at(1, j) });
+                let (folded, with) = match s {
+                    0 => (ConstantFolded.lateral(a, b), laws.lateral(a, b)),
+                    1 => (ConstantFolded.vertical(a, b), laws.vertical(a, b)),
+                    2 => (ConstantFolded.tilt(a, b), laws.tilt(a, b)),
+                    _ => (ConstantFolded.yaw(a, b), laws.yaw(a, b)),
+                };
+                assert_eq!(
+                    folded.to_bits(),
+                    with.to_bits(),
+                    "surface {s} at ({a}, {b})"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_noisy_flight_at_the_files_numbers_is_the_constant_folded_one() {
+    let vehicle = Vehicle::paper();
+    let plan = StraightLine::minimum_jerk(
+        Vector3::new(0.0, 0.0, 15.0),
+        Vector3::new(6.0, -8.0, 12.0),
+        2.0,
+        2.0,
+    );
+    let flights = [true, false].map(|folded| {
+        let mut wind = PaperForce::new(40.0, PaperForceProfile::default(), 7).unwrap();
+        let mut noise = PaperNoise::new(5.0, 11).unwrap();
+        let config = MissionConfig::default();
+        if folded {
+            let mut c = Cascade::new(&vehicle, ConstantFolded, CascadeSettings::default()).unwrap();
+            fly(&vehicle, &plan, &mut c, &mut wind, &mut noise, &config).unwrap()
+        } else {
+            let mut c = FuzzyCascade::fuzzy(&vehicle).unwrap();
+            fly(&vehicle, &plan, &mut c, &mut wind, &mut noise, &config).unwrap()
+        }
+    });
+    assert!(flights[0].failure.is_none());
+    assert_eq!(flights[0].metrics, flights[1].metrics);
+    assert_eq!(
+        flights[0].metrics.paper_error.to_bits(),
+        flights[1].metrics.paper_error.to_bits()
     );
 }

@@ -1,5 +1,10 @@
 //! The fuzzy control surfaces: `rules/quad_position.fz` and `rules/quad_attitude.fz`, compiled
 //! into straight-line Rust by `fuzzy_controller!` (editing a rule file rebuilds the crate).
+//!
+//! The files declare their partitions' inner peaks and their output values tunable, so the
+//! surfaces fly with run-time numbers ([`FuzzyLaws`] holds them; `quadsim tune` moves them).
+//! At the files' own numbers ([`FuzzyLaws::default`]) every flight is bit for bit the one the
+//! constant-folded `eval_lanes` flies (`sim/tests/control.rs`).
 
 use fuzzy_macros::fuzzy_controller;
 use nalgebra::Vector3;
@@ -9,32 +14,43 @@ use super::{Cascade, CascadeLaws, CascadeSettings};
 use crate::lanes::{on_widest, Lanes, Real, LANE_COUNT};
 use crate::Vehicle;
 
-fuzzy_controller!(pub Lateral = "../rules/quad_position.fz" :: lateral, lanes);
-fuzzy_controller!(pub Vertical = "../rules/quad_position.fz" :: vertical, lanes);
-fuzzy_controller!(pub Tilt = "../rules/quad_attitude.fz" :: tilt, lanes);
-fuzzy_controller!(pub Yaw = "../rules/quad_attitude.fz" :: yaw, lanes);
+fuzzy_controller!(pub Lateral = "../rules/quad_position.fz" :: lateral, lanes, tunable);
+fuzzy_controller!(pub Vertical = "../rules/quad_position.fz" :: vertical, lanes, tunable);
+fuzzy_controller!(pub Tilt = "../rules/quad_attitude.fz" :: tilt, lanes, tunable);
+fuzzy_controller!(pub Yaw = "../rules/quad_attitude.fz" :: yaw, lanes, tunable);
 
-/// The rule bases as [`CascadeLaws`]; no state of its own.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct FuzzyLaws;
-
-/// A two-input, one-output surface: the macro's `eval_lanes` behind a trait, so that one
-/// generic out-of-line function serves both loops' surfaces.
-pub trait Surface {
-    /// The surface at `N` points at once, `inputs[k][i]` the `k`-th input of point `i`.
-    fn lanes<const N: usize>(inputs: [[f64; N]; 2]) -> [f64; N];
+/// The rule bases as [`CascadeLaws`], with the tunable numbers of each (the files' own by
+/// default); no state of its own.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FuzzyLaws {
+    /// `rules/quad_position.fz :: lateral` (x and y).
+    pub lateral: LateralParams,
+    /// `rules/quad_position.fz :: vertical` (z).
+    pub vertical: VerticalParams,
+    /// `rules/quad_attitude.fz :: tilt` (roll and pitch).
+    pub tilt: TiltParams,
+    /// `rules/quad_attitude.fz :: yaw`.
+    pub yaw: YawParams,
 }
 
-/// `FuzzyLaws` call the macro's `eval_lanes` for one flight (one lane) and for a batch (eight):
-/// the same arithmetic either way, so a batch stays bit-identical to single flights. Each loop's
-/// x and y axes go through one call of twice the lanes.
+/// A two-input, one-output surface: the macro's `eval_lanes` (or `eval_lanes_with` and the
+/// numbers it reads) behind a trait, so that one generic out-of-line function serves both
+/// loops' surfaces.
+pub trait Surface {
+    /// The surface at `N` points at once, `inputs[k][i]` the `k`-th input of point `i`.
+    fn lanes<const N: usize>(&self, inputs: [[f64; N]; 2]) -> [f64; N];
+}
+
+/// `FuzzyLaws` call the macro's `eval_lanes_with` for one flight (one lane) and for a batch
+/// (eight): the same arithmetic either way, so a batch stays bit-identical to single flights.
+/// Each loop's x and y axes go through one call of twice the lanes.
 macro_rules! laws {
-    ($($method:ident: $controller:ident;)*) => {
+    ($($method:ident: $controller:ident, $params:ident;)*) => {
         $(
-            impl Surface for $controller {
+            impl Surface for $params {
                 #[inline(always)]
-                fn lanes<const N: usize>(inputs: [[f64; N]; 2]) -> [f64; N] {
-                    $controller::eval_lanes::<N>(inputs)[0]
+                fn lanes<const N: usize>(&self, inputs: [[f64; N]; 2]) -> [f64; N] {
+                    $controller::eval_lanes_with::<N>(self, inputs)[0]
                 }
             }
         )*
@@ -42,17 +58,17 @@ macro_rules! laws {
             $(
                 #[inline(always)]
                 fn $method(&self, a: f64, b: f64) -> f64 {
-                    $controller::lanes::<1>([[a], [b]])[0]
+                    self.$method.lanes::<1>([[a], [b]])[0]
                 }
             )*
             #[inline(always)]
             fn position_loop(&self, p: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
-                let [x, y] = Lateral::lanes::<2>([[p.x, p.y], [v.x, v.y]]);
+                let [x, y] = self.lateral.lanes::<2>([[p.x, p.y], [v.x, v.y]]);
                 Vector3::new(x, y, self.vertical(p.z, v.z))
             }
             #[inline(always)]
             fn attitude_loop(&self, a: &Vector3<f64>, r: &Vector3<f64>) -> Vector3<f64> {
-                let [x, y] = Tilt::lanes::<2>([[a.x, a.y], [r.x, r.y]]);
+                let [x, y] = self.tilt.lanes::<2>([[a.x, a.y], [r.x, r.y]]);
                 Vector3::new(x, y, self.yaw(a.z, r.z))
             }
         }
@@ -60,16 +76,16 @@ macro_rules! laws {
             $(
                 #[inline(always)]
                 fn $method(&self, a: Lanes, b: Lanes) -> Lanes {
-                    AutoSimd($controller::lanes::<LANE_COUNT>([a.0, b.0]))
+                    AutoSimd(self.$method.lanes::<LANE_COUNT>([a.0, b.0]))
                 }
             )*
             #[inline(always)]
             fn position_loop(&self, p: &Vector3<Lanes>, v: &Vector3<Lanes>) -> Vector3<Lanes> {
-                out_of_line::<Lateral, Vertical>(p, v)
+                out_of_line(&self.lateral, &self.vertical, p, v)
             }
             #[inline(always)]
             fn attitude_loop(&self, a: &Vector3<Lanes>, r: &Vector3<Lanes>) -> Vector3<Lanes> {
-                out_of_line::<Tilt, Yaw>(a, r)
+                out_of_line(&self.tilt, &self.yaw, a, r)
             }
         }
     };
@@ -82,14 +98,17 @@ macro_rules! laws {
 /// they are plain vector code.
 #[inline(always)]
 pub(super) fn out_of_line<XY: Surface, Z: Surface>(
+    xy_surface: &XY,
+    z_surface: &Z,
     e: &Vector3<Lanes>,
     rate: &Vector3<Lanes>,
 ) -> Vector3<Lanes> {
     on_widest(
         #[inline(always)]
         || {
-            let xy = XY::lanes::<{ 2 * LANE_COUNT }>([joined(e.x, e.y), joined(rate.x, rate.y)]);
-            let z = Z::lanes::<LANE_COUNT>([e.z.0, rate.z.0]);
+            let xy =
+                xy_surface.lanes::<{ 2 * LANE_COUNT }>([joined(e.x, e.y), joined(rate.x, rate.y)]);
+            let z = z_surface.lanes::<LANE_COUNT>([e.z.0, rate.z.0]);
             Vector3::new(
                 AutoSimd(std::array::from_fn(|i| xy[i])),
                 AutoSimd(std::array::from_fn(|i| xy[LANE_COUNT + i])),
@@ -112,10 +131,10 @@ fn joined(a: Lanes, b: Lanes) -> [f64; 2 * LANE_COUNT] {
 }
 
 laws! {
-    lateral: Lateral;
-    vertical: Vertical;
-    tilt: Tilt;
-    yaw: Yaw;
+    lateral: Lateral, LateralParams;
+    vertical: Vertical, VerticalParams;
+    tilt: Tilt, TiltParams;
+    yaw: Yaw, YawParams;
 }
 
 /// The fuzzy cascade (`T = Lanes` flies a batch).
@@ -127,6 +146,6 @@ where
 {
     /// The fuzzy cascade for `vehicle` with default settings; `None` if it cannot be mixed.
     pub fn fuzzy(vehicle: &Vehicle) -> Option<Self> {
-        Cascade::new(vehicle, FuzzyLaws, CascadeSettings::default())
+        Cascade::new(vehicle, FuzzyLaws::default(), CascadeSettings::default())
     }
 }

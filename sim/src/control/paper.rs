@@ -50,7 +50,7 @@ macro_rules! surfaces {
         $(
             impl Surface for $controller {
                 #[inline(always)]
-                fn lanes<const N: usize>(inputs: [[f64; N]; 2]) -> [f64; N] {
+                fn lanes<const N: usize>(&self, inputs: [[f64; N]; 2]) -> [f64; N] {
                     $controller::eval_lanes::<N>(inputs)[0]
                 }
             }
@@ -63,29 +63,29 @@ surfaces!(Approach, Cross, Attitude, Heading);
 impl CascadeLaws<f64> for PaperLaws {
     #[inline(always)]
     fn lateral(&self, e: f64, rate: f64) -> f64 {
-        Cross::lanes::<1>([[e], [rate]])[0]
+        Cross.lanes::<1>([[e], [rate]])[0]
     }
     #[inline(always)]
     fn vertical(&self, e: f64, rate: f64) -> f64 {
-        Cross::lanes::<1>([[e], [rate]])[0]
+        Cross.lanes::<1>([[e], [rate]])[0]
     }
     #[inline(always)]
     fn tilt(&self, e: f64, rate: f64) -> f64 {
-        Attitude::lanes::<1>([[e], [rate]])[0]
+        Attitude.lanes::<1>([[e], [rate]])[0]
     }
     #[inline(always)]
     fn yaw(&self, e: f64, rate: f64) -> f64 {
-        Heading::lanes::<1>([[e], [rate]])[0]
+        Heading.lanes::<1>([[e], [rate]])[0]
     }
     #[inline(always)]
     fn position_loop(&self, p: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
-        let [y, z] = Cross::lanes::<2>([[p.y, p.z], [v.y, v.z]]);
-        let [x] = Approach::lanes::<1>([[p.x], [v.x]]);
+        let [y, z] = Cross.lanes::<2>([[p.y, p.z], [v.y, v.z]]);
+        let [x] = Approach.lanes::<1>([[p.x], [v.x]]);
         Vector3::new(x, y, z)
     }
     #[inline(always)]
     fn attitude_loop(&self, a: &Vector3<f64>, r: &Vector3<f64>) -> Vector3<f64> {
-        let [x, y] = Attitude::lanes::<2>([[a.x, a.y], [r.x, r.y]]);
+        let [x, y] = Attitude.lanes::<2>([[a.x, a.y], [r.x, r.y]]);
         Vector3::new(x, y, self.yaw(a.z, r.z))
     }
 }
@@ -93,31 +93,31 @@ impl CascadeLaws<f64> for PaperLaws {
 impl CascadeLaws<Lanes> for PaperLaws {
     #[inline(always)]
     fn lateral(&self, e: Lanes, rate: Lanes) -> Lanes {
-        AutoSimd(Cross::lanes::<LANE_COUNT>([e.0, rate.0]))
+        AutoSimd(Cross.lanes::<LANE_COUNT>([e.0, rate.0]))
     }
     #[inline(always)]
     fn vertical(&self, e: Lanes, rate: Lanes) -> Lanes {
-        AutoSimd(Cross::lanes::<LANE_COUNT>([e.0, rate.0]))
+        AutoSimd(Cross.lanes::<LANE_COUNT>([e.0, rate.0]))
     }
     #[inline(always)]
     fn tilt(&self, e: Lanes, rate: Lanes) -> Lanes {
-        AutoSimd(Attitude::lanes::<LANE_COUNT>([e.0, rate.0]))
+        AutoSimd(Attitude.lanes::<LANE_COUNT>([e.0, rate.0]))
     }
     #[inline(always)]
     fn yaw(&self, e: Lanes, rate: Lanes) -> Lanes {
-        AutoSimd(Heading::lanes::<LANE_COUNT>([e.0, rate.0]))
+        AutoSimd(Heading.lanes::<LANE_COUNT>([e.0, rate.0]))
     }
     #[inline(always)]
     fn position_loop(&self, p: &Vector3<Lanes>, v: &Vector3<Lanes>) -> Vector3<Lanes> {
         // Across (y, z) as one evaluation of twice the lanes, along (x) as one of the lanes:
         // the shared out-of-line helper pairs its first two components.
         let turned = |u: &Vector3<Lanes>| Vector3::new(u.y, u.z, u.x);
-        let out = out_of_line::<Cross, Approach>(&turned(p), &turned(v));
+        let out = out_of_line(&Cross, &Approach, &turned(p), &turned(v));
         Vector3::new(out.z, out.x, out.y)
     }
     #[inline(always)]
     fn attitude_loop(&self, a: &Vector3<Lanes>, r: &Vector3<Lanes>) -> Vector3<Lanes> {
-        out_of_line::<Attitude, Heading>(a, r)
+        out_of_line(&Attitude, &Heading, a, r)
     }
 }
 

@@ -19,8 +19,8 @@ struct Panel {
     eval: fn(f64, f64) -> f64,
 }
 
-fn surface<S: Surface>(a: f64, b: f64) -> f64 {
-    S::lanes::<1>([[a], [b]])[0]
+fn surface<S: Surface + Default>(a: f64, b: f64) -> f64 {
+    S::default().lanes::<1>([[a], [b]])[0]
 }
 
 /// The PID plane at zero: the surface's slopes there, by central differences.
