@@ -22,6 +22,7 @@ pub mod plot;
 pub mod replay;
 pub mod sensor;
 pub mod state;
+pub mod tune;
 pub mod vehicle;
 pub mod view;
 

@@ -10,7 +10,7 @@ use crate::lanes::Real;
 use crate::Vehicle;
 
 /// A saturated PD law `clamp(kp e + kd e_rate, -limit, limit)`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PdGains {
     /// Proportional gain (output per unit error).
     pub kp: f64,
@@ -30,7 +30,7 @@ impl PdGains {
 }
 
 /// The linear control surfaces of the PID baseline.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PidLaws {
     /// x and y position loop: m, m/s -> m/s^2.
     pub lateral: PdGains,

@@ -281,6 +281,7 @@ impl RowStats {
 }
 
 /// What one run of a row flies in: its disturbance and sensor, built from the run's seeds.
+#[derive(Debug, Clone)]
 pub struct RunSetup<D, S> {
     /// The disturbance.
     pub disturbance: D,
@@ -422,7 +423,7 @@ fn as_lanes<X>(parts: &mut [X]) -> &mut [X; LANE_COUNT] {
 }
 
 /// The plan and setup of one run, drawn from the run's random stream as [`fly_run`] does.
-fn draw_run<D, S, F>(
+pub(crate) fn draw_run<D, S, F>(
     draw: &MissionDraw,
     job: RunJob,
     setup: &F,

@@ -87,7 +87,7 @@ impl PaperTable {
             PaperTable::Noise => "noise",
         }
     }
-    fn index(self) -> u64 {
+    pub(crate) fn index(self) -> u64 {
         match self {
             PaperTable::Wind => 1,
             PaperTable::Noise => 2,

@@ -68,7 +68,7 @@ pub struct StudyResult {
 }
 
 /// A run's disturbance and sensor at mean wind `wind` (m/s), from the run's random stream.
-fn study_run_setup(
+pub(crate) fn study_run_setup(
     wind: f64,
     draw: &MissionDraw,
     rng: &mut ChaCha8Rng,

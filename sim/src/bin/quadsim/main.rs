@@ -9,6 +9,7 @@ mod out;
 mod fly;
 mod replay;
 mod tables;
+mod tune;
 mod view;
 
 use std::path::Path;
@@ -48,6 +49,9 @@ enum Command {
     // `--dt -1` is a value to refuse with its limit, not an unknown flag.
     #[command(allow_negative_numbers = true)]
     Replay(replay::ReplayArgs),
+    /// Tune a rule file's numbers (or the PID's gains) in closed loop and write the tuned file.
+    #[command(allow_negative_numbers = true)]
+    Tune(tune::TuneArgs),
     /// Turn recorded flights (flight CSVs or rotorpy-format trajectory CSVs) into one
     /// self-contained 3-D replay page.
     View(view::ViewArgs),
@@ -77,6 +81,7 @@ fn main() -> ExitCode {
         Command::Study(args) => tables::study(&args),
         Command::Fly(args) => fly::run(&args),
         Command::Replay(args) => replay::run(&args),
+        Command::Tune(args) => tune::run(&args),
         Command::View(args) => view::run(&args),
     };
     let code = match result {

@@ -149,7 +149,7 @@ fn runs(n: usize) -> Result<usize, Failure> {
 }
 
 /// Runs `job` on `threads` worker threads (rayon's default pool when not given).
-fn in_pool<T: Send>(
+pub(crate) fn in_pool<T: Send>(
     threads: Option<usize>,
     job: impl FnOnce() -> Result<T, ExperimentError> + Send,
 ) -> Result<T, Failure> {
