@@ -14,3 +14,4 @@ mod physics;
 mod physics_replay;
 mod physics_validation;
 mod rotorpy;
+mod tune;
