@@ -488,3 +488,92 @@ fn a_noisy_flight_at_the_files_numbers_is_the_constant_folded_one() {
         flights[1].metrics.paper_error.to_bits()
     );
 }
+
+#[test]
+fn the_tuned_files_fly_as_their_own_compiled_surfaces() {
+    use sim::control::fuzzy::{tuned, LateralParams, TiltParams, VerticalParams, YawParams};
+    use sim::control::fuzzy::{TiltInput as TI, VerticalInput, YawInput};
+    let laws = FuzzyLaws::tuned();
+    assert_ne!(
+        laws,
+        FuzzyLaws::default(),
+        "the tuned files hold the hand-written numbers"
+    );
+    assert_eq!(tuned::LateralParams::NAMES, LateralParams::NAMES);
+    assert_eq!(tuned::VerticalParams::NAMES, VerticalParams::NAMES);
+    assert_eq!(tuned::TiltParams::NAMES, TiltParams::NAMES);
+    assert_eq!(tuned::YawParams::NAMES, YawParams::NAMES);
+    for i in 0..41 {
+        for j in 0..41 {
+            let (u, w) = (i as f64 / 20.0 - 1.0, j as f64 / 20.0 - 1.0);
+            let pairs = [
+                (
+                    tuned::Lateral::eval(&tuned::LateralInput {
+                        ep: 1.3 * u,
+                        ev: 3.2 * w,
+                    })
+                    .accel,
+                    Lateral::eval_with(
+                        &laws.lateral,
+                        &LateralInput {
+                            ep: 1.3 * u,
+                            ev: 3.2 * w,
+                        },
+                    )
+                    .accel,
+                ),
+                (
+                    tuned::Vertical::eval(&tuned::VerticalInput { ep: u, ev: 3.0 * w }).accel,
+                    Vertical::eval_with(&laws.vertical, &VerticalInput { ep: u, ev: 3.0 * w })
+                        .accel,
+                ),
+                (
+                    tuned::Tilt::eval(&tuned::TiltInput {
+                        angle: 0.4 * u,
+                        rate: 12.0 * w,
+                    })
+                    .alpha,
+                    Tilt::eval_with(
+                        &laws.tilt,
+                        &TI {
+                            angle: 0.4 * u,
+                            rate: 12.0 * w,
+                        },
+                    )
+                    .alpha,
+                ),
+                (
+                    tuned::Yaw::eval(&tuned::YawInput {
+                        angle: u,
+                        rate: 4.0 * w,
+                    })
+                    .alpha,
+                    Yaw::eval_with(
+                        &laws.yaw,
+                        &YawInput {
+                            angle: u,
+                            rate: 4.0 * w,
+                        },
+                    )
+                    .alpha,
+                ),
+            ];
+            for (k, (file, with)) in pairs.iter().enumerate() {
+                assert_eq!(file.to_bits(), with.to_bits(), "surface {k} at ({u}, {w})");
+            }
+        }
+    }
+}
+
+#[test]
+fn the_tuned_pid_gains_parse_and_record_their_tuning() {
+    let file: sim::control::pid::TunedGains =
+        serde_json::from_str(sim::control::pid::TUNED_GAINS).unwrap();
+    assert_eq!(file.gains, sim::control::PidLaws::tuned());
+    assert_ne!(file.gains, sim::control::PidLaws::default());
+    assert!(
+        file.tuning[0].contains("Tuned by `quadsim tune`"),
+        "{:?}",
+        file.tuning
+    );
+}

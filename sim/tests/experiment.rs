@@ -166,5 +166,22 @@ fn a_table_lists_every_controller_by_name_and_the_surfaces_plot() {
     for panel in ["approach", "cross", "attitude", "heading"] {
         assert!(text.contains(panel), "{panel} missing");
     }
+    let svg = dir.join("tuned-surfaces.svg");
+    sim::experiment::surfaces::plot_cascade_surfaces(
+        &svg,
+        &sim::control::FuzzyLaws::tuned(),
+        &sim::control::PidLaws::tuned(),
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(&svg).unwrap();
+    for panel in [
+        "lateral",
+        "vertical",
+        "tilt",
+        "yaw",
+        "fuzzy (solid), PID (dashed)",
+    ] {
+        assert!(text.contains(panel), "{panel} missing");
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -20,15 +20,23 @@ fn pool(threads: usize) -> rayon::ThreadPool {
         .unwrap()
 }
 
+/// Two generations and the start.
+fn two_generations(subject: &Subject) -> TuneSettings {
+    let settings = TuneSettings {
+        seed: 5,
+        ..TuneSettings::default()
+    };
+    TuneSettings {
+        budget: 1 + 2 * settings.population_for(subject.space().len()),
+        ..settings
+    }
+}
+
 fn small_run(threads: usize, subject: &Subject) -> Outcome {
     let objective = Objective::by_name("paper-wind").unwrap();
     pool(threads).install(|| {
         let mut evaluator = Evaluator::training(&objective, 1, 3).unwrap();
-        let settings = TuneSettings {
-            budget: 25,
-            seed: 5,
-            ..TuneSettings::default()
-        };
+        let settings = two_generations(subject);
         tune(
             subject,
             &mut evaluator,
@@ -47,7 +55,7 @@ fn a_run_is_the_same_bit_for_bit_at_any_thread_count_and_never_worse_than_its_st
     assert_eq!(one, two);
     let bits = |o: &Outcome| o.best.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&one), bits(&two));
-    assert_eq!(one.evaluations, 25);
+    assert_eq!(one.evaluations, two_generations(&subject).budget);
     assert!(one.best_score.total <= one.start_score.total);
     assert_ne!(one.best, subject.space().start(), "the run moved nothing");
     let space = subject.space();
@@ -217,7 +225,7 @@ fn bad_input_is_refused_before_any_flight_and_writes_nothing() {
     let broken = dir.join("broken.fz");
     std::fs::write(
         &broken,
-        text.replace("in [0.05, 0.9] as ep_knot", "in [0.05, 1.5] as ep_knot"),
+        text.replace("in [0.05, 0.5] as ep_knot", "in [0.05, 1.5] as ep_knot"),
     )
     .unwrap();
     let mut args = vec![broken.to_str().unwrap(), "-o", o, "--objective", "study"];
@@ -228,8 +236,8 @@ fn bad_input_is_refused_before_any_flight_and_writes_nothing() {
     std::fs::write(
         &other,
         text.replace(
-            "pb = triangle(ep_knot, 1.2, 1.2)",
-            "pb = triangle(ep_knot, 1, 1.2)",
+            "ze = triangle(-ep_knot, 0, ep_knot)",
+            "ze = triangle(-ep_knot, 0, 0.3)",
         ),
     )
     .unwrap();

@@ -33,6 +33,31 @@ pub struct FuzzyLaws {
     pub yaw: YawParams,
 }
 
+/// The tuned rule files (`rules/quad_position_tuned.fz`, `rules/quad_attitude_tuned.fz`,
+/// written by `quadsim tune`), compiled by the macro like the hand-written ones. Their numbers
+/// are [`FuzzyLaws::tuned`]; `sim/tests/control.rs` checks that the hand-written surfaces at
+/// those numbers are the tuned files' own compiled surfaces, bit for bit.
+pub mod tuned {
+    use fuzzy_macros::fuzzy_controller;
+
+    fuzzy_controller!(pub Lateral = "../rules/quad_position_tuned.fz" :: lateral, tunable);
+    fuzzy_controller!(pub Vertical = "../rules/quad_position_tuned.fz" :: vertical, tunable);
+    fuzzy_controller!(pub Tilt = "../rules/quad_attitude_tuned.fz" :: tilt, tunable);
+    fuzzy_controller!(pub Yaw = "../rules/quad_attitude_tuned.fz" :: yaw, tunable);
+}
+
+impl FuzzyLaws {
+    /// The numbers of the tuned rule files ([`tuned`]).
+    pub fn tuned() -> Self {
+        FuzzyLaws {
+            lateral: LateralParams::from_array(tuned::LateralParams::NOMINAL.to_array()),
+            vertical: VerticalParams::from_array(tuned::VerticalParams::NOMINAL.to_array()),
+            tilt: TiltParams::from_array(tuned::TiltParams::NOMINAL.to_array()),
+            yaw: YawParams::from_array(tuned::YawParams::NOMINAL.to_array()),
+        }
+    }
+}
+
 /// A two-input, one-output surface: the macro's `eval_lanes` (or `eval_lanes_with` and the
 /// numbers it reads) behind a trait, so that one generic out-of-line function serves both
 /// loops' surfaces.

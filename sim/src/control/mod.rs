@@ -130,18 +130,24 @@ pub enum ControllerKind {
     PaperFuzzyPlanned,
     /// The fuzzy cascade of `rules/quad_*.fz`.
     Fuzzy,
+    /// The same cascade at the numbers of `rules/quad_*_tuned.fz` (`quadsim tune`).
+    FuzzyTuned,
     /// The cascaded PID baseline.
     Pid,
+    /// The same with the gains of `rules/pid_tuned.json` (`quadsim tune --pid`).
+    PidTuned,
 }
 
 impl ControllerKind {
     /// Every kind, in the order the ablation reports them.
-    pub const ALL: [ControllerKind; 5] = [
+    pub const ALL: [ControllerKind; 7] = [
         ControllerKind::PaperFuzzy,
         ControllerKind::PaperFuzzyObserver,
         ControllerKind::PaperFuzzyPlanned,
         ControllerKind::Fuzzy,
+        ControllerKind::FuzzyTuned,
         ControllerKind::Pid,
+        ControllerKind::PidTuned,
     ];
 
     /// What `quadsim paper` and `quadsim study` fly unless told otherwise.
@@ -158,7 +164,9 @@ impl ControllerKind {
             ControllerKind::PaperFuzzyObserver => "paper-fuzzy+observer",
             ControllerKind::PaperFuzzyPlanned => "paper-fuzzy+observer+plan",
             ControllerKind::Fuzzy => "fuzzy",
+            ControllerKind::FuzzyTuned => "fuzzy-tuned",
             ControllerKind::Pid => "pid",
+            ControllerKind::PidTuned => "pid-tuned",
         }
     }
 

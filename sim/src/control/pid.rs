@@ -69,6 +69,28 @@ impl Default for PidLaws {
     }
 }
 
+/// `rules/pid_tuned.json`, written by `quadsim tune --pid`: its record and its gains.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct TunedGains {
+    /// How they were tuned (the record `quadsim tune` writes).
+    pub tuning: Vec<String>,
+    /// The gains.
+    pub gains: PidLaws,
+}
+
+/// The tuned gains' file, compiled in.
+pub const TUNED_GAINS: &str = include_str!("../../../rules/pid_tuned.json");
+
+impl PidLaws {
+    /// The gains of `rules/pid_tuned.json` ([`TUNED_GAINS`]).
+    pub fn tuned() -> Self {
+        // The file is part of the build and parsed by a test, so it cannot fail here.
+        serde_json::from_str::<TunedGains>(TUNED_GAINS)
+            .expect("rules/pid_tuned.json holds tuned gains")
+            .gains
+    }
+}
+
 impl<T: Real> CascadeLaws<T> for PidLaws {
     #[inline]
     fn lateral(&self, position_error: T, velocity_error: T) -> T {

@@ -18,7 +18,7 @@ use rayon::prelude::*;
 use crate::control::paper::paper_settings;
 use crate::control::{
     CascadeLaws, CascadeSettings, Controller, ControllerKind, FuzzyCascade, FuzzyLaws,
-    PaperFuzzyCascade, PaperLaws, PidCascade, Reference,
+    PaperFuzzyCascade, PaperLaws, PidCascade, PidLaws, Reference,
 };
 use crate::lanes::{Lanes, Real, LANE_COUNT};
 use crate::mission::{fly, fly_batch, Failure, Flight, Metrics, MissionConfig, MissionError};
@@ -102,10 +102,10 @@ pub enum AnyController<T: Real = f64> {
     /// The paper-faithful fuzzy controller, or one of its ablation steps (which one is in
     /// the kind).
     PaperFuzzy(ControllerKind, PaperFuzzyCascade<T>),
-    /// The fuzzy cascade.
-    Fuzzy(FuzzyCascade<T>),
-    /// The PID cascade.
-    Pid(PidCascade<T>),
+    /// The fuzzy cascade, hand-written or tuned (which one is in the kind).
+    Fuzzy(ControllerKind, FuzzyCascade<T>),
+    /// The PID cascade, default or tuned gains (which one is in the kind).
+    Pid(ControllerKind, PidCascade<T>),
 }
 
 impl<T: Real> AnyController<T>
@@ -117,8 +117,7 @@ where
     pub fn kind(&self) -> ControllerKind {
         match self {
             AnyController::PaperFuzzy(kind, _) => *kind,
-            AnyController::Fuzzy(_) => ControllerKind::Fuzzy,
-            AnyController::Pid(_) => ControllerKind::Pid,
+            AnyController::Fuzzy(kind, _) | AnyController::Pid(kind, _) => *kind,
         }
     }
 
@@ -150,8 +149,18 @@ where
                 point_to_point: false,
                 ..paper_settings()
             }),
-            ControllerKind::Fuzzy => FuzzyCascade::fuzzy(vehicle).map(AnyController::Fuzzy),
-            ControllerKind::Pid => PidCascade::pid(vehicle).map(AnyController::Pid),
+            ControllerKind::Fuzzy => {
+                FuzzyCascade::fuzzy(vehicle).map(|c| AnyController::Fuzzy(kind, c))
+            }
+            ControllerKind::FuzzyTuned => {
+                FuzzyCascade::new(vehicle, FuzzyLaws::tuned(), CascadeSettings::default())
+                    .map(|c| AnyController::Fuzzy(kind, c))
+            }
+            ControllerKind::Pid => PidCascade::pid(vehicle).map(|c| AnyController::Pid(kind, c)),
+            ControllerKind::PidTuned => {
+                PidCascade::new(vehicle, PidLaws::tuned(), CascadeSettings::default())
+                    .map(|c| AnyController::Pid(kind, c))
+            }
         };
         built.ok_or_else(|| MissionError::NoController(vehicle.name.clone()))
     }
@@ -163,12 +172,13 @@ where
                 PaperFuzzyCascade::<Lanes>::new(vehicle, *c.laws(), *c.settings())
                     .map(|c| AnyController::PaperFuzzy(*kind, c))
             }
-            AnyController::Fuzzy(c) => {
+            AnyController::Fuzzy(kind, c) => {
                 FuzzyCascade::<Lanes>::new(vehicle, *c.laws(), *c.settings())
-                    .map(AnyController::Fuzzy)
+                    .map(|c| AnyController::Fuzzy(*kind, c))
             }
-            AnyController::Pid(c) => {
-                PidCascade::<Lanes>::new(vehicle, *c.laws(), *c.settings()).map(AnyController::Pid)
+            AnyController::Pid(kind, c) => {
+                PidCascade::<Lanes>::new(vehicle, *c.laws(), *c.settings())
+                    .map(|c| AnyController::Pid(*kind, c))
             }
         };
         built.ok_or_else(|| MissionError::NoController(vehicle.name.clone()))
@@ -183,16 +193,16 @@ where
     fn reset(&mut self) {
         match self {
             AnyController::PaperFuzzy(_, c) => c.reset(),
-            AnyController::Fuzzy(c) => c.reset(),
-            AnyController::Pid(c) => c.reset(),
+            AnyController::Fuzzy(_, c) => c.reset(),
+            AnyController::Pid(_, c) => c.reset(),
         }
     }
     #[inline(always)]
     fn command(&mut self, m: &Measurement<T>, r: &Reference<T>, dt: f64) -> RotorCommand<T> {
         match self {
             AnyController::PaperFuzzy(_, c) => c.command(m, r, dt),
-            AnyController::Fuzzy(c) => c.command(m, r, dt),
-            AnyController::Pid(c) => c.command(m, r, dt),
+            AnyController::Fuzzy(_, c) => c.command(m, r, dt),
+            AnyController::Pid(_, c) => c.command(m, r, dt),
         }
     }
 }

@@ -4,7 +4,7 @@
 
 use super::objective::{Objective, Part};
 use super::subject::Candidate;
-use crate::control::{CascadeSettings, FuzzyCascade, PidCascade};
+use crate::control::{CascadeSettings, ControllerKind, FuzzyCascade, PidCascade};
 use crate::experiment::paper::{run_paper_table, PaperTable};
 use crate::experiment::study::{run_study, STUDY_WINDS};
 use crate::experiment::{AnyController, ExperimentError, RowStats};
@@ -41,10 +41,10 @@ pub struct HeldOutPart {
 pub fn controller(candidate: &Candidate, vehicle: &Vehicle) -> Result<AnyController, MissionError> {
     let settings = CascadeSettings::default();
     let built = match candidate {
-        Candidate::Fuzzy(laws) => {
-            FuzzyCascade::new(vehicle, *laws, settings).map(AnyController::Fuzzy)
-        }
-        Candidate::Pid(laws) => PidCascade::new(vehicle, *laws, settings).map(AnyController::Pid),
+        Candidate::Fuzzy(laws) => FuzzyCascade::new(vehicle, *laws, settings)
+            .map(|c| AnyController::Fuzzy(ControllerKind::Fuzzy, c)),
+        Candidate::Pid(laws) => PidCascade::new(vehicle, *laws, settings)
+            .map(|c| AnyController::Pid(ControllerKind::Pid, c)),
     };
     built.ok_or_else(|| MissionError::NoController(vehicle.name.clone()))
 }

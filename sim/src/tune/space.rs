@@ -142,7 +142,7 @@ mod tests {
         assert_eq!(round_to(13.99996, 4, 4.0, 14.0), 14.0);
         assert_eq!(round_to(123456.0, 2, 0.0, 1e6), 120000.0);
         // Rounding up past a bound keeps the exact value.
-        assert_eq!(round_to(0.89996, 2, 0.05, 0.9), 0.89996);
+        assert_eq!(round_to(0.89896, 2, 0.05, 0.899), 0.89896);
         assert_eq!(round_to(-0.5, 4, -1.0, 0.0), -0.5);
     }
 

@@ -146,6 +146,9 @@ pub enum Subject {
 /// surfaces' slopes at zero range over more than that within their files' bounds.
 pub const PID_GAIN_FACTOR: f64 = 8.0;
 
+/// The PID's output limits are searched down to this fraction of the starting limit.
+pub const PID_LIMIT_FLOOR: f64 = 0.25;
+
 impl Subject {
     /// Every fuzzy surface, at the compiled files' numbers and bounds.
     pub fn fuzzy_default() -> Subject {
@@ -183,8 +186,6 @@ impl Subject {
                 .into_iter()
                 .zip(SurfaceId::ALL)
                 .flat_map(|(gains, surface)| {
-                    // The limit within the bounds the fuzzy file gives its largest output.
-                    let big = *surface.bounds().last().expect("a surface has numbers");
                     let gain = |what: &str, start: f64| Dimension {
                         name: format!("pid.{}.{what}", surface.name()),
                         lo: start / PID_GAIN_FACTOR,
@@ -195,10 +196,11 @@ impl Subject {
                     [
                         gain("kp", gains.kp),
                         gain("kd", gains.kd),
+                        // At most the starting limit (the fuzzy surface's output range).
                         Dimension {
                             name: format!("pid.{}.limit", surface.name()),
-                            lo: big.0.min(gains.limit),
-                            hi: big.1.max(gains.limit),
+                            lo: gains.limit * PID_LIMIT_FLOOR,
+                            hi: gains.limit,
                             start: gains.limit,
                             scale: Scale::Linear,
                         },

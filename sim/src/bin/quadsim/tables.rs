@@ -7,10 +7,11 @@ use std::time::Instant;
 use clap::{Args, ValueEnum};
 
 use sim::control::ControllerKind;
+use sim::control::{FuzzyLaws, PidLaws};
 use sim::experiment::paper::{fly_paper_run, run_paper_table, PaperTable};
 use sim::experiment::report::{paper_table_text, plot_paper_table, plot_study, study_text};
 use sim::experiment::study::{fly_study_run, run_study, STUDY_WINDS};
-use sim::experiment::surfaces::plot_paper_surfaces;
+use sim::experiment::surfaces::{plot_cascade_surfaces, plot_paper_surfaces};
 use sim::experiment::{AnyController, ExperimentError};
 use sim::mission::MissionConfig;
 use sim::plot::{plot_path, plot_time_series, write_flight_csv, write_json};
@@ -139,6 +140,19 @@ fn mission_config(common: &Common, vehicle: &Vehicle) -> Result<MissionConfig, F
     Ok(config)
 }
 
+/// With both tuned controllers flown, the figure of their surfaces side by side.
+fn tuned_surfaces(kinds: &[ControllerKind], common: &Common) -> Result<(), Failure> {
+    if kinds.contains(&ControllerKind::FuzzyTuned) && kinds.contains(&ControllerKind::PidTuned) {
+        let svg = common.out.join("tuned-surfaces.svg");
+        plot_cascade_surfaces(&svg, &FuzzyLaws::tuned(), &PidLaws::tuned())?;
+        outln!(
+            "wrote {} (the tuned fuzzy surfaces beside the tuned PID's laws)",
+            svg.display()
+        );
+    }
+    Ok(())
+}
+
 /// Most worker threads: far more than cores, far fewer than the system's limit.
 const MAX_THREADS: usize = 1024;
 
@@ -249,6 +263,7 @@ pub fn paper(args: &PaperArgs) -> Result<(), Failure> {
             tracks.iter().map(|t| t.name.as_str()).collect::<Vec<_>>().join(" and ")
         );
     }
+    tuned_surfaces(&kinds, &args.common)?;
     if kinds.contains(&ControllerKind::PaperFuzzy) {
         let svg = args.common.out.join("paper-surfaces.svg");
         plot_paper_surfaces(&svg)?;
@@ -294,6 +309,7 @@ pub fn study(args: &StudyArgs) -> Result<(), Failure> {
     let svg = args.common.out.join("study.svg");
     plot_study(&svg, &result)?;
     outln!("wrote {} and {}", json.display(), svg.display());
+    tuned_surfaces(&kinds, &args.common)?;
     // One mission of the windiest row, run 0, flown by each controller and recorded for a look.
     let recorded = MissionConfig {
         record_every: Some(0.01),

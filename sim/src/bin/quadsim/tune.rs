@@ -6,8 +6,9 @@
 //! are laid out as those (any numbers, any bounds, any docs); `cargo run` flies the tuned file
 //! once it replaces (or is compiled beside) the hand-written one.
 
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use clap::Args;
@@ -15,7 +16,9 @@ use fcl_lang::ir::Tunable;
 use fcl_lang::{Controller, SourceFile};
 use indicatif::{ProgressBar, ProgressStyle};
 
+use sim::control::pid::TunedGains;
 use sim::control::{FuzzyLaws, PidLaws};
+use sim::experiment::surfaces::plot_cascade_surfaces;
 use sim::limits;
 use sim::tune::held_out::{held_out, HeldOutPart};
 use sim::tune::objective::FAILURE_COST;
@@ -197,11 +200,24 @@ pub fn run(args: &TuneArgs) -> Result<(), Failure> {
     );
     bar.enable_steady_tick(Duration::from_millis(500));
     let started = Instant::now();
+    // Off a terminal the bar is hidden: a line at every tenth of the budget instead.
+    let terminal = std::io::stderr().is_terminal();
+    let tenths = AtomicUsize::new(0);
     let outcome = in_pool(args.threads, || {
         tune(&subject, &mut evaluator, &settings, &STOP, &|p| {
             bar.set_length(p.budget as u64);
             bar.set_position(p.evaluations as u64);
             bar.set_message(format!("{:.6}", p.best));
+            let tenth = 10 * p.evaluations / p.budget.max(1);
+            if !terminal && tenths.fetch_max(tenth, Ordering::Relaxed) < tenth {
+                errln!(
+                    "{}/{} evaluations, best {:.6}, {:.0} s",
+                    p.evaluations,
+                    p.budget,
+                    p.best,
+                    started.elapsed().as_secs_f64()
+                );
+            }
         })
         .map_err(|e| match e {
             sim::tune::TuneError::Experiment(e) => e,
@@ -269,7 +285,7 @@ pub fn run(args: &TuneArgs) -> Result<(), Failure> {
     };
     match (&best, inputs.is_empty()) {
         (Candidate::Pid(gains), true) => {
-            let text = serde_json::to_string_pretty(&PidFile {
+            let text = serde_json::to_string_pretty(&TunedGains {
                 tuning: record.lines(),
                 gains: *gains,
             })?;
@@ -301,7 +317,26 @@ pub fn run(args: &TuneArgs) -> Result<(), Failure> {
     sim::plot::write_json(&json, &report)?;
     let svg = args.report_dir.join(report_name(&args.outputs[0], "svg"));
     plot_history(&svg, &outcome, &args.objective)?;
-    outln!("wrote {} and {}", json.display(), svg.display());
+    // The tuned laws beside the shipped tuned laws of the other kind.
+    let surfaces = args
+        .report_dir
+        .join(report_name(&args.outputs[0], "surfaces.svg"));
+    let (fuzzy, pid) = match best {
+        Candidate::Fuzzy(laws) => (laws, PidLaws::tuned()),
+        Candidate::Pid(gains) => (FuzzyLaws::tuned(), gains),
+    };
+    plot_cascade_surfaces(&surfaces, &fuzzy, &pid)?;
+    outln!(
+        "wrote {}, {} and {} (the fuzzy surfaces beside the PID laws, {})",
+        json.display(),
+        svg.display(),
+        surfaces.display(),
+        if args.pid {
+            "the shipped fuzzy-tuned ones beside these gains"
+        } else {
+            "these beside the shipped pid-tuned gains"
+        }
+    );
     Ok(())
 }
 
@@ -543,6 +578,23 @@ impl Record<'_> {
     }
 }
 
+/// `text` broken at spaces into lines of at most `width` characters (a longer word alone).
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = vec![String::new()];
+    for word in text.split(' ') {
+        let line = lines.last_mut().expect("one line at least");
+        if !line.is_empty() && line.len() + 1 + word.len() > width {
+            lines.push(word.to_string());
+        } else {
+            if !line.is_empty() {
+                line.push(' ');
+            }
+            line.push_str(word);
+        }
+    }
+    lines
+}
+
 /// Four significant digits.
 fn short(x: f64) -> String {
     if x == 0.0 || !x.is_finite() {
@@ -584,32 +636,32 @@ fn tuned_text(
         .collect();
     starts.sort_unstable_by(|a, b| b.cmp(a));
     let record_lines = record.lines();
-    for at in starts {
+    for mut at in starts {
         let mut first_doc = at;
         while first_doc > 0 && lines[first_doc - 1].trim_start().starts_with("///") {
             first_doc -= 1;
         }
         if let Some(mark) = (first_doc..at).find(|&i| lines[i].contains(RECORD_MARK)) {
+            // The old record runs to the controller line, with the blank doc line before it.
             let from = if mark > first_doc && lines[mark - 1].trim() == "///" {
                 mark - 1
             } else {
                 mark
             };
             lines.drain(from..at);
+            at = from;
         }
-        let at = lines[..at.min(lines.len())]
-            .iter()
-            .rposition(|l| !l.trim_start().starts_with("///"))
-            .map_or(0, |i| i + 1);
-        let at = (at..lines.len())
-            .find(|&i| !lines[i].trim_start().starts_with("///"))
-            .unwrap_or(at);
         let has_docs = at > 0 && lines[at - 1].trim_start().starts_with("///");
         let mut block: Vec<String> = Vec::new();
         if has_docs {
             block.push("///".into());
         }
-        block.extend(record_lines.iter().map(|l| format!("/// {l}")));
+        block.extend(
+            record_lines
+                .iter()
+                .flat_map(|l| wrap(l, 96))
+                .map(|l| format!("/// {l}")),
+        );
         lines.splice(at..at, block);
     }
     let mut text = lines.join("\n");
@@ -630,13 +682,6 @@ fn tuned_text(
         }
     }
     Ok(formatted)
-}
-
-/// `--pid`'s output: the record and the gains.
-#[derive(serde::Serialize)]
-struct PidFile {
-    tuning: Vec<String>,
-    gains: PidLaws,
 }
 
 /// The JSON report.
