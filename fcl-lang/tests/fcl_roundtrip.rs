@@ -49,11 +49,13 @@ fn round_trip(c: &Controller, dialect: Dialect) -> bool {
             fcl_lang::diag::render_all_plain(&e, &file)
         ),
     };
-    let expected = if dialect == Dialect::Fuzzylite {
+    let mut expected = if dialect == Dialect::Fuzzylite {
         c.clone()
     } else {
         dialect_form(c, dialect)
     };
+    // FCL has no syntax for tuning bounds: the writer writes the numbers and drops them.
+    expected.tunables.clear();
     assert_eq!(strip(&back), strip(&expected), "{dialect}:\n{}", file.text);
     true
 }

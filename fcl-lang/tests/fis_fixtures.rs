@@ -203,6 +203,8 @@ fn shipped_controllers_survive_fis_or_say_why_not() {
             // comments, which MATLAB and our reader skip).
             c.doc.clear();
             c.rules.iter_mut().for_each(|r| r.doc.clear());
+            // Nor for tuning bounds: the writer writes the numbers and drops them.
+            c.tunables.clear();
             let variables = c
                 .inputs
                 .iter_mut()

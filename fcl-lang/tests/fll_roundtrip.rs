@@ -61,6 +61,10 @@ fn normalize(c: &Controller) -> Controller {
             }
         }
     }
+    for t in &mut c.tunables {
+        t.span = Span::default();
+        t.bounds_span = Span::default();
+    }
     for r in &mut c.rules {
         r.span = Span::default();
         r.origin = RuleOrigin::Written;
@@ -137,7 +141,10 @@ fn shipped_controllers_survive_fll_or_say_why_not() {
     for (name, c) in shipped() {
         match fll_trip(&sampled(&c)) {
             Ok(back) => {
-                assert_eq!(normalize(&back), normalize(&sampled(&c)), "{name}");
+                // FLL has no syntax for tuning bounds: the writer writes the numbers only.
+                let mut expected = sampled(&c);
+                expected.tunables.clear();
+                assert_eq!(normalize(&back), normalize(&expected), "{name}");
                 written += 1;
             }
             // What FLL cannot hold is named: only these constructs may fail.

@@ -366,6 +366,8 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
         }
         #lane_helpers
 
+        // The numbers are the rule file's: one near pi is not an approximation of it.
+        #[allow(clippy::approx_constant)]
         impl #ty {
             /// The number of inputs.
             pub const INPUT_COUNT: usize = #n_inputs;

@@ -95,6 +95,8 @@ impl TunableBody {
                 #( #docs pub #fields: #float, )*
             }
 
+            // The numbers are the rule file's: one near pi is not an approximation of it.
+            #[allow(clippy::approx_constant)]
             impl #params_ty {
                 /// The number of tunable numbers.
                 pub const COUNT: usize = #n;
