@@ -4,14 +4,16 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-fn quadsim(args: &[&str]) -> Output {
+/// Runs the quadsim binary with `args` (shared with the other command-line tests).
+pub(crate) fn quadsim(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_quadsim"))
         .args(args)
         .output()
         .expect("quadsim runs")
 }
 
-fn scratch(name: &str) -> PathBuf {
+/// An empty scratch directory for one test.
+pub(crate) fn scratch(name: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
         .join("cli")
         .join(name);

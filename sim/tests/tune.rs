@@ -2,8 +2,8 @@
 //! any thread count and never ends worse than it started; `quadsim tune` refuses bad input
 //! before it flies and writes a tuned file that compiles.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Output;
 use std::sync::atomic::AtomicBool;
 
 use sim::control::pid::PdGains;
@@ -12,6 +12,8 @@ use sim::tune::objective::FAILURE_COST;
 use sim::tune::{
     tune, Candidate, Evaluator, Objective, Outcome, Part, Subject, SurfaceId, TuneSettings,
 };
+
+use crate::cli::{quadsim, scratch};
 
 fn pool(threads: usize) -> rayon::ThreadPool {
     rayon::ThreadPoolBuilder::new()
@@ -146,22 +148,6 @@ fn a_subject_tunes_only_the_surfaces_it_names() {
 
 // The command line.
 
-fn quadsim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_quadsim"))
-        .args(args)
-        .output()
-        .expect("quadsim runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("tune")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 fn rules(file: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../rules")
@@ -193,7 +179,7 @@ fn refused(dir: &Path, args: &[&str], needle: &str) {
 
 #[test]
 fn bad_input_is_refused_before_any_flight_and_writes_nothing() {
-    let dir = scratch("refused");
+    let dir = scratch("tune-refused");
     let out = dir.join("out.fz");
     let o = out.to_str().unwrap();
     let position = rules("quad_position.fz");
@@ -248,7 +234,7 @@ fn bad_input_is_refused_before_any_flight_and_writes_nothing() {
 
 #[test]
 fn a_tuned_file_compiles_holds_its_record_and_is_the_same_at_any_thread_count() {
-    let dir = scratch("tuned");
+    let dir = scratch("tune-tuned");
     let attitude = rules("quad_attitude.fz");
     let mut files = Vec::new();
     for threads in ["1", "2"] {
@@ -334,7 +320,7 @@ fn a_tuned_file_compiles_holds_its_record_and_is_the_same_at_any_thread_count() 
 
 #[test]
 fn pid_gains_are_tuned_into_a_json_file() {
-    let dir = scratch("pid");
+    let dir = scratch("tune-pid");
     let out = dir.join("pid.json");
     let result = tune_cli(
         &dir,

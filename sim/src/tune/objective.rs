@@ -14,7 +14,7 @@
 use rayon::prelude::*;
 
 use super::subject::Candidate;
-use crate::control::{Cascade, CascadeSettings, Controller};
+use crate::control::{Cascade, CascadeLaws, CascadeSettings};
 use crate::environment::{Dryden, PaperForce};
 use crate::experiment::paper::{paper_draw, paper_run_setup, PaperSensor, PaperTable};
 use crate::experiment::study::{study_draw, study_run_setup, STUDY_WINDS};
@@ -308,30 +308,13 @@ where
             let mut disturbances: [D; LANE_COUNT] =
                 std::array::from_fn(|i| run(i).1.disturbance.clone());
             let mut sensors: [S; LANE_COUNT] = std::array::from_fn(|i| run(i).1.sensor.clone());
+            let (d, s) = (&mut disturbances, &mut sensors);
             let flights = match candidate {
                 Candidate::Fuzzy(laws) => {
-                    let mut c = Cascade::<_, Lanes>::new(vehicle, *laws, *settings)
-                        .ok_or_else(|| MissionError::NoController(vehicle.name.clone()))?;
-                    fly_batch_with(
-                        &mut c,
-                        vehicle,
-                        &plans,
-                        &mut disturbances,
-                        &mut sensors,
-                        config,
-                    )?
+                    fly_cascade(*laws, vehicle, settings, &plans, d, s, config)?
                 }
                 Candidate::Pid(laws) => {
-                    let mut c = Cascade::<_, Lanes>::new(vehicle, *laws, *settings)
-                        .ok_or_else(|| MissionError::NoController(vehicle.name.clone()))?;
-                    fly_batch_with(
-                        &mut c,
-                        vehicle,
-                        &plans,
-                        &mut disturbances,
-                        &mut sensors,
-                        config,
-                    )?
+                    fly_cascade(*laws, vehicle, settings, &plans, d, s, config)?
                 }
             };
             Ok(flights.into_iter().take(chunk.len()).collect())
@@ -340,15 +323,31 @@ where
     Ok(batches.into_iter().flatten().collect())
 }
 
-fn fly_batch_with<C: Controller<Lanes>, D: Disturbance, S: Sensor>(
-    controller: &mut C,
+/// One batch flown by the cascade with `laws`.
+fn fly_cascade<L, D, S>(
+    laws: L,
     vehicle: &Vehicle,
+    settings: &CascadeSettings,
     plans: &[StraightLine; LANE_COUNT],
     disturbances: &mut [D; LANE_COUNT],
     sensors: &mut [S; LANE_COUNT],
     config: &MissionConfig,
-) -> Result<[Flight; LANE_COUNT], MissionError> {
-    fly_batch(vehicle, plans, controller, disturbances, sensors, config)
+) -> Result<[Flight; LANE_COUNT], ExperimentError>
+where
+    L: CascadeLaws<Lanes>,
+    D: Disturbance,
+    S: Sensor,
+{
+    let mut controller = Cascade::<L, Lanes>::new(vehicle, laws, *settings)
+        .ok_or_else(|| MissionError::NoController(vehicle.name.clone()))?;
+    Ok(fly_batch(
+        vehicle,
+        plans,
+        &mut controller,
+        disturbances,
+        sensors,
+        config,
+    )?)
 }
 
 /// The cost of one flight of `part` over a mission of `distance` (see the module doc).

@@ -48,7 +48,8 @@ pub struct FlyArgs {
     /// Override the vehicle's mass, kg.
     #[arg(long)]
     mass: Option<f64>,
-    /// Controller: paper-fuzzy, paper-fuzzy+observer, paper-fuzzy+observer+plan, fuzzy, pid.
+    /// Controller: paper-fuzzy, paper-fuzzy+observer, paper-fuzzy+observer+plan, fuzzy,
+    /// fuzzy-tuned, pid, pid-tuned.
     #[arg(long, value_parser = controller_kind, default_value = "fuzzy")]
     controller: ControllerKind,
     /// Wind mode.

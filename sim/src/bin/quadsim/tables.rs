@@ -42,7 +42,7 @@ struct Common {
     #[arg(short, long, default_value = "target/quadsim")]
     out: PathBuf,
     /// Controllers to fly, comma separated, each a column: paper-fuzzy, paper-fuzzy+observer,
-    /// paper-fuzzy+observer+plan, fuzzy, pid (`all` for every one: the ablation).
+    /// paper-fuzzy+observer+plan, fuzzy, fuzzy-tuned, pid, pid-tuned (`all` for every one).
     #[arg(long, value_delimiter = ',', value_parser = controller_kinds, default_value = "paper-fuzzy,fuzzy,pid")]
     controllers: Vec<Vec<ControllerKind>>,
     /// Leave the PID column out.
