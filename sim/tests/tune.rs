@@ -283,7 +283,10 @@ fn a_tuned_file_compiles_holds_its_record_and_is_the_same_at_any_thread_count() 
     let docs = controllers[1].doc.join("\n");
     assert!(docs.contains("Tuned by `quadsim tune`"), "{docs}");
     assert!(docs.contains("objective paper-noise"), "{docs}");
-    assert!(docs.contains("Held out (1 a row, seed 1)"), "{docs}");
+    assert!(
+        docs.contains("Held out, paper-noise (1 a row, seed 1)"),
+        "{docs}"
+    );
     assert!(!controllers[0].doc.join("\n").contains("Tuned by"));
     for d in ["tuned-1.tune.json", "tuned-1.tune.svg"] {
         assert!(dir.join("report").join(d).exists(), "{d}");

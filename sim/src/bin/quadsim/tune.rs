@@ -563,10 +563,10 @@ impl Record<'_> {
         ];
         for p in self.held {
             lines.push(format!(
-                "Held out ({} a row, seed {}): {} {} {} -> {} m, missed flights {} -> {}.",
+                "Held out, {} ({} a row, seed {}): {} {} -> {} m, {} -> {} missed.",
+                p.part.name(),
                 p.runs,
                 p.seed,
-                p.part.name(),
                 p.part.metric_name().split(" (").next().unwrap_or(""),
                 short(p.mean[0]),
                 short(p.mean[1]),
