@@ -41,7 +41,12 @@ fn compile_example(path: &std::path::Path) -> Vec<Controller> {
 fn example_ir() {
     let files = rule_files();
     assert!(!files.is_empty(), "no .fz files in rules/");
-    for path in &files {
+    // `quadsim tune` writes the tuned files: their IR is the hand-written files' with other
+    // numbers (sim's tests check that), and a snapshot of it would change with every run.
+    for path in files
+        .iter()
+        .filter(|p| !file_name(p).ends_with("_tuned.fz"))
+    {
         let controllers = compile_example(path);
         let name = file_name(path);
         insta::with_settings!({

@@ -355,3 +355,51 @@ fn pid_gains_are_tuned_into_a_json_file() {
         .unwrap()
         .contains("objective paper-wind"));
 }
+
+#[test]
+fn ctrl_c_keeps_the_best_so_far() {
+    let dir = scratch("tune-interrupted");
+    let out = dir.join("out.fz");
+    let report = dir.join("report");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_quadsim"))
+        .args([
+            "tune",
+            &rules("quad_position.fz"),
+            "-o",
+            out.to_str().unwrap(),
+            "--objective",
+            "paper-wind",
+            "--budget",
+            "100000",
+            "--runs",
+            "1",
+            "--held-out-runs",
+            "0",
+            "--report-dir",
+            report.to_str().unwrap(),
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // SIGINT once the run has said what it tunes (its Ctrl-C handler is in place by then).
+    let stdout = child.stdout.take().unwrap();
+    let mut lines = std::io::BufRead::lines(std::io::BufReader::new(stdout));
+    let first = lines.next().unwrap().unwrap();
+    assert!(first.starts_with("tuning "), "{first}");
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let status = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let rest: Vec<String> = lines.map_while(Result::ok).collect();
+    let output = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "{stderr}");
+    assert!(stderr.contains("interrupted"), "{stderr}");
+    assert!(rest.iter().any(|l| l.starts_with("wrote")), "{rest:?}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.contains("interrupted"), "{text}");
+    fcl_lang::compile(&fcl_lang::SourceFile::new("out.fz", text)).unwrap();
+}

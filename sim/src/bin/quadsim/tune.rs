@@ -172,6 +172,13 @@ pub fn run(args: &TuneArgs) -> Result<(), Failure> {
     })?;
     let space = subject.space();
     let flights_each = evaluator.flights();
+    // Ctrl-C stops the run after its current generation; a second one ends the process at once.
+    // In place before the run says what it tunes, so that a Ctrl-C after that line is handled.
+    let _ = ctrlc::set_handler(|| {
+        if STOP.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+    });
     outln!(
         "tuning {} numbers ({}) on {} ({} training flights a candidate), budget {} evaluations, population {population}",
         space.len(),
@@ -185,12 +192,6 @@ pub fn run(args: &TuneArgs) -> Result<(), Failure> {
         flights_each,
         args.budget
     );
-    // A second Ctrl-C ends the process at once.
-    let _ = ctrlc::set_handler(|| {
-        if STOP.swap(true, Ordering::SeqCst) {
-            std::process::exit(130);
-        }
-    });
     let bar = ProgressBar::new(args.budget as u64);
     bar.set_style(
         ProgressStyle::with_template(
