@@ -163,18 +163,18 @@ fn runs(n: usize) -> Result<usize, Failure> {
 }
 
 /// Runs `job` on `threads` worker threads (rayon's default pool when not given).
-pub(crate) fn in_pool<T: Send>(
+pub(crate) fn in_pool<T: Send, E: Into<Failure> + Send>(
     threads: Option<usize>,
-    job: impl FnOnce() -> Result<T, ExperimentError> + Send,
+    job: impl FnOnce() -> Result<T, E> + Send,
 ) -> Result<T, Failure> {
     match threads {
-        None => Ok(job()?),
+        None => job().map_err(Into::into),
         Some(n) => {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(n)
                 .build()
                 .map_err(|e| ExperimentError::Threads(e.to_string()))?;
-            Ok(pool.install(job)?)
+            pool.install(job).map_err(Into::into)
         }
     }
 }

@@ -220,10 +220,6 @@ pub fn run(args: &TuneArgs) -> Result<(), Failure> {
                 );
             }
         })
-        .map_err(|e| match e {
-            sim::tune::TuneError::Experiment(e) => e,
-            other => sim::experiment::ExperimentError::Threads(other.to_string()),
-        })
     })?;
     bar.finish_and_clear();
     let tuning_time = started.elapsed().as_secs_f64();
