@@ -4,6 +4,7 @@ use nalgebra::{Quaternion, Scalar, Vector3, Vector4};
 
 use crate::dynamics::{derivative_raw, with_aero, RotorCommand, StepConstants};
 use crate::environment::Environment;
+pub use crate::lanes::LaneLevel;
 use crate::lanes::{normalized, Lanes, Real};
 use crate::state::{State, StateDerivative};
 use crate::vehicle::Vehicle;
@@ -59,8 +60,8 @@ impl Stepper {
     pub fn step(&self, state: &State, command: &RotorCommand, env: &Environment, dt: f64) -> State {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU supports AVX2, checked just above.
+            if LaneLevel::selected() != LaneLevel::Baseline {
+                // SAFETY: the selected level is supported, and both wide levels include AVX2.
                 return unsafe { rk4_step_avx2(&self.constants, state, command, env, dt) };
             }
         }
@@ -308,48 +309,6 @@ pub fn rk4_steps(
     s
 }
 
-/// The instruction sets [`rk4_step_lanes`] can run on, widest first. Every level gives
-/// bit-identical results (no fused multiply-add, no reordering).
-#[doc(hidden)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LaneLevel {
-    /// AVX-512F: one 8 x f64 register per lane value.
-    Avx512,
-    /// AVX2: two 4 x f64 registers per lane value.
-    Avx2,
-    /// Whatever the crate is compiled for (SSE2 on plain x86-64).
-    Baseline,
-}
-
-impl LaneLevel {
-    /// The widest level this CPU supports.
-    pub fn detect() -> LaneLevel {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx512f") {
-                return LaneLevel::Avx512;
-            }
-            if std::arch::is_x86_feature_detected!("avx2") {
-                return LaneLevel::Avx2;
-            }
-        }
-        LaneLevel::Baseline
-    }
-
-    /// True when this CPU can run `self`.
-    pub fn is_supported(self) -> bool {
-        match self {
-            #[cfg(target_arch = "x86_64")]
-            LaneLevel::Avx512 => std::arch::is_x86_feature_detected!("avx512f"),
-            #[cfg(target_arch = "x86_64")]
-            LaneLevel::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
-            #[cfg(not(target_arch = "x86_64"))]
-            LaneLevel::Avx512 | LaneLevel::Avx2 => false,
-            LaneLevel::Baseline => true,
-        }
-    }
-}
-
 impl Stepper<Lanes> {
     /// One RK4 step for [`crate::lanes::LANE_COUNT`] flights; see [`rk4_step_lanes`].
     #[inline]
@@ -360,9 +319,9 @@ impl Stepper<Lanes> {
         env: &Environment<Lanes>,
         dt: f64,
     ) -> State<Lanes> {
-        // Detection is cached by std (an atomic load and a test), cheap beside the step.
-        self.step_at(LaneLevel::detect(), state, command, env, dt)
-            .expect("the detected level is supported")
+        // The selection is cached (an atomic load and a test), cheap beside the step.
+        self.step_at(LaneLevel::selected(), state, command, env, dt)
+            .expect("the selected level is supported")
     }
 
     /// [`Stepper::step`] on the given instruction set, or `None` when the CPU lacks it (for

@@ -9,6 +9,8 @@
 //! whatever the calling function is compiled for (AVX-512 or AVX2 chosen at run time).
 
 use nalgebra::{Quaternion, Scalar, UnitQuaternion, Vector3, Vector4};
+use std::sync::atomic::{AtomicU8, Ordering};
+
 use simba::simd::{SimdRealField, SimdValue};
 
 /// Eight `f64` lanes: one AVX-512 register, two AVX2 registers.
@@ -30,36 +32,195 @@ pub trait Real: SimdRealField<Element = f64> + Copy {
     fn out_of_line<R>(work: impl FnOnce() -> R) -> R {
         work()
     }
+
+    /// One random stream key per lane ([`crate::random`]).
+    type Keys: Copy + std::fmt::Debug + Send + Sync + 'static;
+
+    /// `(m, e)` with `self = m 2^e`, `m` in [1, 2), for positive normal values, lane by lane
+    /// (bit moves that vectorise, unlike libm's `frexp`).
+    fn split_exponent(self) -> (Self, Self);
+
+    /// Pair `n` of every lane's stream as uniform doubles ([`crate::random::uniform_pair`]).
+    fn uniform_pair(keys: &Self::Keys, n: u64) -> (Self, Self);
 }
 
-impl Real for f64 {}
+/// [`Real::split_exponent`] of one double.
+#[inline(always)]
+fn split_exponent(x: f64) -> (f64, f64) {
+    const TWO_52: f64 = 4_503_599_627_370_496.0;
+    let bits = x.to_bits();
+    let mantissa = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
+    // The biased exponent as the low bits of 2^52's mantissa: exact, and no integer conversion
+    // (which AVX2 lacks for 64-bit integers).
+    let biased = f64::from_bits(0x4330_0000_0000_0000 | (bits >> 52)) - TWO_52;
+    (mantissa, biased - 1023.0)
+}
+
+impl Real for f64 {
+    type Keys = u64;
+
+    #[inline(always)]
+    fn split_exponent(self) -> (f64, f64) {
+        split_exponent(self)
+    }
+
+    #[inline(always)]
+    fn uniform_pair(key: &u64, n: u64) -> (f64, f64) {
+        crate::random::uniform_pair(*key, n)
+    }
+}
+
 impl Real for Lanes {
     #[inline(always)]
     fn out_of_line<R>(work: impl FnOnce() -> R) -> R {
         on_widest(work)
     }
+
+    type Keys = [u64; LANE_COUNT];
+
+    #[inline(always)]
+    fn split_exponent(self) -> (Lanes, Lanes) {
+        let (mut m, mut e) = ([0.0; LANE_COUNT], [0.0; LANE_COUNT]);
+        for i in 0..LANE_COUNT {
+            (m[i], e[i]) = split_exponent(self.0[i]);
+        }
+        (simba::simd::AutoSimd(m), simba::simd::AutoSimd(e))
+    }
+
+    #[inline(always)]
+    fn uniform_pair(keys: &[u64; LANE_COUNT], n: u64) -> (Lanes, Lanes) {
+        let (mut a, mut b) = ([0.0; LANE_COUNT], [0.0; LANE_COUNT]);
+        for i in 0..LANE_COUNT {
+            (a[i], b[i]) = crate::random::uniform_pair(keys[i], n);
+        }
+        (simba::simd::AutoSimd(a), simba::simd::AutoSimd(b))
+    }
 }
 
 /// Runs `work` (which should be `#[inline(always)]`, as closures passed here are) in a function
-/// compiled for AVX-512F, AVX2 or the baseline, whichever is the widest the CPU has. Lane code
-/// relies on LLVM's SLP vectoriser to turn `[f64; 8]` arithmetic into vector instructions; in a
-/// large function it also merges unrelated statements and then shuffles between the layouts,
-/// so the hot parts (the fuzzy surfaces, the controller) are compiled on their own. The results
-/// are bit-identical at every level (no fused or reordered operations).
+/// compiled for the [`LaneLevel::selected`] instruction set: AVX-512F, AVX2 or the baseline. Lane
+/// code relies on LLVM's SLP vectoriser to turn `[f64; 8]` arithmetic into vector instructions;
+/// in a large function it also merges unrelated statements and then shuffles between the
+/// layouts, so the hot parts (the fuzzy surfaces, the controller) are compiled on their own.
+/// The results are bit-identical at every level (no fused or reordered operations).
 #[inline(always)]
 pub fn on_widest<R>(work: impl FnOnce() -> R) -> R {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU supports AVX-512F, checked just above.
-            return unsafe { on_avx512(work) };
+    match LaneLevel::selected() {
+        // SAFETY: `selected` only returns levels the CPU supports.
+        #[cfg(target_arch = "x86_64")]
+        LaneLevel::Avx512 => unsafe { on_avx512(work) },
+        // SAFETY: as above.
+        #[cfg(target_arch = "x86_64")]
+        LaneLevel::Avx2 => unsafe { on_avx2(work) },
+        _ => on_baseline(work),
+    }
+}
+
+/// The instruction sets lane code can run on, widest first. Every level gives bit-identical
+/// results (no fused multiply-add, no reordering).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LaneLevel {
+    /// AVX-512F: one 8 x f64 register per lane value.
+    Avx512,
+    /// AVX2: two 4 x f64 registers per lane value.
+    Avx2,
+    /// Whatever the crate is compiled for (SSE2 on plain x86-64).
+    Baseline,
+}
+
+/// The level lane code runs at, once chosen: 0 = not chosen yet, else 1 + the level's index.
+static SELECTED: AtomicU8 = AtomicU8::new(0);
+
+/// The environment variable that narrows the level for a whole process (`avx512`, `avx2` or
+/// `baseline`), for measuring one machine at several levels.
+pub const LANE_LEVEL_VARIABLE: &str = "QUADSIM_LANES";
+
+impl LaneLevel {
+    const ALL: [LaneLevel; 3] = [LaneLevel::Avx512, LaneLevel::Avx2, LaneLevel::Baseline];
+
+    /// The widest level this CPU supports.
+    pub fn detect() -> LaneLevel {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                return LaneLevel::Avx512;
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                return LaneLevel::Avx2;
+            }
         }
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { on_avx2(work) };
+        LaneLevel::Baseline
+    }
+
+    /// True when this CPU can run `self`.
+    pub fn is_supported(self) -> bool {
+        match self {
+            #[cfg(target_arch = "x86_64")]
+            LaneLevel::Avx512 => std::arch::is_x86_feature_detected!("avx512f"),
+            #[cfg(target_arch = "x86_64")]
+            LaneLevel::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
+            #[cfg(not(target_arch = "x86_64"))]
+            LaneLevel::Avx512 | LaneLevel::Avx2 => false,
+            LaneLevel::Baseline => true,
         }
     }
-    on_baseline(work)
+
+    /// The level's name as [`LANE_LEVEL_VARIABLE`] spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            LaneLevel::Avx512 => "avx512",
+            LaneLevel::Avx2 => "avx2",
+            LaneLevel::Baseline => "baseline",
+        }
+    }
+
+    /// The level lane code runs at: [`LaneLevel::detect`], unless [`LANE_LEVEL_VARIABLE`] or
+    /// [`LaneLevel::select`] chose another one this CPU supports. A variable naming no level or
+    /// one the CPU lacks is reported once on stderr and ignored.
+    #[inline]
+    pub fn selected() -> LaneLevel {
+        match SELECTED.load(Ordering::Relaxed) {
+            0 => LaneLevel::select_from_environment(),
+            n => LaneLevel::ALL[n as usize - 1],
+        }
+    }
+
+    /// Makes lane code run at `level` from now on (benchmarks compare the levels this way);
+    /// refused, with the reason, when this CPU lacks it. Results do not depend on it.
+    pub fn select(level: LaneLevel) -> Result<(), String> {
+        if !level.is_supported() {
+            return Err(format!("this CPU cannot run {} lanes", level.name()));
+        }
+        SELECTED.store(1 + level as u8, Ordering::Relaxed);
+        Ok(())
+    }
+
+    #[cold]
+    fn select_from_environment() -> LaneLevel {
+        let detected = LaneLevel::detect();
+        let chosen = match std::env::var(LANE_LEVEL_VARIABLE) {
+            Ok(name) => match LaneLevel::ALL.into_iter().find(|l| l.name() == name) {
+                Some(level) if level.is_supported() => level,
+                found => {
+                    let why = if found.is_some() {
+                        "this CPU lacks it"
+                    } else {
+                        "expected avx512, avx2 or baseline"
+                    };
+                    eprintln!(
+                        "warning: {LANE_LEVEL_VARIABLE}={name} ignored ({why}); lanes run at {}",
+                        detected.name()
+                    );
+                    detected
+                }
+            },
+            Err(_) => detected,
+        };
+        // Another thread may have chosen meanwhile: the first choice stands.
+        let _ =
+            SELECTED.compare_exchange(0, 1 + chosen as u8, Ordering::Relaxed, Ordering::Relaxed);
+        LaneLevel::selected()
+    }
 }
 
 #[cfg(target_arch = "x86_64")]

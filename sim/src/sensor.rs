@@ -14,15 +14,17 @@
 //!   body rates (what a filter fusing mocap and gyro delivers; finite differences of the noisy
 //!   position at 1 kHz would amplify 1 mm to 1.4 m/s and no real pipeline does that).
 //!
-//! All noise is seeded (ChaCha8), so a flight is reproducible bit for bit.
+//! All noise is seeded: counter-based streams ([`crate::random`]), so a flight is
+//! reproducible bit for bit, and eight flights' noisy sensors are measured in SIMD lanes at
+//! once when a batch's sensors are all of one Gaussian kind ([`Sensor::lanes`]), each lane
+//! bit-identical to its sensor measuring alone.
 
-use nalgebra::{Scalar, UnitQuaternion, Vector3};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, StandardNormal};
+use nalgebra::{Quaternion, Scalar, UnitQuaternion, Vector3};
 
 use crate::error::SimError;
-use crate::lanes::{Gather, Lanes, LANE_COUNT};
+use crate::lane_math::sin_cos;
+use crate::lanes::{quat_mul, Gather, Lanes, Real, LANE_COUNT};
+use crate::random;
 use crate::state::State;
 
 /// A measurement of the state at time `t`. `T` is `f64` for one flight or [`Lanes`] for a
@@ -98,6 +100,25 @@ pub trait Sensor {
     fn exact(&self) -> bool {
         false
     }
+
+    /// Eight of these (a batch's flights) measuring together in SIMD lanes, when this kind of
+    /// sensor can: see [`crate::Disturbance::lanes`], which this mirrors. The default hands
+    /// `batch` back.
+    #[allow(clippy::type_complexity)]
+    fn lanes<'a>(
+        batch: &'a mut [Self; LANE_COUNT],
+    ) -> Result<Box<dyn LaneSensor + 'a>, &'a mut [Self; LANE_COUNT]>
+    where
+        Self: Sized,
+    {
+        Err(batch)
+    }
+}
+
+/// Eight flights' sensors in lanes ([`Sensor::lanes`]).
+pub trait LaneSensor {
+    /// Every lane's measurement of `truth` at `t`.
+    fn measure(&mut self, t: f64, truth: &State<Lanes>) -> Measurement<Lanes>;
 }
 
 impl<S: Sensor + ?Sized> Sensor for Box<S> {
@@ -164,37 +185,128 @@ impl Default for NoiseSigmas {
     }
 }
 
-/// Independent Gaussian noise with the given sigmas on every channel.
+/// Independent Gaussian noise with the given sigmas on every channel; `T` is `f64` for one
+/// sensor or [`Lanes`] for eight.
 #[derive(Clone, Debug)]
-struct GaussianNoise {
-    sigmas: NoiseSigmas,
-    rng: ChaCha8Rng,
+pub(crate) struct GaussianNoise<T: Real = f64> {
+    position: T,
+    velocity: T,
+    attitude: T,
+    body_rates: T,
+    key: T::Keys,
+    /// The next normal pair's index in the stream.
+    pair: u64,
+}
+
+/// The unit quaternion of the rotation vector `v` (angle |v| about v / |v|), as nalgebra's
+/// `UnitQuaternion::from_scaled_axis` but in straight-line arithmetic.
+#[inline(always)]
+fn rotation<T: Real>(v: Vector3<T>) -> UnitQuaternion<T> {
+    let angle = v.norm_squared().simd_sqrt();
+    let (sin, cos) = sin_cos(angle * T::all(0.5));
+    // sin(angle / 2) / angle, which tends to 1/2 at 0 (where the quotient is 0 / 0).
+    let k = T::all(0.5).select(angle.simd_eq(T::zero()), sin / angle);
+    UnitQuaternion::new_unchecked(Quaternion::new(cos, v.x * k, v.y * k, v.z * k))
 }
 
 impl GaussianNoise {
-    fn vector(&mut self, sigma: f64) -> Vector3<f64> {
-        let rng = &mut self.rng;
-        Vector3::from_fn(|_, _| {
-            let n: f64 = StandardNormal.sample(rng);
-            sigma * n
-        })
-    }
-
-    fn measure(&mut self, t: f64, truth: &State) -> Measurement {
-        let s = self.sigmas;
-        let position = truth.position + self.vector(s.position);
-        let velocity = truth.velocity + self.vector(s.velocity);
-        // A small random rotation about body axes, applied on the body side.
-        let tilt = UnitQuaternion::from_scaled_axis(self.vector(s.attitude));
-        let body_rates = truth.body_rates + self.vector(s.body_rates);
-        Measurement {
-            t,
-            position,
-            velocity,
-            attitude: truth.attitude * tilt,
-            body_rates,
+    fn new(sigmas: NoiseSigmas, seed: u64) -> Self {
+        GaussianNoise {
+            position: sigmas.position,
+            velocity: sigmas.velocity,
+            attitude: sigmas.attitude,
+            body_rates: sigmas.body_rates,
+            key: random::key(seed),
+            pair: 0,
         }
     }
+
+    fn sigmas(&self) -> NoiseSigmas {
+        NoiseSigmas {
+            position: self.position,
+            velocity: self.velocity,
+            attitude: self.attitude,
+            body_rates: self.body_rates,
+        }
+    }
+}
+
+impl<T: Real> GaussianNoise<T> {
+    #[inline(always)]
+    fn measure(&mut self, t: f64, truth: &State<T>) -> Measurement<T> {
+        // Twelve samples, six pairs: position, velocity, attitude and rates, x y z each.
+        let mut n = [T::zero(); 12];
+        for k in 0..6 {
+            (n[2 * k], n[2 * k + 1]) = random::normal_pair::<T>(&self.key, self.pair);
+            self.pair += 1;
+        }
+        let vector = |at: usize, sigma: T| Vector3::new(n[at], n[at + 1], n[at + 2]) * sigma;
+        // A small random rotation about body axes, applied on the body side.
+        let tilt = rotation(vector(6, self.attitude));
+        Measurement {
+            t,
+            position: truth.position + vector(0, self.position),
+            velocity: truth.velocity + vector(3, self.velocity),
+            attitude: UnitQuaternion::new_unchecked(quat_mul(truth.attitude.quaternion(), &tilt)),
+            body_rates: truth.body_rates + vector(9, self.body_rates),
+        }
+    }
+}
+
+impl GaussianNoise<Lanes> {
+    /// Eight sensors' noise in lanes; they must have measured equally often (as the sensors of
+    /// one batch have).
+    fn gather(noises: &[&mut GaussianNoise; LANE_COUNT]) -> Self {
+        let lanes =
+            |f: fn(&GaussianNoise) -> f64| Lanes::gather(&std::array::from_fn(|i| f(noises[i])));
+        GaussianNoise {
+            position: lanes(|g| g.position),
+            velocity: lanes(|g| g.velocity),
+            attitude: lanes(|g| g.attitude),
+            body_rates: lanes(|g| g.body_rates),
+            key: std::array::from_fn(|i| noises[i].key),
+            pair: noises[0].pair,
+        }
+    }
+}
+
+/// Eight flights' Gaussian sensors measuring in lanes; their streams' positions are written
+/// back when the batch ends.
+struct GaussianBatch<'a> {
+    lanes: GaussianNoise<Lanes>,
+    noises: [&'a mut GaussianNoise; LANE_COUNT],
+}
+
+impl LaneSensor for GaussianBatch<'_> {
+    fn measure(&mut self, t: f64, truth: &State<Lanes>) -> Measurement<Lanes> {
+        let lanes = &mut self.lanes;
+        Lanes::out_of_line(
+            #[inline(always)]
+            || lanes.measure(t, truth),
+        )
+    }
+}
+
+impl Drop for GaussianBatch<'_> {
+    fn drop(&mut self) {
+        for noise in &mut self.noises {
+            noise.pair = self.lanes.pair;
+        }
+    }
+}
+
+/// Whether the sensors are all at the same point of their streams (as a batch's are).
+fn aligned<'a>(mut noises: impl Iterator<Item = &'a GaussianNoise>) -> bool {
+    let first = noises.next().map(|g| g.pair);
+    noises.all(|g| Some(g.pair) == first)
+}
+
+/// The lane form of eight Gaussian sensors at the same point of their streams.
+fn gaussian_batch<'a>(noises: [&'a mut GaussianNoise; LANE_COUNT]) -> Box<dyn LaneSensor + 'a> {
+    Box::new(GaussianBatch {
+        lanes: GaussianNoise::gather(&noises),
+        noises,
+    })
 }
 
 /// The paper's percentage sensor noise (see the module documentation for what it is a
@@ -233,10 +345,7 @@ impl PaperNoise {
         };
         Ok(PaperNoise {
             percent,
-            noise: GaussianNoise {
-                sigmas,
-                rng: ChaCha8Rng::seed_from_u64(seed),
-            },
+            noise: GaussianNoise::new(sigmas, seed),
         })
     }
 
@@ -247,7 +356,7 @@ impl PaperNoise {
 
     /// The resulting standard deviations.
     pub fn sigmas(&self) -> NoiseSigmas {
-        self.noise.sigmas
+        self.noise.sigmas()
     }
 }
 
@@ -255,6 +364,32 @@ impl Sensor for PaperNoise {
     fn measure(&mut self, t: f64, truth: &State) -> Measurement {
         self.noise.measure(t, truth)
     }
+    fn lanes<'a>(
+        batch: &'a mut [Self; LANE_COUNT],
+    ) -> Result<Box<dyn LaneSensor + 'a>, &'a mut [Self; LANE_COUNT]> {
+        if !aligned(batch.iter().map(|s| &s.noise)) {
+            return Err(batch);
+        }
+        Ok(paper_noise_lanes(batch.each_mut()))
+    }
+}
+
+impl PaperNoise {
+    /// The position in its random stream: sensors measure in lanes only when all eight are at
+    /// the same one ([`paper_noise_lanes`]).
+    pub fn stream_position(&self) -> u64 {
+        self.noise.pair
+    }
+}
+
+/// Eight paper-noise sensors measuring in lanes, for holders of them that are not an array of
+/// `PaperNoise` (an enum of sensors). Every one must be at the same
+/// [`PaperNoise::stream_position`], or the lanes draw other samples than the sensors would.
+pub fn paper_noise_lanes<'a>(
+    sensors: [&'a mut PaperNoise; LANE_COUNT],
+) -> Box<dyn LaneSensor + 'a> {
+    debug_assert!(aligned(sensors.iter().map(|s| &s.noise)));
+    gaussian_batch(sensors.map(|s| &mut s.noise))
 }
 
 /// Motion-capture-like Gaussian noise (see the module documentation).
@@ -277,31 +412,33 @@ impl MotionCapture {
     pub fn new(sigmas: NoiseSigmas, seed: u64) -> Result<Self, SimError> {
         sigmas.validate("motion-capture noise")?;
         Ok(MotionCapture {
-            noise: GaussianNoise {
-                sigmas,
-                rng: ChaCha8Rng::seed_from_u64(seed),
-            },
+            noise: GaussianNoise::new(sigmas, seed),
         })
     }
 
     /// Motion capture with the [`MotionCapture::LAB`] standard deviations.
     pub fn lab(seed: u64) -> Self {
         MotionCapture {
-            noise: GaussianNoise {
-                sigmas: MotionCapture::LAB,
-                rng: ChaCha8Rng::seed_from_u64(seed),
-            },
+            noise: GaussianNoise::new(MotionCapture::LAB, seed),
         }
     }
 
     /// The standard deviations in use.
     pub fn sigmas(&self) -> NoiseSigmas {
-        self.noise.sigmas
+        self.noise.sigmas()
     }
 }
 
 impl Sensor for MotionCapture {
     fn measure(&mut self, t: f64, truth: &State) -> Measurement {
         self.noise.measure(t, truth)
+    }
+    fn lanes<'a>(
+        batch: &'a mut [Self; LANE_COUNT],
+    ) -> Result<Box<dyn LaneSensor + 'a>, &'a mut [Self; LANE_COUNT]> {
+        if !aligned(batch.iter().map(|s| &s.noise)) {
+            return Err(batch);
+        }
+        Ok(gaussian_batch(batch.each_mut().map(|s| &mut s.noise)))
     }
 }

@@ -6,7 +6,7 @@ use sim::control::{Controller, FuzzyCascade, PaperFuzzyCascade, PidCascade};
 use sim::environment::{
     ConstantForce, ConstantWind, Dryden, NoWind, PaperForce, PaperForceProfile,
 };
-use sim::lanes::{Lanes, LANE_COUNT};
+use sim::lanes::{LaneLevel, Lanes, LANE_COUNT};
 use sim::mission::{fly, fly_batch, Failure, Flight, MissionConfig};
 use sim::path::StraightLine;
 use sim::sensor::{MotionCapture, NoiseSigmas, PaperNoise, Perfect};
@@ -187,4 +187,94 @@ fn paper_fuzzy_batch_equals_single_flights() {
         "{:?}",
         single[0].metrics
     );
+}
+
+/// Flies the same eight flights alone and in a batch, with disturbances and sensors of one
+/// kind each, so that the batch uses their lane forms; `make` builds lane `i`'s pair.
+fn lane_forms_agree<D, S>(make: impl Fn(usize) -> (D, S))
+where
+    D: Disturbance,
+    S: Sensor,
+{
+    let vehicle = Vehicle::paper();
+    let config = MissionConfig {
+        record_every: Some(0.05),
+        ..MissionConfig::default()
+    };
+    let plans = plans();
+    let single: Vec<Flight> = (0..LANE_COUNT)
+        .map(|i| {
+            let (mut d, mut s) = make(i);
+            let mut c = FuzzyCascade::fuzzy(&vehicle).unwrap();
+            fly(&vehicle, &plans[i], &mut c, &mut d, &mut s, &config).unwrap()
+        })
+        .collect();
+    let levels = [LaneLevel::Avx512, LaneLevel::Avx2, LaneLevel::Baseline];
+    for level in levels.into_iter().filter(|l| l.is_supported()) {
+        LaneLevel::select(level).unwrap();
+        let parts: Vec<(D, S)> = (0..LANE_COUNT).map(&make).collect();
+        let (ds, ss): (Vec<D>, Vec<S>) = parts.into_iter().unzip();
+        let mut ds: [D; LANE_COUNT] = ds.try_into().ok().unwrap();
+        let mut ss: [S; LANE_COUNT] = ss.try_into().ok().unwrap();
+        let mut c = FuzzyCascade::<Lanes>::fuzzy(&vehicle).unwrap();
+        let batch = fly_batch(&vehicle, &plans, &mut c, &mut ds, &mut ss, &config).unwrap();
+        assert_same(&single, &batch);
+    }
+    LaneLevel::select(LaneLevel::detect()).unwrap();
+}
+
+#[test]
+fn paper_forces_and_noisy_sensors_in_lanes_equal_single_flights() {
+    // Each lane its own force, seed and noise level (the profile's onset differs too, so the
+    // lanes' ramps end at different times).
+    lane_forms_agree(|i| {
+        let profile = PaperForceProfile {
+            onset: 0.5 + 0.1 * i as f64,
+            ..PaperForceProfile::default()
+        };
+        (
+            PaperForce::new(5.0 + 10.0 * i as f64, profile, 40 + i as u64).unwrap(),
+            PaperNoise::new(0.5 * i as f64, 90 + i as u64).unwrap(),
+        )
+    });
+    lane_forms_agree(|i| {
+        (
+            PaperForce::new(30.0, PaperForceProfile::steady(), i as u64).unwrap(),
+            MotionCapture::lab(7 + i as u64),
+        )
+    });
+}
+
+#[test]
+fn a_batch_leaves_its_lane_forms_where_single_flights_leave_them() {
+    // After a batch, each force and sensor continues its stream where flying alone would have
+    // left it: a second flight with the same objects gives the same result both ways. (The
+    // flights last equally long: a lane that ends early goes on drawing until the batch ends.)
+    let vehicle = Vehicle::paper();
+    let config = MissionConfig::default();
+    let plans: [StraightLine; LANE_COUNT] = std::array::from_fn(|i| {
+        let heading = i as f64;
+        let start = Vector3::new(0.0, 0.0, 10.0);
+        let goal = start + Vector3::new(3.0 * heading.cos(), 3.0 * heading.sin(), 0.0);
+        StraightLine::minimum_jerk(start, goal, 1.5, 2.0)
+    });
+    let make = |i: usize| {
+        (
+            PaperForce::new(20.0, PaperForceProfile::default(), i as u64).unwrap(),
+            PaperNoise::new(2.0, 50 + i as u64).unwrap(),
+        )
+    };
+    let mut singles = Vec::new();
+    for (i, plan) in plans.iter().enumerate() {
+        let (mut d, mut s) = make(i);
+        let mut c = FuzzyCascade::fuzzy(&vehicle).unwrap();
+        fly(&vehicle, plan, &mut c, &mut d, &mut s, &config).unwrap();
+        singles.push(fly(&vehicle, plan, &mut c, &mut d, &mut s, &config).unwrap());
+    }
+    let mut ds: [PaperForce; LANE_COUNT] = std::array::from_fn(|i| make(i).0);
+    let mut ss: [PaperNoise; LANE_COUNT] = std::array::from_fn(|i| make(i).1);
+    let mut c = FuzzyCascade::<Lanes>::fuzzy(&vehicle).unwrap();
+    fly_batch(&vehicle, &plans, &mut c, &mut ds, &mut ss, &config).unwrap();
+    let second = fly_batch(&vehicle, &plans, &mut c, &mut ds, &mut ss, &config).unwrap();
+    assert_same(&singles, &second);
 }

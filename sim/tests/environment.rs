@@ -198,18 +198,31 @@ fn paper_force_has_the_tables_magnitude_horizontal_and_smooth_onset() {
 fn the_turned_force_direction_stays_on_the_heading() {
     // The direction is turned step by step, not recomputed: over 600 s of 1 ms steps it must
     // still point along psi0 + wander and keep the force's magnitude.
-    let mut f = PaperForce::new(30.0, PaperForceProfile::default(), 5).unwrap();
     let mut worst = 0.0f64;
-    for k in 0..600_000 {
-        let force = f.environment(k as f64 * 1e-3, &hover()).external_force;
-        if k % 1000 == 999 {
-            let (sin, cos) = f.heading().sin_cos();
-            let along = force.x * cos + force.y * sin;
-            let across = force.y * cos - force.x * sin;
-            worst = worst.max((across / along).abs());
+    let mut magnitude = 0.0f64;
+    for seed in 1..=4 {
+        // No gusts and no onset, so that the magnitude must stay 30 N.
+        let profile = PaperForceProfile {
+            gust_fraction: 0.0,
+            onset: 0.0,
+            ..PaperForceProfile::default()
+        };
+        let mut f = PaperForce::new(30.0, profile, seed).unwrap();
+        for k in 0..600_000 {
+            let force = f.environment(k as f64 * 1e-3, &hover()).external_force;
+            if k % 1000 == 999 {
+                let (sin, cos) = f.heading().sin_cos();
+                let along = force.x * cos + force.y * sin;
+                let across = force.y * cos - force.x * sin;
+                worst = worst.max((across / along).abs());
+                magnitude = magnitude.max((force.norm() / 30.0 - 1.0).abs());
+            }
         }
     }
-    assert!(worst < 1e-12, "the direction drifted by {worst} rad");
+    // Measured: 1.4e-12 rad and 2.2e-16 at worst over these four seeds (a rounding of each
+    // rotated component per step, 600,000 steps).
+    assert!(worst < 3e-12, "the direction drifted by {worst} rad");
+    assert!(magnitude < 1e-14, "the magnitude drifted by {magnitude}");
 }
 
 #[test]

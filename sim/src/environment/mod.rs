@@ -67,6 +67,27 @@ pub trait Disturbance {
     fn steady(&self) -> Option<Environment> {
         None
     }
+
+    /// Eight of these (a batch's flights) stepped together in SIMD lanes, when this kind of
+    /// disturbance can be: the batch then asks the lane form once a step instead of each flight
+    /// in turn, and the lanes' states are written back into `batch` when it is dropped. Lane
+    /// `i` must give exactly what `batch[i]` would. The default, and a batch that cannot (for
+    /// example flights at different points of their streams), hands `batch` back.
+    #[allow(clippy::type_complexity)]
+    fn lanes<'a>(
+        batch: &'a mut [Self; LANE_COUNT],
+    ) -> Result<Box<dyn LaneDisturbance + 'a>, &'a mut [Self; LANE_COUNT]>
+    where
+        Self: Sized,
+    {
+        Err(batch)
+    }
+}
+
+/// Eight flights' disturbances in lanes ([`Disturbance::lanes`]).
+pub trait LaneDisturbance {
+    /// Every lane's environment for the step starting at `t`.
+    fn environment(&mut self, t: f64, state: &State<Lanes>) -> Environment<Lanes>;
 }
 
 impl<D: Disturbance + ?Sized> Disturbance for Box<D> {

@@ -13,20 +13,25 @@
 //!
 //! Both random processes use the exact discrete update x' = a x + sigma sqrt(1 - a^2) n,
 //! a = exp(-dt / tau), and start from their stationary distribution. A flight steps at one
-//! fixed dt, so the coefficients are computed once per step length, not per step (`exp` and
-//! `sqrt` were a third of the force's cost), and the force's direction is turned by each
-//! step's small change of heading (a rotation by a short series, exact to rounding) rather
-//! than recomputed with `sin` and `cos`; over 600 s of 1 ms steps the two agree within 1e-12 rad.
+//! fixed dt, so the coefficients are computed once per step length, not per step, and the
+//! force's direction is turned by each step's small change of heading rather than recomputed
+//! from the heading; over 600 s of 1 ms steps the two agree within 3e-12 rad (1.4e-12 measured
+//! on four seeds).
+//!
+//! The normal samples come from a counter-based stream ([`crate::random`]), and every step is
+//! straight-line arithmetic generic over the scalar: eight flights' forces are computed in
+//! SIMD lanes by one [`PaperForce<Lanes>`] (what `sim::mission::fly_batch` uses when all eight
+//! disturbances are paper forces), each lane bit-identical to its flight's own [`PaperForce`].
 
-use std::f64::consts::PI;
+use std::f64::consts::TAU;
 
 use nalgebra::Vector3;
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, StandardNormal};
 
-use super::{Disturbance, Environment};
+use super::{Disturbance, Environment, LaneDisturbance};
 use crate::error::SimError;
+use crate::lane_math::{sin_cos, sin_cos_turns};
+use crate::lanes::{Gather, Lanes, Real, LANE_COUNT};
+use crate::random;
 use crate::state::State;
 
 /// Shape of the paper force in time (see the module documentation).
@@ -69,63 +74,45 @@ impl PaperForceProfile {
     }
 }
 
-/// The paper's time-varying wind force, seeded.
+/// The paper's time-varying wind force, seeded. `T` is `f64` for one flight or [`Lanes`] for
+/// eight ([`PaperForce::gather`]).
 #[derive(Clone, Debug)]
-pub struct PaperForce {
-    newtons: f64,
-    profile: PaperForceProfile,
-    heading0: f64,
-    gust: f64,
-    heading_wander: f64,
+pub struct PaperForce<T: Real = f64> {
+    newtons: T,
+    /// The profile, lane by lane.
+    onset: T,
+    gust_fraction: T,
+    gust_time_constant: T,
+    heading_sigma: T,
+    heading_time_constant: T,
+    /// The largest onset of all lanes: past it every ramp is 1.
+    latest_onset: f64,
+    heading0: T,
+    gust: T,
+    heading_wander: T,
     /// cos and sin of the heading psi0 + wander.
-    direction: (f64, f64),
+    direction: (T, T),
     /// The update's coefficients for the last step length.
-    coefficients: Option<StepCoefficients>,
+    coefficients: Option<StepCoefficients<T>>,
     last_time: Option<f64>,
-    rng: ChaCha8Rng,
+    key: T::Keys,
+    /// The next normal pair's index in the stream.
+    pair: u64,
 }
 
 /// The exact discrete updates' coefficients for one step length.
 #[derive(Clone, Copy, Debug)]
-struct StepCoefficients {
+struct StepCoefficients<T> {
     dt: f64,
-    gust_decay: f64,
-    gust_kick: f64,
-    heading_decay: f64,
-    heading_kick: f64,
+    gust_decay: T,
+    gust_kick: T,
+    heading_decay: T,
+    heading_kick: T,
 }
 
-impl StepCoefficients {
-    fn new(dt: f64, p: &PaperForceProfile) -> Self {
-        let a = (-dt / p.gust_time_constant).exp();
-        let b = (-dt / p.heading_time_constant).exp();
-        StepCoefficients {
-            dt,
-            gust_decay: a,
-            gust_kick: p.gust_fraction * (1.0 - a * a).sqrt(),
-            heading_decay: b,
-            heading_kick: p.heading_sigma * (1.0 - b * b).sqrt(),
-        }
-    }
-}
-
-/// `(cos psi, sin psi)` turned by `delta` rad.
-fn turn((c, s): (f64, f64), delta: f64) -> (f64, f64) {
-    let (sin, cos) = if delta.abs() < 1e-2 {
-        // Taylor series to the eighth power: below 1e-2 rad the first term left out is under
-        // 3e-21, far below an ulp of 1.
-        let d2 = delta * delta;
-        let cos = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
-        let sin = delta * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
-        (sin, cos)
-    } else {
-        delta.sin_cos()
-    };
-    let (c, s) = (c * cos - s * sin, s * cos + c * sin);
-    // One Newton step back to unit length: rounding must not grow the force over a flight.
-    let scale = 1.5 - 0.5 * (c * c + s * s);
-    (c * scale, s * scale)
-}
+/// Pair 0 of a force's stream is its heading psi0 (first value) and pair 1 the two processes'
+/// starting values; steps draw from pair 2 on.
+const FIRST_STEP_PAIR: u64 = 2;
 
 impl PaperForce {
     /// A force of mean magnitude `newtons` (N, >= 0) with time profile `profile`, seeded by `seed`.
@@ -159,21 +146,28 @@ impl PaperForce {
             profile.heading_time_constant,
             true,
         )?;
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let heading0 = rng.random_range(0.0..2.0 * PI);
-        let gust = profile.gust_fraction * normal(&mut rng);
-        let heading_wander = profile.heading_sigma * normal(&mut rng);
+        let key = random::key(seed);
+        let heading0 = TAU * random::uniform(key, 0);
+        let (gust, wander): (f64, f64) = random::normal_pair(&key, 1);
+        let gust = profile.gust_fraction * gust;
+        let heading_wander = profile.heading_sigma * wander;
         let (sin, cos) = (heading0 + heading_wander).sin_cos();
         Ok(PaperForce {
             newtons,
-            profile,
+            onset: profile.onset,
+            gust_fraction: profile.gust_fraction,
+            gust_time_constant: profile.gust_time_constant,
+            heading_sigma: profile.heading_sigma,
+            heading_time_constant: profile.heading_time_constant,
+            latest_onset: profile.onset,
             heading0,
             gust,
             heading_wander,
             direction: (cos, sin),
             coefficients: None,
             last_time: None,
-            rng,
+            key,
+            pair: FIRST_STEP_PAIR,
         })
     }
 
@@ -187,61 +181,83 @@ impl PaperForce {
         self.newtons
     }
 
-    /// The force at time `t` with the current gust and heading state, world frame, N.
-    pub fn force_at(&self, t: f64) -> Vector3<f64> {
-        let onset = self.profile.onset;
-        let ramp = if t >= onset {
-            1.0
-        } else if t <= 0.0 {
-            0.0
-        } else {
-            0.5 * (1.0 - (PI * t / onset).cos())
-        };
-        let magnitude = self.newtons * ramp * (1.0 + self.gust).clamp(0.0, 2.0);
-        let (cos, sin) = self.direction;
-        Vector3::new(magnitude * cos, magnitude * sin, 0.0)
-    }
-
     /// The current heading psi0 + wander, rad.
     pub fn heading(&self) -> f64 {
         self.heading0 + self.heading_wander
     }
+}
+
+/// `(cos psi, sin psi)` turned by `delta` rad.
+#[inline(always)]
+fn turn<T: Real>((c, s): (T, T), delta: T) -> (T, T) {
+    let (sin, cos) = sin_cos(delta);
+    let (c, s) = (c * cos - s * sin, s * cos + c * sin);
+    // One Newton step back to unit length: rounding must not grow the force over a flight.
+    let scale = T::all(1.5) - T::all(0.5) * (c * c + s * s);
+    (c * scale, s * scale)
+}
+
+impl<T: Real> PaperForce<T> {
+    /// The force at time `t` with the current gust and heading state, world frame, N.
+    #[inline(always)]
+    pub fn force_at(&self, t: f64) -> Vector3<T> {
+        let ramp = if t >= self.latest_onset {
+            T::one()
+        } else {
+            // 0.5 (1 - cos(pi r)) with r = t / onset in [0, 1]; an onset of 0 is a step at 0.
+            let r = (T::all(t) / self.onset)
+                .simd_max(T::zero())
+                .simd_min(T::one());
+            let (_, cos) = sin_cos_turns(r * T::all(0.5));
+            let ramp = T::all(0.5) * (T::one() - cos);
+            let instant = self.onset.simd_eq(T::zero());
+            T::all(if t >= 0.0 { 1.0 } else { 0.0 }).select(instant, ramp)
+        };
+        let gust = (T::one() + self.gust)
+            .simd_max(T::zero())
+            .simd_min(T::all(2.0));
+        let magnitude = self.newtons * ramp * gust;
+        let (cos, sin) = self.direction;
+        Vector3::new(magnitude * cos, magnitude * sin, T::zero())
+    }
 
     /// Advances the gust and heading processes by `dt` seconds (exact discrete update).
+    #[inline(always)]
     pub fn advance(&mut self, dt: f64) {
         // Steps of one flight differ in their last bits (t - last); within 1e-9 they share
         // coefficients.
         let k = match self.coefficients {
             Some(k) if (dt - k.dt).abs() <= 1e-9 * k.dt => k,
             _ => {
-                let k = StepCoefficients::new(dt, &self.profile);
+                let k = self.coefficients_for(dt);
                 self.coefficients = Some(k);
                 k
             }
         };
-        self.gust = k.gust_decay * self.gust + k.gust_kick * normal(&mut self.rng);
-        let wander = k.heading_decay * self.heading_wander + k.heading_kick * normal(&mut self.rng);
+        let (n_gust, n_heading) = random::normal_pair::<T>(&self.key, self.pair);
+        self.pair += 1;
+        self.gust = k.gust_decay * self.gust + k.gust_kick * n_gust;
+        let wander = k.heading_decay * self.heading_wander + k.heading_kick * n_heading;
         self.direction = turn(self.direction, wander - self.heading_wander);
         self.heading_wander = wander;
     }
-}
 
-fn normal(rng: &mut ChaCha8Rng) -> f64 {
-    StandardNormal.sample(rng)
-}
-
-impl Disturbance for PaperForce {
-    fn environment(&mut self, t: f64, _state: &State) -> Environment {
-        self.at(t)
+    #[cold]
+    fn coefficients_for(&self, dt: f64) -> StepCoefficients<T> {
+        let a = (T::all(-dt) / self.gust_time_constant).simd_exp();
+        let b = (T::all(-dt) / self.heading_time_constant).simd_exp();
+        StepCoefficients {
+            dt,
+            gust_decay: a,
+            gust_kick: self.gust_fraction * (T::one() - a * a).simd_sqrt(),
+            heading_decay: b,
+            heading_kick: self.heading_sigma * (T::one() - b * b).simd_sqrt(),
+        }
     }
-    fn environment_lazy(&mut self, t: f64, _state: &dyn Fn() -> State) -> Environment {
-        self.at(t)
-    }
-}
 
-impl PaperForce {
     /// The force for the step starting at `t` (it does not depend on the state).
-    fn at(&mut self, t: f64) -> Environment {
+    #[inline(always)]
+    fn at(&mut self, t: f64) -> Environment<T> {
         match self.last_time {
             Some(last) if t > last => {
                 self.advance(t - last);
@@ -254,5 +270,90 @@ impl PaperForce {
             wind: Vector3::zeros(),
             external_force: self.force_at(t),
         }
+    }
+}
+
+impl PaperForce<Lanes> {
+    /// Eight forces in lanes, force `i` in lane `i`. They must have been stepped alike (all
+    /// new, or all through the same times), as the flights of one batch are.
+    pub fn gather(forces: &[PaperForce; LANE_COUNT]) -> Self {
+        let lanes =
+            |f: fn(&PaperForce) -> f64| Lanes::gather(&std::array::from_fn(|i| f(&forces[i])));
+        let first = &forces[0];
+        PaperForce {
+            newtons: lanes(|f| f.newtons),
+            onset: lanes(|f| f.onset),
+            gust_fraction: lanes(|f| f.gust_fraction),
+            gust_time_constant: lanes(|f| f.gust_time_constant),
+            heading_sigma: lanes(|f| f.heading_sigma),
+            heading_time_constant: lanes(|f| f.heading_time_constant),
+            latest_onset: forces.iter().map(|f| f.latest_onset).fold(0.0, f64::max),
+            heading0: lanes(|f| f.heading0),
+            gust: lanes(|f| f.gust),
+            heading_wander: lanes(|f| f.heading_wander),
+            direction: (lanes(|f| f.direction.0), lanes(|f| f.direction.1)),
+            // Recomputed at the next step: the lanes' coefficients are each lane's own.
+            coefficients: None,
+            last_time: first.last_time,
+            key: std::array::from_fn(|i| forces[i].key),
+            pair: first.pair,
+        }
+    }
+
+    /// Writes lane `i`'s state back into `forces[i]`.
+    pub fn scatter(&self, forces: &mut [PaperForce; LANE_COUNT]) {
+        for (i, f) in forces.iter_mut().enumerate() {
+            f.gust = self.gust.lane(i);
+            f.heading_wander = self.heading_wander.lane(i);
+            f.direction = (self.direction.0.lane(i), self.direction.1.lane(i));
+            f.last_time = self.last_time;
+            f.pair = self.pair;
+            f.coefficients = None;
+        }
+    }
+}
+
+/// Eight flights' paper forces stepped in lanes, written back when the batch ends.
+struct PaperForceBatch<'a> {
+    lanes: PaperForce<Lanes>,
+    forces: &'a mut [PaperForce; LANE_COUNT],
+}
+
+impl LaneDisturbance for PaperForceBatch<'_> {
+    fn environment(&mut self, t: f64, _state: &State<Lanes>) -> Environment<Lanes> {
+        let lanes = &mut self.lanes;
+        Lanes::out_of_line(
+            #[inline(always)]
+            || lanes.at(t),
+        )
+    }
+}
+
+impl Drop for PaperForceBatch<'_> {
+    fn drop(&mut self) {
+        self.lanes.scatter(self.forces);
+    }
+}
+
+impl Disturbance for PaperForce {
+    fn environment(&mut self, t: f64, _state: &State) -> Environment {
+        self.at(t)
+    }
+    fn environment_lazy(&mut self, t: f64, _state: &dyn Fn() -> State) -> Environment {
+        self.at(t)
+    }
+    fn lanes<'a>(
+        batch: &'a mut [Self; LANE_COUNT],
+    ) -> Result<Box<dyn LaneDisturbance + 'a>, &'a mut [Self; LANE_COUNT]> {
+        let aligned = batch
+            .iter()
+            .all(|f| f.last_time == batch[0].last_time && f.pair == batch[0].pair);
+        if !aligned {
+            return Err(batch);
+        }
+        Ok(Box::new(PaperForceBatch {
+            lanes: PaperForce::gather(batch),
+            forces: batch,
+        }))
     }
 }

@@ -18,10 +18,11 @@ use super::{
     fly_run, run_rows, AnyController, ExperimentError, MissionDraw, RowStats, RunJob, RunSetup,
 };
 use crate::environment::{PaperForce, PaperForceProfile};
+use crate::lanes::LANE_COUNT;
 use crate::mission::Flight;
 use crate::mission::MissionConfig;
 use crate::path::StraightLine;
-use crate::sensor::{PaperNoise, Perfect, Sensor};
+use crate::sensor::{paper_noise_lanes, LaneSensor, PaperNoise, Perfect, Sensor};
 use crate::{Measurement, SimError, State, Vehicle};
 
 /// Start-goal distance of every run, m.
@@ -123,6 +124,30 @@ impl Sensor for PaperSensor {
             PaperSensor::Noise(s) => s.measure(t, truth),
         }
     }
+    fn exact(&self) -> bool {
+        matches!(self, PaperSensor::Perfect(_))
+    }
+    fn lanes<'a>(
+        batch: &'a mut [Self; LANE_COUNT],
+    ) -> Result<Box<dyn LaneSensor + 'a>, &'a mut [Self; LANE_COUNT]> {
+        let position = |s: &PaperSensor| match s {
+            PaperSensor::Noise(n) => Some(n.stream_position()),
+            PaperSensor::Perfect(_) => None,
+        };
+        let first = position(&batch[0]);
+        if first.is_none() || batch.iter().any(|s| position(s) != first) {
+            return Err(batch);
+        }
+        use PaperSensor::Noise as N;
+        match *batch {
+            [N(ref mut a), N(ref mut b), N(ref mut c), N(ref mut d), N(ref mut e), N(ref mut f), N(ref mut g), N(ref mut h)] => {
+                Ok(paper_noise_lanes(
+                    [a, b, c, d, e, f, g, h].map(|n| &mut **n),
+                ))
+            }
+            _ => Err(batch),
+        }
+    }
 }
 
 /// One row of a reproduced table.
@@ -157,6 +182,8 @@ pub struct PaperResult {
     pub draw: MissionDraw,
     /// The rows.
     pub rows: Vec<PaperRow>,
+    /// Simulated seconds flown, all runs of all controllers (each flight to its own end).
+    pub simulated_seconds: f64,
 }
 
 /// The disturbance and sensor of one run of `table`'s row `row`, drawn from the run's stream.
@@ -230,6 +257,12 @@ pub fn run_paper_table(
         |row, rng: &mut ChaCha8Rng| paper_run_setup(table, row, rng),
     )?;
     let names: Vec<&'static str> = controllers.iter().map(|c| c.kind().name()).collect();
+    let simulated_seconds = results
+        .iter()
+        .flatten()
+        .flatten()
+        .map(|r| r.metrics.flight_time)
+        .sum();
     let rows = settings
         .iter()
         .zip(results)
@@ -256,5 +289,6 @@ pub fn run_paper_table(
         controllers: names,
         draw,
         rows,
+        simulated_seconds,
     })
 }

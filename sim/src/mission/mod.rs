@@ -21,7 +21,7 @@ mod run;
 use nalgebra::Vector4;
 
 use crate::control::{Controller, Reference};
-use crate::lanes::{Lanes, LANE_COUNT};
+use crate::lanes::{LaneLevel, Lanes, LANE_COUNT};
 use crate::limits::{self, OutOfRange};
 use crate::path::StraightLine;
 use crate::{Disturbance, Environment, Sensor, State, Vehicle};
@@ -230,9 +230,10 @@ where
 /// Flies [`LANE_COUNT`] missions at once, flight `i` with `plans[i]`, `disturbances[i]` and
 /// `sensors[i]`, stepped together in SIMD lanes by a batch controller (for example
 /// `FuzzyCascade::<Lanes>::fuzzy`). Each flight's result is bit-identical to flying it alone
-/// with [`fly`]; a flight that fails or ends early waits, frozen, for the others.
+/// with [`fly`]; a flight that fails or ends early waits, frozen, for the others (its
+/// disturbance and sensor are still asked, so they end where the longest flight ends).
 ///
-/// The loop runs compiled for AVX-512 or AVX2 when the CPU has them (the lanes then fill one
+/// The loop runs compiled for AVX-512 or AVX2 when the CPU has them ([`LaneLevel::selected`]) (the lanes then fill one
 /// or two vector registers); Rust neither fuses nor reorders floating-point operations, so the
 /// results are the same bits on every path.
 pub fn fly_batch<C, D, S>(
@@ -249,18 +250,15 @@ where
     S: Sensor,
 {
     let mut fleet = run::Batch::new(plans, disturbances, sensors);
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU supports AVX-512F, checked just above.
-            return unsafe { fly_batch_avx512(vehicle, &mut fleet, controller, config) };
-        }
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { fly_batch_avx2(vehicle, &mut fleet, controller, config) };
-        }
+    match LaneLevel::selected() {
+        // SAFETY: `selected` only returns levels the CPU supports.
+        #[cfg(target_arch = "x86_64")]
+        LaneLevel::Avx512 => unsafe { fly_batch_avx512(vehicle, &mut fleet, controller, config) },
+        // SAFETY: as above.
+        #[cfg(target_arch = "x86_64")]
+        LaneLevel::Avx2 => unsafe { fly_batch_avx2(vehicle, &mut fleet, controller, config) },
+        _ => run::fly_lanes(vehicle, &mut fleet, controller, config),
     }
-    run::fly_lanes(vehicle, &mut fleet, controller, config)
 }
 
 /// Defines the batch loop compiled for one instruction set. Not `lanes::on_widest`: through a

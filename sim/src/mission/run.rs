@@ -9,9 +9,11 @@ use simba::simd::SimdBool;
 
 use super::{Failure, Flight, Metrics, MissionConfig, MissionError, Sample};
 use crate::control::{Controller, Reference};
+use crate::environment::LaneDisturbance;
 use crate::integrate::Stepper;
 use crate::lanes::{from_lanes, state_lane, vector_from_lanes, Gather, Lanes, Real, LANE_COUNT};
 use crate::path::{Lines, StraightLine};
+use crate::sensor::LaneSensor;
 use crate::{Disturbance, Environment, Measurement, RotorCommand, Sensor, State, Vehicle};
 
 /// The per-flight parts of a mission: plans, disturbances and sensors, one per lane.
@@ -52,12 +54,30 @@ impl<D: Disturbance + ?Sized, S: Sensor + ?Sized> Fleet<f64> for Single<'_, D, S
 pub(super) struct Batch<'a, D, S> {
     pub plans: &'a [StraightLine; LANE_COUNT],
     pub lines: Lines<Lanes>,
-    pub disturbances: &'a mut [D; LANE_COUNT],
-    pub sensors: &'a mut [S; LANE_COUNT],
-    /// Every lane's environment, gathered once, when every disturbance is steady.
-    pub steady: Option<Environment<Lanes>>,
-    /// Whether every sensor is exact (asked once: it is a property of the sensor).
-    pub exact: bool,
+    disturbances: Disturbances<'a, D>,
+    sensors: Sensors<'a, S>,
+}
+
+/// Where a batch's environment comes from, cheapest first. (One per batch: the steady variant's
+/// size costs nothing, and boxing it would cost a load a step.)
+#[allow(clippy::large_enum_variant)]
+enum Disturbances<'a, D> {
+    /// Every lane's environment, gathered once: every disturbance is steady.
+    Steady(Environment<Lanes>),
+    /// The disturbances' own lane form ([`Disturbance::lanes`]).
+    Lanes(Box<dyn LaneDisturbance + 'a>),
+    /// Each flight's disturbance asked in turn.
+    Each(&'a mut [D; LANE_COUNT]),
+}
+
+/// Where a batch's measurements come from, cheapest first.
+enum Sensors<'a, S> {
+    /// Every sensor is exact: the measurement is the state.
+    Exact,
+    /// The sensors' own lane form ([`Sensor::lanes`]).
+    Lanes(Box<dyn LaneSensor + 'a>),
+    /// Each flight's sensor asked in turn.
+    Each(&'a mut [S; LANE_COUNT]),
 }
 
 impl<'a, D: Disturbance, S: Sensor> Batch<'a, D, S> {
@@ -68,11 +88,24 @@ impl<'a, D: Disturbance, S: Sensor> Batch<'a, D, S> {
         sensors: &'a mut [S; LANE_COUNT],
     ) -> Self {
         let steady: Option<Vec<Environment>> = disturbances.iter().map(|d| d.steady()).collect();
+        let disturbances = match steady {
+            Some(e) => Disturbances::Steady(Environment::gather(&std::array::from_fn(|i| e[i]))),
+            None => match D::lanes(disturbances) {
+                Ok(lanes) => Disturbances::Lanes(lanes),
+                Err(each) => Disturbances::Each(each),
+            },
+        };
+        let sensors = if sensors.iter().all(|s| s.exact()) {
+            Sensors::Exact
+        } else {
+            match S::lanes(sensors) {
+                Ok(lanes) => Sensors::Lanes(lanes),
+                Err(each) => Sensors::Each(each),
+            }
+        };
         Batch {
             plans,
             lines: Lines::of(|i| plans[i]),
-            steady: steady.map(|e| Environment::gather(&std::array::from_fn(|i| e[i]))),
-            exact: sensors.iter().all(|s| s.exact()),
             disturbances,
             sensors,
         }
@@ -89,27 +122,29 @@ impl<D: Disturbance, S: Sensor> Fleet<Lanes> for Batch<'_, D, S> {
     }
     #[inline(always)]
     fn environment(&mut self, t: f64, state: &State<Lanes>) -> Environment<Lanes> {
-        if let Some(steady) = self.steady {
-            return steady;
+        match &mut self.disturbances {
+            Disturbances::Steady(steady) => *steady,
+            Disturbances::Lanes(lanes) => lanes.environment(t, state),
+            Disturbances::Each(each) => Environment::gather(&std::array::from_fn(|i| {
+                each[i].environment_lazy(t, &|| state.lane(i))
+            })),
         }
-        Environment::gather(&std::array::from_fn(|i| {
-            self.disturbances[i].environment_lazy(t, &|| state.lane(i))
-        }))
     }
     #[inline(always)]
     fn measure(&mut self, t: f64, state: &State<Lanes>) -> Measurement<Lanes> {
-        if self.exact {
-            return Measurement {
+        match &mut self.sensors {
+            Sensors::Exact => Measurement {
                 t,
                 position: state.position,
                 velocity: state.velocity,
                 attitude: state.attitude,
                 body_rates: state.body_rates,
-            };
+            },
+            Sensors::Lanes(lanes) => lanes.measure(t, state),
+            Sensors::Each(each) => {
+                Measurement::gather(&std::array::from_fn(|i| each[i].measure(t, &state.lane(i))))
+            }
         }
-        Measurement::gather(&std::array::from_fn(|i| {
-            self.sensors[i].measure(t, &state.lane(i))
-        }))
     }
 }
 

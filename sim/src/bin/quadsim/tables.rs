@@ -208,7 +208,12 @@ pub fn paper(args: &PaperArgs) -> Result<(), Failure> {
         let flights = result.rows.len() * args.runs * kinds.len();
         outln!();
         out!("{}", paper_table_text(&result));
-        outln!("{flights} flights in {:.2} s", t0.elapsed().as_secs_f64());
+        let wall = t0.elapsed().as_secs_f64();
+        outln!(
+            "{flights} flights in {wall:.2} s ({:.0} s simulated, {:.0}x real time)",
+            result.simulated_seconds,
+            result.simulated_seconds / wall
+        );
         let json = args.common.out.join(format!("paper-{}.json", table.name()));
         write_json(&json, &result)?;
         let svg = args.common.out.join(format!("paper-{}.svg", table.name()));
