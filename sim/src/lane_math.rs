@@ -12,6 +12,12 @@ use crate::lanes::Real;
 /// integer (ties to even) in two exact-by-construction operations, with no call and no branch.
 const ROUNDER: f64 = 6_755_399_441_055_744.0;
 
+/// ln 2 split so that `n * LN_2_HI` is exact for |n| < 2^20 (the high part has 32 zero bits).
+const LN_2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+/// ln 2 minus the high part, rounded (fdlibm's `ln2_hi` and `ln2_lo`): `LN_2 - LN_2_HI` would
+/// carry `LN_2`'s own rounding, a hundred ulps of `e^x` at the top of the range.
+const LN_2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
+
 /// `x` rounded to the nearest integer, ties to even, for |x| < 2^51 (larger doubles are integers
 /// already and come back unchanged up to the rounding of the sum; the callers' arguments are far
 /// smaller).
@@ -27,9 +33,6 @@ pub fn round_even<T: Real>(x: T) -> T {
 /// 2e-20 relative; `e ln 2` is added in two parts so that it is exact.
 #[inline(always)]
 pub fn ln<T: Real>(x: T) -> T {
-    // ln 2 split so that `e * LN_2_HI` is exact for |e| < 2^20 (the high part has 32 zero bits).
-    const LN_2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
-    const LN_2_LO: f64 = std::f64::consts::LN_2 - LN_2_HI;
     let (m, e) = x.split_exponent();
     let big = m.simd_gt(T::all(std::f64::consts::SQRT_2));
     let m = (m * T::all(0.5)).select(big, m);
@@ -44,6 +47,24 @@ pub fn ln<T: Real>(x: T) -> T {
     }
     let ln_m = T::all(2.0) * s + T::all(2.0) * s * z * series;
     e * T::all(LN_2_HI) + (ln_m + e * T::all(LN_2_LO))
+}
+
+/// `e^x`, with `x` clamped to [-708, 709] (where the result is a normal double).
+///
+/// Reduction: `x = n ln 2 + r` with `n` the nearest integer to `x / ln 2` and |r| <= 0.347
+/// (`n ln 2` subtracted in the two parts [`ln`] uses); thirteen terms of the Taylor series of
+/// `e^r` are exact to 4e-18 there; `2^n` is built from its bits.
+#[inline(always)]
+pub fn exp<T: Real>(x: T) -> T {
+    let x = x.simd_max(T::all(-708.0)).simd_min(T::all(709.0));
+    let n = round_even(x * T::all(std::f64::consts::LOG2_E));
+    let r = (x - n * T::all(LN_2_HI)) - n * T::all(LN_2_LO);
+    // 1 + r (1 + r/2 (1 + r/3 (... (1 + r/13)))).
+    let mut series = T::one();
+    for k in (1..14).rev() {
+        series = T::one() + r * T::all(1.0 / k as f64) * series;
+    }
+    series * n.power_of_two()
 }
 
 /// `(sin 2 pi v, cos 2 pi v)`: the sine and cosine of `v` whole turns, for |v| < 2^51.
@@ -175,13 +196,28 @@ mod tests {
     }
 
     #[test]
+    fn exponential_is_within_two_ulps_of_libm() {
+        let mut worst = 0.0_f64;
+        let n = 100_000;
+        for i in -n..=n {
+            let x = 700.0 * (i as f64 / n as f64).powi(3);
+            worst = worst.max(ulps(exp(x), x.exp()));
+        }
+        assert!(worst <= 2.0, "worst error {worst} ulps");
+        assert_eq!(exp(0.0), 1.0);
+        assert_eq!(exp(-1e4), exp(-708.0));
+    }
+
+    #[test]
     fn lanes_give_the_scalar_bits() {
         let xs: [f64; LANE_COUNT] = std::array::from_fn(|i| 0.013 + 0.37 * i as f64);
         let lanes = Lanes::gather(&xs);
         let (s, c) = sin_cos_turns(lanes);
         let (rs, rc) = sin_cos(lanes);
         let l = ln(lanes);
+        let e = exp(-lanes);
         for (i, x) in xs.iter().enumerate() {
+            assert_eq!(e.lane(i).to_bits(), exp(-*x).to_bits());
             let (si, ci) = sin_cos_turns(*x);
             assert_eq!(s.lane(i).to_bits(), si.to_bits());
             assert_eq!(c.lane(i).to_bits(), ci.to_bits());

@@ -42,6 +42,17 @@ pub trait Real: SimdRealField<Element = f64> + Copy {
 
     /// Pair `n` of every lane's stream as uniform doubles ([`crate::random::uniform_pair`]).
     fn uniform_pair(keys: &Self::Keys, n: u64) -> (Self, Self);
+
+    /// `2^self` for integer values in [-1022, 1023], built from the bits, lane by lane.
+    fn power_of_two(self) -> Self;
+}
+
+/// [`Real::power_of_two`] of one double.
+#[inline(always)]
+fn power_of_two(n: f64) -> f64 {
+    // n + 1023 as the low bits of 2^52's mantissa, then moved into the exponent field.
+    let biased = (n + (1023.0 + 4_503_599_627_370_496.0)).to_bits() & 0x7ff;
+    f64::from_bits(biased << 52)
 }
 
 /// [`Real::split_exponent`] of one double.
@@ -67,6 +78,11 @@ impl Real for f64 {
     #[inline(always)]
     fn uniform_pair(key: &u64, n: u64) -> (f64, f64) {
         crate::random::uniform_pair(*key, n)
+    }
+
+    #[inline(always)]
+    fn power_of_two(self) -> f64 {
+        power_of_two(self)
     }
 }
 
@@ -94,6 +110,11 @@ impl Real for Lanes {
             (a[i], b[i]) = crate::random::uniform_pair(keys[i], n);
         }
         (simba::simd::AutoSimd(a), simba::simd::AutoSimd(b))
+    }
+
+    #[inline(always)]
+    fn power_of_two(self) -> Lanes {
+        simba::simd::AutoSimd(self.0.map(power_of_two))
     }
 }
 

@@ -243,6 +243,15 @@ fn paper_forces_and_noisy_sensors_in_lanes_equal_single_flights() {
             MotionCapture::lab(7 + i as u64),
         )
     });
+    // Dryden reads each lane's velocity (its airspeed through the turbulence).
+    lane_forms_agree(|i| {
+        let heading = 0.7 * i as f64;
+        let mean = Vector3::new(heading.cos(), heading.sin(), 0.0) * (2.0 + i as f64);
+        (
+            Dryden::new(mean, 5.0 + i as f64, 300 + i as u64).unwrap(),
+            MotionCapture::lab(400 + i as u64),
+        )
+    });
 }
 
 #[test]

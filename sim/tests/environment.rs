@@ -55,10 +55,11 @@ fn dryden_sigma_and_correlation_time_match_statistically() {
     // Mean wind 8 m/s along +y at 15 m; the vehicle hovers, so V = 8 m/s.
     let mean = Vector3::new(0.0, 8.0, 0.0);
     let mut d = Dryden::new(mean, 15.0, 7).unwrap();
-    let scales = *d.scales();
+    let scales = d.scales();
     let tau = scales.correlation_times(8.0);
-    let dt = 0.02;
-    let n = 400_000; // 8000 s of simulated air
+    // The update is exact for any step, so a coarse one covers more air: 80,000 s.
+    let dt = 0.2;
+    let n = 400_000;
     let state = State {
         velocity: Vector3::zeros(),
         ..hover()
@@ -77,9 +78,9 @@ fn dryden_sigma_and_correlation_time_match_statistically() {
     }
     for axis in 0..3 {
         let (sigma, t_corr) = sigma_and_correlation_time(&series[axis], dt);
-        // Independent samples ~ T / (2 tau) >= 8000 / 7 for the slowest axis (tau = 3.4 s),
-        // so sigma's relative standard error is <= 1/sqrt(2 * 1100) = 2.1 % and the 1/e lag's
-        // about 4 %; 8 % and 12 % are about three standard errors.
+        // Independent samples ~ T / (2 tau) >= 80,000 / 23 for the slowest axes (L_u / V =
+        // 11.7 s), so sigma's relative standard error is <= 1/sqrt(2 * 3400) = 1.2 % and the
+        // 1/e lag's about 2.5 %; 8 % and 12 % leave room for several of them.
         let rel_sigma = (sigma / scales.sigma[axis] - 1.0).abs();
         let rel_tau = (t_corr / tau[axis] - 1.0).abs();
         assert!(
@@ -191,6 +192,39 @@ fn paper_force_has_the_tables_magnitude_horizontal_and_smooth_onset() {
     assert!(
         wander > 5f64.to_radians() && wander < 60f64.to_radians(),
         "heading wander {wander}"
+    );
+}
+
+#[test]
+fn paper_force_gusts_have_their_rms_and_correlation_time() {
+    // 10,000 s in 50 ms steps (the update is exact for any step): 2,500 independent gusts of
+    // tau = 2 s, so the RMS's standard error is 1.4 % and the 1/e lag's about 3 %. The heading
+    // wander (10 deg, 5 s) is read off the force's direction.
+    let mut f = PaperForce::new(40.0, PaperForceProfile::default(), 21).unwrap();
+    let dt = 0.05;
+    let (mut gust, mut wander) = (Vec::new(), Vec::new());
+    for k in 0..200_000 {
+        let t = k as f64 * dt;
+        let force = f.environment(t, &hover()).external_force;
+        if t >= 1.0 {
+            gust.push(force.norm() / 40.0 - 1.0);
+            wander.push(f.heading() - f.base_heading());
+        }
+    }
+    let (sigma, tau) = sigma_and_correlation_time(&gust, dt);
+    assert!((sigma / 0.1 - 1.0).abs() < 0.06, "gust RMS {sigma}");
+    assert!(
+        (tau / 2.0 - 1.0).abs() < 0.12,
+        "gust correlation time {tau}"
+    );
+    let (sigma, tau) = sigma_and_correlation_time(&wander, dt);
+    assert!(
+        (sigma / 10f64.to_radians() - 1.0).abs() < 0.1,
+        "heading RMS {sigma}"
+    );
+    assert!(
+        (tau / 5.0 - 1.0).abs() < 0.15,
+        "heading correlation time {tau}"
     );
 }
 

@@ -20,14 +20,20 @@
 //! (the low-altitude model's range); V, the speed at which the vehicle moves through the frozen
 //! turbulence field, is its airspeed relative to the mean wind, floored at 0.1 m/s (a hovering
 //! vehicle in a mean wind W sees V = W, Taylor's frozen-turbulence hypothesis).
+//!
+//! The normal samples come from a counter-based stream ([`crate::random`]) and the update is
+//! straight-line arithmetic generic over the scalar ([`crate::lane_math::exp`] for the decays),
+//! so eight flights' turbulence is computed in SIMD lanes by one [`Dryden<Lanes>`] (what
+//! `sim::mission::fly_batch` uses when all eight disturbances are Dryden), each lane
+//! bit-identical to its flight's own [`Dryden`].
 
-use nalgebra::{Matrix3, Vector3};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, StandardNormal};
+use nalgebra::Vector3;
 
-use super::{Disturbance, Environment};
+use super::{Disturbance, Environment, LaneDisturbance};
 use crate::error::SimError;
+use crate::lane_math::exp;
+use crate::lanes::{Gather, Lanes, Real, LANE_COUNT};
+use crate::random;
 use crate::state::State;
 
 const FEET: f64 = 0.3048;
@@ -65,17 +71,26 @@ impl DrydenScales {
     }
 }
 
-/// Mean wind plus Dryden turbulence, seeded.
+/// Mean wind plus Dryden turbulence, seeded. `T` is `f64` for one flight or [`Lanes`] for
+/// eight ([`Dryden::gather`]).
 #[derive(Clone, Debug)]
-pub struct Dryden {
-    mean_wind: Vector3<f64>,
-    scales: DrydenScales,
-    /// Columns: the u, v, w directions in the world frame.
-    axes: Matrix3<f64>,
-    gust: Vector3<f64>,
+pub struct Dryden<T: Real = f64> {
+    mean_wind: Vector3<T>,
+    /// [`DrydenScales`], lane by lane.
+    sigma: Vector3<T>,
+    length: Vector3<T>,
+    /// The u, v, w directions in the world frame.
+    axes: [Vector3<T>; 3],
+    gust: Vector3<T>,
     last_time: Option<f64>,
-    rng: ChaCha8Rng,
+    key: T::Keys,
+    /// The next normal pair's index in the stream.
+    pair: u64,
 }
+
+/// Pairs 0 and 1 of a stream start the three components; each step draws two more pairs (and
+/// uses three of the four samples).
+const FIRST_STEP_PAIR: u64 = 2;
 
 impl Dryden {
     /// Turbulence for a mean wind `mean_wind` (world frame, m/s; its speed is W20) at `altitude`
@@ -122,54 +137,65 @@ impl Dryden {
         };
         let w = Vector3::z();
         let v = w.cross(&u);
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let gust = Vector3::from_fn(|i, _| scales.sigma[i] * normal(&mut rng));
+        let key = random::key(seed);
+        let (a, b): (f64, f64) = random::normal_pair(&key, 0);
+        let (c, _): (f64, f64) = random::normal_pair(&key, 1);
+        let gust = scales.sigma.component_mul(&Vector3::new(a, b, c));
         Ok(Dryden {
             mean_wind,
-            scales,
-            axes: Matrix3::from_columns(&[u, v, w]),
+            sigma: scales.sigma,
+            length: scales.length,
+            axes: [u, v, w],
             gust,
             last_time: None,
-            rng,
+            key,
+            pair: FIRST_STEP_PAIR,
         })
     }
 
     /// The intensities and scale lengths in use.
-    pub fn scales(&self) -> &DrydenScales {
-        &self.scales
+    pub fn scales(&self) -> DrydenScales {
+        DrydenScales {
+            sigma: self.sigma,
+            length: self.length,
+        }
     }
 
     /// The current turbulence (u, v, w) in the mean-wind axes, m/s (without the mean wind).
     pub fn gust(&self) -> Vector3<f64> {
         self.gust
     }
+}
 
+impl<T: Real> Dryden<T> {
     /// Mean wind plus the current turbulence, world frame, m/s.
-    pub fn wind(&self) -> Vector3<f64> {
-        self.mean_wind + self.axes * self.gust
+    #[inline(always)]
+    pub fn wind(&self) -> Vector3<T> {
+        let [u, v, w] = &self.axes;
+        self.mean_wind + u * self.gust.x + v * self.gust.y + w * self.gust.z
     }
 
     /// Advances the turbulence by `dt` seconds while moving at `airspeed` m/s through it
     /// (exact discrete update; any dt >= 0 gives the same statistics).
-    pub fn advance(&mut self, dt: f64, airspeed: f64) {
-        let speed = airspeed.max(MIN_TURBULENCE_AIRSPEED);
-        for i in 0..3 {
-            let a = (-speed * dt / self.scales.length[i]).exp();
-            let n = normal(&mut self.rng);
-            self.gust[i] = a * self.gust[i] + self.scales.sigma[i] * (1.0 - a * a).sqrt() * n;
+    #[inline(always)]
+    pub fn advance(&mut self, dt: f64, airspeed: T) {
+        let speed = airspeed.simd_max(T::all(MIN_TURBULENCE_AIRSPEED));
+        let (n0, n1) = random::normal_pair::<T>(&self.key, self.pair);
+        let (n2, _) = random::normal_pair::<T>(&self.key, self.pair + 1);
+        self.pair += 2;
+        let n = [n0, n1, n2];
+        for (i, n) in n.into_iter().enumerate() {
+            let a = exp(-speed * T::all(dt) / self.length[i]);
+            self.gust[i] = a * self.gust[i] + self.sigma[i] * (T::one() - a * a).simd_sqrt() * n;
         }
     }
-}
 
-fn normal(rng: &mut ChaCha8Rng) -> f64 {
-    StandardNormal.sample(rng)
-}
-
-impl Disturbance for Dryden {
-    fn environment(&mut self, t: f64, state: &State) -> Environment {
+    /// The environment for the step starting at `t`, moving with `velocity`.
+    #[inline(always)]
+    fn at(&mut self, t: f64, velocity: &Vector3<T>) -> Environment<T> {
         if let Some(last) = self.last_time {
             if t > last {
-                let airspeed = (state.velocity - self.mean_wind).norm();
+                let airspeed = (velocity - self.mean_wind).norm();
                 self.advance(t - last, airspeed);
                 self.last_time = Some(t);
             }
@@ -180,5 +206,80 @@ impl Disturbance for Dryden {
             wind: self.wind(),
             external_force: Vector3::zeros(),
         }
+    }
+}
+
+impl Dryden<Lanes> {
+    /// Eight turbulence fields in lanes, field `i` in lane `i`. They must have been stepped
+    /// alike (all new, or all through the same times), as the flights of one batch are.
+    pub fn gather(fields: &[Dryden; LANE_COUNT]) -> Self {
+        let vector = |f: fn(&Dryden) -> Vector3<f64>| {
+            Vector3::gather(&std::array::from_fn(|i| f(&fields[i])))
+        };
+        Dryden {
+            mean_wind: vector(|d| d.mean_wind),
+            sigma: vector(|d| d.sigma),
+            length: vector(|d| d.length),
+            axes: [
+                vector(|d| d.axes[0]),
+                vector(|d| d.axes[1]),
+                vector(|d| d.axes[2]),
+            ],
+            gust: vector(|d| d.gust),
+            last_time: fields[0].last_time,
+            key: std::array::from_fn(|i| fields[i].key),
+            pair: fields[0].pair,
+        }
+    }
+
+    /// Writes lane `i`'s state back into `fields[i]`.
+    pub fn scatter(&self, fields: &mut [Dryden; LANE_COUNT]) {
+        for (i, f) in fields.iter_mut().enumerate() {
+            f.gust = self.gust.lane(i);
+            f.last_time = self.last_time;
+            f.pair = self.pair;
+        }
+    }
+}
+
+/// Eight flights' turbulence stepped in lanes, written back when the batch ends.
+struct DrydenBatch<'a> {
+    lanes: Dryden<Lanes>,
+    fields: &'a mut [Dryden; LANE_COUNT],
+}
+
+impl LaneDisturbance for DrydenBatch<'_> {
+    fn environment(&mut self, t: f64, state: &State<Lanes>) -> Environment<Lanes> {
+        let lanes = &mut self.lanes;
+        Lanes::out_of_line(
+            #[inline(always)]
+            || lanes.at(t, &state.velocity),
+        )
+    }
+}
+
+impl Drop for DrydenBatch<'_> {
+    fn drop(&mut self) {
+        self.lanes.scatter(self.fields);
+    }
+}
+
+impl Disturbance for Dryden {
+    fn environment(&mut self, t: f64, state: &State) -> Environment {
+        self.at(t, &state.velocity)
+    }
+    fn lanes<'a>(
+        batch: &'a mut [Self; LANE_COUNT],
+    ) -> Result<Box<dyn LaneDisturbance + 'a>, &'a mut [Self; LANE_COUNT]> {
+        let aligned = batch
+            .iter()
+            .all(|f| f.last_time == batch[0].last_time && f.pair == batch[0].pair);
+        if !aligned {
+            return Err(batch);
+        }
+        Ok(Box::new(DrydenBatch {
+            lanes: Dryden::gather(batch),
+            fields: batch,
+        }))
     }
 }
