@@ -384,7 +384,7 @@ pub fn rk4_step_lanes_at(
 /// pack them rotor by rotor) that is 3-4 % faster than calls; with AVX2's two registers per
 /// value it is not, and the AVX2 step calls its derivatives.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
+#[target_feature(enable = "avx512f,avx512dq")]
 unsafe fn rk4_step_lanes_avx512(
     constants: &StepConstants<Lanes>,
     state: &State<Lanes>,

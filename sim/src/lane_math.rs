@@ -59,10 +59,10 @@ pub fn exp<T: Real>(x: T) -> T {
     let x = x.simd_max(T::all(-708.0)).simd_min(T::all(709.0));
     let n = round_even(x * T::all(std::f64::consts::LOG2_E));
     let r = (x - n * T::all(LN_2_HI)) - n * T::all(LN_2_LO);
-    // 1 + r (1 + r/2 (1 + r/3 (... (1 + r/13)))).
-    let mut series = T::one();
-    for k in (1..14).rev() {
-        series = T::one() + r * T::all(1.0 / k as f64) * series;
+    // Horner on 1/k!, k = 0..13 (the even-k signs of `taylor` do not apply: all terms are +).
+    let mut series = T::all(taylor(13).abs());
+    for k in (0..13).rev() {
+        series = T::all(taylor(k).abs()) + r * series;
     }
     series * n.power_of_two()
 }
@@ -96,22 +96,38 @@ pub fn sin_cos<T: Real>(x: T) -> (T, T) {
     sin_cos_reduced(r, quarter)
 }
 
+/// The Taylor coefficient of x^n in sin (odd n) or cos (even n): (-1)^(n/2) / n!.
+const fn taylor(n: u32) -> f64 {
+    let mut factorial = 1.0;
+    let mut k = 2;
+    while k <= n {
+        factorial *= k as f64;
+        k += 1;
+    }
+    if (n / 2) % 2 == 0 {
+        1.0 / factorial
+    } else {
+        -1.0 / factorial
+    }
+}
+
 /// `(sin, cos)` of `x + quarter pi/2` for `x` in [-pi/4, pi/4] and `quarter` one of -2, -1, 0,
 /// 1, 2: the Taylor series to x^15 (sine) and x^16 (cosine), exact to 5e-17 there, then the
 /// quarter turns as swaps and sign changes.
 #[inline(always)]
 fn sin_cos_reduced<T: Real>(x: T, quarter: T) -> (T, T) {
     let x2 = x * x;
-    // sin x = x (1 - x^2/(2 3) (1 - x^2/(4 5) (...))), cos x = 1 - x^2/(1 2) (1 - x^2/(3 4) (...)).
-    let mut sin = T::one();
+    // Horner in x^2 on the series' own coefficients, (-1)^k / (2k + 1)! and (-1)^k / (2k)!.
+    let mut sin = T::all(taylor(15));
+    for k in (1..7).rev() {
+        sin = T::all(taylor(2 * k + 1)) + x2 * sin;
+    }
+    let sin = x + x * x2 * sin;
+    let mut cos = T::all(taylor(16));
     for k in (1..8).rev() {
-        sin = T::one() - x2 * T::all(1.0 / ((2 * k) * (2 * k + 1)) as f64) * sin;
+        cos = T::all(taylor(2 * k)) + x2 * cos;
     }
-    let sin = x * sin;
-    let mut cos = T::one();
-    for k in (1..9).rev() {
-        cos = T::one() - x2 * T::all(1.0 / ((2 * k - 1) * (2 * k)) as f64) * cos;
-    }
+    let cos = T::one() + x2 * cos;
     let half = quarter.simd_abs().simd_eq(T::all(2.0));
     let up = quarter.simd_eq(T::one());
     let down = quarter.simd_eq(-T::one());

@@ -119,7 +119,7 @@ impl Real for Lanes {
 }
 
 /// Runs `work` (which should be `#[inline(always)]`, as closures passed here are) in a function
-/// compiled for the [`LaneLevel::selected`] instruction set: AVX-512F, AVX2 or the baseline. Lane
+/// compiled for the [`LaneLevel::selected`] instruction set: AVX-512, AVX2 or the baseline. Lane
 /// code relies on LLVM's SLP vectoriser to turn `[f64; 8]` arithmetic into vector instructions;
 /// in a large function it also merges unrelated statements and then shuffles between the
 /// layouts, so the hot parts (the fuzzy surfaces, the controller) are compiled on their own.
@@ -141,7 +141,8 @@ pub fn on_widest<R>(work: impl FnOnce() -> R) -> R {
 /// results (no fused multiply-add, no reordering).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LaneLevel {
-    /// AVX-512F: one 8 x f64 register per lane value.
+    /// AVX-512F with DQ (64-bit integer multiplies, for the random streams): one 8 x f64
+    /// register per lane value. Every AVX-512 CPU but the Xeon Phi has both.
     Avx512,
     /// AVX2: two 4 x f64 registers per lane value.
     Avx2,
@@ -163,7 +164,7 @@ impl LaneLevel {
     pub fn detect() -> LaneLevel {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx512f") {
+            if LaneLevel::Avx512.is_supported() {
                 return LaneLevel::Avx512;
             }
             if std::arch::is_x86_feature_detected!("avx2") {
@@ -177,7 +178,10 @@ impl LaneLevel {
     pub fn is_supported(self) -> bool {
         match self {
             #[cfg(target_arch = "x86_64")]
-            LaneLevel::Avx512 => std::arch::is_x86_feature_detected!("avx512f"),
+            LaneLevel::Avx512 => {
+                std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512dq")
+            }
             #[cfg(target_arch = "x86_64")]
             LaneLevel::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
             #[cfg(not(target_arch = "x86_64"))]
@@ -245,7 +249,7 @@ impl LaneLevel {
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
+#[target_feature(enable = "avx512f,avx512dq")]
 #[inline(never)]
 unsafe fn on_avx512<R>(work: impl FnOnce() -> R) -> R {
     work()

@@ -234,12 +234,14 @@ impl GaussianNoise {
 impl<T: Real> GaussianNoise<T> {
     #[inline(always)]
     fn measure(&mut self, t: f64, truth: &State<T>) -> Measurement<T> {
-        // Twelve samples, six pairs: position, velocity, attitude and rates, x y z each.
-        let mut n = [T::zero(); 12];
-        for k in 0..6 {
-            (n[2 * k], n[2 * k + 1]) = random::normal_pair::<T>(&self.key, self.pair);
-            self.pair += 1;
-        }
+        // Twelve samples, six pairs: position, velocity, attitude and rates, x y z each. Written
+        // out, not a loop: LLVM vectorised a loop over the six pairs instead of over the lanes
+        // and scattered the results (a quarter of the measurement's time).
+        let draw = |k: u64| random::normal_pair::<T>(&self.key, self.pair + k);
+        let ((p0, p1), (p2, v0), (v1, v2)) = (draw(0), draw(1), draw(2));
+        let ((a0, a1), (a2, r0), (r1, r2)) = (draw(3), draw(4), draw(5));
+        self.pair += 6;
+        let n = [p0, p1, p2, v0, v1, v2, a0, a1, a2, r0, r1, r2];
         let vector = |at: usize, sigma: T| Vector3::new(n[at], n[at + 1], n[at + 2]) * sigma;
         // A small random rotation about body axes, applied on the body side.
         let tilt = rotation(vector(6, self.attitude));

@@ -285,5 +285,5 @@ macro_rules! batch_loop_for {
     };
 }
 
-batch_loop_for!(fly_batch_avx512, "avx512f");
+batch_loop_for!(fly_batch_avx512, "avx512f,avx512dq");
 batch_loop_for!(fly_batch_avx2, "avx2");
