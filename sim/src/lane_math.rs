@@ -104,7 +104,7 @@ const fn taylor(n: u32) -> f64 {
         factorial *= k as f64;
         k += 1;
     }
-    if (n / 2) % 2 == 0 {
+    if (n / 2).is_multiple_of(2) {
         1.0 / factorial
     } else {
         -1.0 / factorial

@@ -69,6 +69,64 @@ pub fn normal_pair<T: Real>(keys: &T::Keys, n: u64) -> (T, T) {
     (radius * cos, radius * sin)
 }
 
+/// Normal pairs drawn per block.
+const BLOCK: usize = 32;
+
+/// A stream's normal pairs (every lane's, for [`crate::lanes::Lanes`]) handed out in order and
+/// drawn [`BLOCK`] at a time. Drawn one at a time, each pair's chain of operations (hash,
+/// logarithm, square root, sine) sat in the step's critical path; drawn in blocks, the pairs are
+/// independent work the CPU overlaps. The values are the stream's, whatever the block: pair `n`
+/// is a function of `n` alone.
+#[derive(Clone, Debug)]
+pub struct Normals<T: Real> {
+    keys: T::Keys,
+    /// The next pair handed out.
+    position: u64,
+    /// The stream index of `block[0]`, and how many entries of `block` are drawn.
+    block_start: u64,
+    drawn: usize,
+    block: [(T, T); BLOCK],
+}
+
+impl<T: Real> Normals<T> {
+    /// Stream `keys` from pair `position` on.
+    pub fn new(keys: T::Keys, position: u64) -> Self {
+        Normals {
+            keys,
+            position,
+            block_start: position,
+            drawn: 0,
+            block: [(T::zero(), T::zero()); BLOCK],
+        }
+    }
+
+    /// The stream keys.
+    pub fn keys(&self) -> &T::Keys {
+        &self.keys
+    }
+
+    /// The index of the next pair [`Normals::next_pair`] hands out.
+    pub fn position(&self) -> u64 {
+        self.position
+    }
+
+    /// The next pair of independent standard normal samples ([`normal_pair`]).
+    #[inline(always)]
+    pub fn next_pair(&mut self) -> (T, T) {
+        let mut at = (self.position - self.block_start) as usize;
+        if at >= self.drawn {
+            self.block_start = self.position;
+            for (j, pair) in self.block.iter_mut().enumerate() {
+                *pair = normal_pair(&self.keys, self.position + j as u64);
+            }
+            self.drawn = BLOCK;
+            at = 0;
+        }
+        self.position += 1;
+        self.block[at]
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -135,5 +193,21 @@ mod tests {
             }
         }
         let _ = Lanes::gather(&[0.0; LANE_COUNT]);
+    }
+
+    #[test]
+    fn blocks_hand_out_the_streams_pairs_in_order() {
+        let k = key(3);
+        let mut normals = Normals::<f64>::new(k, 5);
+        for n in 5..(5 + 3 * BLOCK as u64 + 7) {
+            let (a, b) = normals.next_pair();
+            let (x, y): (f64, f64) = normal_pair(&k, n);
+            assert_eq!(
+                (a.to_bits(), b.to_bits()),
+                (x.to_bits(), y.to_bits()),
+                "pair {n}"
+            );
+        }
+        assert_eq!(normals.position(), 5 + 3 * BLOCK as u64 + 7);
     }
 }

@@ -24,7 +24,7 @@ use nalgebra::{Quaternion, Scalar, UnitQuaternion, Vector3};
 use crate::error::SimError;
 use crate::lane_math::sin_cos;
 use crate::lanes::{quat_mul, Gather, Lanes, Real, LANE_COUNT};
-use crate::random;
+use crate::random::{self, Normals};
 use crate::state::State;
 
 /// A measurement of the state at time `t`. `T` is `f64` for one flight or [`Lanes`] for a
@@ -193,9 +193,7 @@ pub(crate) struct GaussianNoise<T: Real = f64> {
     velocity: T,
     attitude: T,
     body_rates: T,
-    key: T::Keys,
-    /// The next normal pair's index in the stream.
-    pair: u64,
+    normals: Normals<T>,
 }
 
 /// The unit quaternion of the rotation vector `v` (angle |v| about v / |v|), as nalgebra's
@@ -216,8 +214,7 @@ impl GaussianNoise {
             velocity: sigmas.velocity,
             attitude: sigmas.attitude,
             body_rates: sigmas.body_rates,
-            key: random::key(seed),
-            pair: 0,
+            normals: Normals::new(random::key(seed), 0),
         }
     }
 
@@ -237,10 +234,10 @@ impl<T: Real> GaussianNoise<T> {
         // Twelve samples, six pairs: position, velocity, attitude and rates, x y z each. Written
         // out, not a loop: LLVM vectorised a loop over the six pairs instead of over the lanes
         // and scattered the results (a quarter of the measurement's time).
-        let draw = |k: u64| random::normal_pair::<T>(&self.key, self.pair + k);
-        let ((p0, p1), (p2, v0), (v1, v2)) = (draw(0), draw(1), draw(2));
-        let ((a0, a1), (a2, r0), (r1, r2)) = (draw(3), draw(4), draw(5));
-        self.pair += 6;
+        let normals = &mut self.normals;
+        let ((p0, p1), (p2, v0)) = (normals.next_pair(), normals.next_pair());
+        let ((v1, v2), (a0, a1)) = (normals.next_pair(), normals.next_pair());
+        let ((a2, r0), (r1, r2)) = (normals.next_pair(), normals.next_pair());
         let n = [p0, p1, p2, v0, v1, v2, a0, a1, a2, r0, r1, r2];
         let vector = |at: usize, sigma: T| Vector3::new(n[at], n[at + 1], n[at + 2]) * sigma;
         // A small random rotation about body axes, applied on the body side.
@@ -266,8 +263,10 @@ impl GaussianNoise<Lanes> {
             velocity: lanes(|g| g.velocity),
             attitude: lanes(|g| g.attitude),
             body_rates: lanes(|g| g.body_rates),
-            key: std::array::from_fn(|i| noises[i].key),
-            pair: noises[0].pair,
+            normals: Normals::new(
+                std::array::from_fn(|i| *noises[i].normals.keys()),
+                noises[0].normals.position(),
+            ),
         }
     }
 }
@@ -291,16 +290,17 @@ impl LaneSensor for GaussianBatch<'_> {
 
 impl Drop for GaussianBatch<'_> {
     fn drop(&mut self) {
+        let position = self.lanes.normals.position();
         for noise in &mut self.noises {
-            noise.pair = self.lanes.pair;
+            noise.normals = Normals::new(*noise.normals.keys(), position);
         }
     }
 }
 
 /// Whether the sensors are all at the same point of their streams (as a batch's are).
 fn aligned<'a>(mut noises: impl Iterator<Item = &'a GaussianNoise>) -> bool {
-    let first = noises.next().map(|g| g.pair);
-    noises.all(|g| Some(g.pair) == first)
+    let first = noises.next().map(|g| g.normals.position());
+    noises.all(|g| Some(g.normals.position()) == first)
 }
 
 /// The lane form of eight Gaussian sensors at the same point of their streams.
@@ -380,7 +380,7 @@ impl PaperNoise {
     /// The position in its random stream: sensors measure in lanes only when all eight are at
     /// the same one ([`paper_noise_lanes`]).
     pub fn stream_position(&self) -> u64 {
-        self.noise.pair
+        self.noise.normals.position()
     }
 }
 

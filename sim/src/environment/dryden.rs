@@ -33,7 +33,7 @@ use super::{Disturbance, Environment, LaneDisturbance};
 use crate::error::SimError;
 use crate::lane_math::exp;
 use crate::lanes::{Gather, Lanes, Real, LANE_COUNT};
-use crate::random;
+use crate::random::{self, Normals};
 use crate::state::State;
 
 const FEET: f64 = 0.3048;
@@ -83,9 +83,7 @@ pub struct Dryden<T: Real = f64> {
     axes: [Vector3<T>; 3],
     gust: Vector3<T>,
     last_time: Option<f64>,
-    key: T::Keys,
-    /// The next normal pair's index in the stream.
-    pair: u64,
+    normals: Normals<T>,
 }
 
 /// Pairs 0 and 1 of a stream start the three components; each step draws two more pairs (and
@@ -148,8 +146,7 @@ impl Dryden {
             axes: [u, v, w],
             gust,
             last_time: None,
-            key,
-            pair: FIRST_STEP_PAIR,
+            normals: Normals::new(key, FIRST_STEP_PAIR),
         })
     }
 
@@ -180,9 +177,8 @@ impl<T: Real> Dryden<T> {
     #[inline(always)]
     pub fn advance(&mut self, dt: f64, airspeed: T) {
         let speed = airspeed.simd_max(T::all(MIN_TURBULENCE_AIRSPEED));
-        let (n0, n1) = random::normal_pair::<T>(&self.key, self.pair);
-        let (n2, _) = random::normal_pair::<T>(&self.key, self.pair + 1);
-        self.pair += 2;
+        let (n0, n1) = self.normals.next_pair();
+        let (n2, _) = self.normals.next_pair();
         let n = [n0, n1, n2];
         for (i, n) in n.into_iter().enumerate() {
             let a = exp(-speed * T::all(dt) / self.length[i]);
@@ -227,8 +223,10 @@ impl Dryden<Lanes> {
             ],
             gust: vector(|d| d.gust),
             last_time: fields[0].last_time,
-            key: std::array::from_fn(|i| fields[i].key),
-            pair: fields[0].pair,
+            normals: Normals::new(
+                std::array::from_fn(|i| *fields[i].normals.keys()),
+                fields[0].normals.position(),
+            ),
         }
     }
 
@@ -237,7 +235,7 @@ impl Dryden<Lanes> {
         for (i, f) in fields.iter_mut().enumerate() {
             f.gust = self.gust.lane(i);
             f.last_time = self.last_time;
-            f.pair = self.pair;
+            f.normals = Normals::new(*f.normals.keys(), self.normals.position());
         }
     }
 }
@@ -271,9 +269,9 @@ impl Disturbance for Dryden {
     fn lanes<'a>(
         batch: &'a mut [Self; LANE_COUNT],
     ) -> Result<Box<dyn LaneDisturbance + 'a>, &'a mut [Self; LANE_COUNT]> {
-        let aligned = batch
-            .iter()
-            .all(|f| f.last_time == batch[0].last_time && f.pair == batch[0].pair);
+        let aligned = batch.iter().all(|f| {
+            f.last_time == batch[0].last_time && f.normals.position() == batch[0].normals.position()
+        });
         if !aligned {
             return Err(batch);
         }

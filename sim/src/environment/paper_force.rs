@@ -31,7 +31,7 @@ use super::{Disturbance, Environment, LaneDisturbance};
 use crate::error::SimError;
 use crate::lane_math::{sin_cos, sin_cos_turns};
 use crate::lanes::{Gather, Lanes, Real, LANE_COUNT};
-use crate::random;
+use crate::random::{self, Normals};
 use crate::state::State;
 
 /// Shape of the paper force in time (see the module documentation).
@@ -95,9 +95,7 @@ pub struct PaperForce<T: Real = f64> {
     /// The update's coefficients for the last step length.
     coefficients: Option<StepCoefficients<T>>,
     last_time: Option<f64>,
-    key: T::Keys,
-    /// The next normal pair's index in the stream.
-    pair: u64,
+    normals: Normals<T>,
 }
 
 /// The exact discrete updates' coefficients for one step length.
@@ -166,8 +164,7 @@ impl PaperForce {
             direction: (cos, sin),
             coefficients: None,
             last_time: None,
-            key,
-            pair: FIRST_STEP_PAIR,
+            normals: Normals::new(key, FIRST_STEP_PAIR),
         })
     }
 
@@ -234,8 +231,7 @@ impl<T: Real> PaperForce<T> {
                 k
             }
         };
-        let (n_gust, n_heading) = random::normal_pair::<T>(&self.key, self.pair);
-        self.pair += 1;
+        let (n_gust, n_heading) = self.normals.next_pair();
         self.gust = k.gust_decay * self.gust + k.gust_kick * n_gust;
         let wander = k.heading_decay * self.heading_wander + k.heading_kick * n_heading;
         self.direction = turn(self.direction, wander - self.heading_wander);
@@ -295,8 +291,10 @@ impl PaperForce<Lanes> {
             // Recomputed at the next step: the lanes' coefficients are each lane's own.
             coefficients: None,
             last_time: first.last_time,
-            key: std::array::from_fn(|i| forces[i].key),
-            pair: first.pair,
+            normals: Normals::new(
+                std::array::from_fn(|i| *forces[i].normals.keys()),
+                first.normals.position(),
+            ),
         }
     }
 
@@ -307,7 +305,7 @@ impl PaperForce<Lanes> {
             f.heading_wander = self.heading_wander.lane(i);
             f.direction = (self.direction.0.lane(i), self.direction.1.lane(i));
             f.last_time = self.last_time;
-            f.pair = self.pair;
+            f.normals = Normals::new(*f.normals.keys(), self.normals.position());
             f.coefficients = None;
         }
     }
@@ -345,9 +343,9 @@ impl Disturbance for PaperForce {
     fn lanes<'a>(
         batch: &'a mut [Self; LANE_COUNT],
     ) -> Result<Box<dyn LaneDisturbance + 'a>, &'a mut [Self; LANE_COUNT]> {
-        let aligned = batch
-            .iter()
-            .all(|f| f.last_time == batch[0].last_time && f.pair == batch[0].pair);
+        let aligned = batch.iter().all(|f| {
+            f.last_time == batch[0].last_time && f.normals.position() == batch[0].normals.position()
+        });
         if !aligned {
             return Err(batch);
         }
