@@ -6,6 +6,7 @@ use sim::control::{Controller, FuzzyCascade, PaperFuzzyCascade, PidCascade};
 use sim::environment::{
     ConstantForce, ConstantWind, Dryden, NoWind, PaperForce, PaperForceProfile,
 };
+use sim::experiment::paper::PaperSensor;
 use sim::lanes::{LaneLevel, Lanes, LANE_COUNT};
 use sim::mission::{fly, fly_batch, Failure, Flight, MissionConfig};
 use sim::path::StraightLine;
@@ -243,6 +244,15 @@ fn paper_forces_and_noisy_sensors_in_lanes_equal_single_flights() {
             MotionCapture::lab(7 + i as u64),
         )
     });
+    // The tables' own sensor type, an enum over perfect and noisy sensors, all noisy here.
+    lane_forms_agree(|i| {
+        (
+            PaperForce::new(10.0, PaperForceProfile::default(), 60 + i as u64).unwrap(),
+            PaperSensor::Noise(Box::new(
+                PaperNoise::new(1.0 + i as f64, 70 + i as u64).unwrap(),
+            )),
+        )
+    });
     // Dryden reads each lane's velocity (its airspeed through the turbulence).
     lane_forms_agree(|i| {
         let heading = 0.7 * i as f64;
@@ -286,4 +296,30 @@ fn a_batch_leaves_its_lane_forms_where_single_flights_leave_them() {
     fly_batch(&vehicle, &plans, &mut c, &mut ds, &mut ss, &config).unwrap();
     let second = fly_batch(&vehicle, &plans, &mut c, &mut ds, &mut ss, &config).unwrap();
     assert_same(&singles, &second);
+}
+
+#[test]
+fn the_tables_sensor_enum_measures_in_lanes_only_when_every_sensor_is_noisy() {
+    let noisy = |i: usize| PaperSensor::Noise(Box::new(PaperNoise::new(2.0, i as u64).unwrap()));
+    let mut all: [PaperSensor; LANE_COUNT] = std::array::from_fn(noisy);
+    assert!(PaperSensor::lanes(&mut all).is_ok());
+    let mut mixed: [PaperSensor; LANE_COUNT] = std::array::from_fn(|i| {
+        if i == 3 {
+            PaperSensor::Perfect(Perfect)
+        } else {
+            noisy(i)
+        }
+    });
+    assert!(PaperSensor::lanes(&mut mixed).is_err());
+    // Sensors at different points of their streams (one has measured once) cannot share lanes.
+    let mut apart: [PaperSensor; LANE_COUNT] = std::array::from_fn(noisy);
+    apart[2].measure(
+        0.0,
+        &sim::State::hover_at(&Vehicle::paper(), Vector3::zeros()),
+    );
+    assert!(PaperSensor::lanes(&mut apart).is_err());
+    assert!(PaperForce::lanes(&mut std::array::from_fn(|i| {
+        PaperForce::new(1.0, PaperForceProfile::default(), i as u64).unwrap()
+    }))
+    .is_ok());
 }
