@@ -13,6 +13,14 @@ fuzzy_controller!(Tipper = "../rules/tipper.fz");
 fuzzy_controller!(Pd = "../rules/pd.fz", lanes);
 fuzzy_controller!(Pd32 = "../rules/pd.fz", f32);
 fuzzy_controller!(Lateral = "../rules/quad_position.fz" :: lateral, lanes);
+// Every curved input shape: its lanes compute `exp`, `powf` and `cos` in straight-line code
+// (before, `eval_lanes` called `eval` once a lane, which `scalar_x64` measures).
+#[allow(deprecated)]
+mod curved {
+    use fuzzy_macros::fuzzy_controller;
+    fuzzy_controller!(pub Curved = "fz/curved_lanes.fz" :: curved_inputs, lanes);
+}
+use curved::{Curved, CurvedInput};
 
 /// `eval_lanes::<8>` compiled for AVX-512 and for AVX2, and the widest one this CPU runs.
 macro_rules! wide_lanes {
@@ -60,6 +68,8 @@ macro_rules! wide_lanes {
 wide_lanes!(pd_lanes, Pd, 2, 1);
 #[cfg(target_arch = "x86_64")]
 wide_lanes!(lateral_lanes, Lateral, 2, 1);
+#[cfg(target_arch = "x86_64")]
+wide_lanes!(curved_lanes, Curved, 2, 2);
 
 /// The points in batches of eight lanes per input.
 fn batches(points: &[(f64, f64)]) -> Vec<[[f64; 8]; 2]> {
@@ -186,6 +196,29 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 for batch in &lateral_batches {
                     black_box(lateral_wide(black_box(*batch)));
+                }
+            })
+        });
+        group.finish();
+
+        let curved_points: Vec<(f64, f64)> = points(64, -6.0, 6.0)
+            .into_iter()
+            .map(|(u, v)| (u, (v + 6.0) / 12.0))
+            .collect();
+        let (curved_isa, curved_wide) = curved_lanes::widest();
+        let curved_batches = batches(&curved_points);
+        let mut group = c.benchmark_group("curved_lanes");
+        group.bench_function("scalar_x64", |b| {
+            b.iter(|| {
+                for &(u, v) in &curved_points {
+                    black_box(Curved::eval(black_box(&CurvedInput { u, v })));
+                }
+            })
+        });
+        group.bench_function(format!("lanes8_{curved_isa}_x8"), |b| {
+            b.iter(|| {
+                for batch in &curved_batches {
+                    black_box(curved_wide(black_box(*batch)));
                 }
             })
         });

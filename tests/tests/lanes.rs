@@ -1,5 +1,5 @@
 //! `eval_lanes::<N>` against `eval` and the reference engine, for the controllers of rules/*.fz
-//! (f64 and f32), tests/fz/fll_shapes.fz and tests/fz/coverage.fz except the five largest
+//! (f64 and f32), tests/fz/fll_shapes.fz, tests/fz/curved_lanes.fz and tests/fz/coverage.fz except the five largest
 //! `defuzz_*` ones (1,200 to 3,500 statements each: their lane code takes minutes to build;
 //! `defuzz_prod_sum` covers every defuzzifier).
 //!
@@ -9,8 +9,9 @@
 //!
 //! Tolerances, as multiples of the float's epsilon times the output range:
 //! - lanes against `eval`: `LANES_ULPS` (eval_lanes multiplies by rounded reciprocals where
-//!   eval divides by constants); controllers that are not straight-line must agree exactly
-//!   (they call eval per lane);
+//!   eval divides by constants, and computes `exp`, `powf`, `cos` and `ln` in straight-line
+//!   arithmetic where eval calls libm); controllers whose lanes are not vector code must agree
+//!   exactly (they call eval per lane);
 //! - lanes against the engine: the differential test's tolerance (1e-12 x range in f64, 1e-5 x
 //!   range in f32);
 //! - `eval_lanes::<1>` and `::<3>` give bit for bit what `::<8>` gives.
@@ -112,7 +113,7 @@ struct Compiled<'a> {
     epsilon: f64,
     /// The engine's tolerance, times the output range.
     engine_tolerance: f64,
-    straight_line: bool,
+    vectorised: bool,
     /// The input as the float type would hold it, widened back.
     narrow: &'a dyn Fn(f64) -> f64,
     eval: &'a dyn Fn(&[f64]) -> Vec<f64>,
@@ -169,7 +170,7 @@ fn check(c: &Controller, k: &Compiled<'_>) -> f64 {
                         (g - s).abs() / (range * k.epsilon)
                     };
                     let exact_required =
-                        !k.straight_line && g.to_bits() != s.to_bits() && !both_nan(g, s);
+                        !k.vectorised && g.to_bits() != s.to_bits() && !both_nan(g, s);
                     if ulps.is_nan() || ulps > LANES_ULPS || exact_required {
                         failures.push(format!(
                             "{}.{} at {x:?}: lanes {g}, eval {s}",
@@ -231,7 +232,7 @@ macro_rules! lanes {
                 &Compiled {
                     epsilon: f64::from($float::EPSILON),
                     engine_tolerance: $engine_tolerance,
-                    straight_line: G::STRAIGHT_LINE,
+                    vectorised: G::LANES_VECTORISED,
                     narrow: &|v| f64::from(v as $float),
                     eval: &eval,
                     lanes8: &run::<8>,
@@ -239,10 +240,10 @@ macro_rules! lanes {
                 },
             );
             println!(
-                "{} ({}): worst |eval_lanes - eval| = {worst:.1} eps x range (straight line: {})",
+                "{} ({}): worst |eval_lanes - eval| = {worst:.1} eps x range (vector code: {})",
                 stringify!($name),
                 stringify!($float),
-                G::STRAIGHT_LINE
+                G::LANES_VECTORISED
             );
         }
     };
@@ -293,3 +294,8 @@ lanes!(tsukamoto_ramps: "fz/coverage.fz" :: tsukamoto_ramps, wide only);
 lanes!(tsukamoto_curved: "fz/coverage.fz" :: tsukamoto_curved, wide only);
 lanes!(sampled_closed_prod_sum: "fz/coverage.fz" :: sampled_closed_prod_sum, wide only);
 lanes!(sampled_closed_prod_max: "fz/coverage.fz" :: sampled_closed_prod_max, wide only);
+lanes!(curved_inputs: "fz/curved_lanes.fz" :: curved_inputs);
+lanes!(curved_inputs_f32: "fz/curved_lanes.fz" :: curved_inputs, f32, wide only);
+lanes!(power_hedges: "fz/coverage.fz" :: power_hedges, wide only);
+lanes!(membership_probes: "fz/curved_lanes.fz" :: membership_probes);
+lanes!(membership_probes_f32: "fz/curved_lanes.fz" :: membership_probes, f32, wide only);

@@ -160,8 +160,10 @@ macro_rules! tunable {
             }
 
             // `eval_lanes_with` agrees with `eval_with` on every lane, and at the numbers as
-            // written it is `eval_lanes`, bit for bit (a run-time reciprocal of `b - a` rounds
-            // as the compile-time one does).
+            // written it is `eval_lanes`, bit for bit when the controller is straight-line (a
+            // run-time reciprocal of `b - a` rounds as the compile-time one does); curved terms
+            // divide by a parameter where `eval_lanes` multiplies by a literal's reciprocal, so
+            // there within 2 epsilon x range.
             const LANES: usize = 8;
             for _ in 0..20 {
                 let sets: Vec<Vec<f64>> = inputs(&c, &mut rng).into_iter().take(LANES).collect();
@@ -169,8 +171,15 @@ macro_rules! tunable {
                     std::array::from_fn(|i| std::array::from_fn(|l| sets[l][i]));
                 let a = Generated::eval_lanes(lanes);
                 let b = Generated::eval_lanes_with(&GeneratedParams::NOMINAL, lanes);
-                for (u, v) in a.iter().flatten().zip(b.iter().flatten()) {
-                    assert!(u.to_bits() == v.to_bits(), "eval_lanes {u}, eval_lanes_with {v}");
+                for (k, o) in c.outputs.iter().enumerate() {
+                    for (u, v) in a[k].iter().zip(&b[k]) {
+                        let same = u.to_bits() == v.to_bits();
+                        let close = relative(*u, *v, o.variable.range.width()) <= 2.0 * f64::EPSILON;
+                        assert!(
+                            same || (!Generated::STRAIGHT_LINE && close),
+                            "eval_lanes {u}, eval_lanes_with {v}"
+                        );
+                    }
                 }
             }
             for _ in 0..50 {

@@ -58,11 +58,17 @@ pub(super) struct Rewriter<'a> {
 }
 
 /// Scalar helper names and their lane counterparts.
-const RENAMES: [(&str, &str); 4] = [
+const RENAMES: [(&str, &str); 8] = [
     ("select", "lane_select"),
     ("at_most", "lane_at_most"),
     ("at_least", "lane_at_least"),
     ("__sqrt", "__sqrt_lanes"),
+    // The curved terms' and power hedges' libm calls, each a call per lane that keeps the lane
+    // loop scalar: straight-line versions ([`lane_helpers`]).
+    ("exp", "lane_exp"),
+    ("ln", "lane_ln"),
+    ("powf", "lane_powf"),
+    ("cos", "lane_cos"),
 ];
 
 impl Rewriter<'_> {
@@ -246,30 +252,251 @@ fn is_numbered(id: &Ident, prefix: &str) -> bool {
 
 /// The lane versions of `select`, `at_most` and `at_least`: plain comparisons and selects of
 /// values, which LLVM turns into blends and `minpd` / `maxpd` in a vectorised loop. The scalar
-/// helpers' `asm!` barrier and `_mm_min_sd` would force one lane at a time.
-pub(super) fn lane_helpers(float: &TokenStream) -> TokenStream {
-    quote! {
+/// helpers' `asm!` barrier and `_mm_min_sd` would force one lane at a time. Also `exp`, `ln`,
+/// `powf` and `cos` in straight-line arithmetic ([`lane_math`]), for curved terms.
+pub(super) fn lane_helpers(float: &TokenStream, statements: &[TokenStream]) -> TokenStream {
+    let select = quote! {
         #[inline(always)]
         #[allow(dead_code)]
         fn lane_select(condition: bool, a: #float, b: #float) -> #float {
             if condition { a } else { b }
         }
+    };
+    let min_max = quote! {
+        #[inline(always)]
+        fn lane_at_most(self, bound: Self) -> Self {
+            if self < bound { self } else { bound }
+        }
+        #[inline(always)]
+        fn lane_at_least(self, bound: Self) -> Self {
+            if self > bound { self } else { bound }
+        }
+    };
+    if !statements.iter().any(|s| calls_libm(s.clone())) {
+        return quote! {
+            #select
+            /// `min` / `max` with `minpd` / `maxpd` semantics: a NaN receiver yields the bound,
+            /// as the scalar `BranchFree` does.
+            #[allow(dead_code)]
+            trait Lanewise {
+                fn lane_at_most(self, bound: Self) -> Self;
+                fn lane_at_least(self, bound: Self) -> Self;
+            }
+            impl Lanewise for #float {
+                #min_max
+            }
+        };
+    }
+    let math = lane_math();
+    let (exp, ln, powf, cos) = if float.to_string() == "f32" {
+        // f32 goes through the f64 functions: rounded once to f32, within an ulp of libm's.
+        (
+            quote!((lane_exp64(self as f64)) as f32),
+            quote!((lane_ln64(self as f64)) as f32),
+            quote!((lane_powf64(self as f64, p as f64)) as f32),
+            quote!((lane_cos64(self as f64)) as f32),
+        )
+    } else {
+        (
+            quote!(lane_exp64(self)),
+            quote!(lane_ln64(self)),
+            quote!(lane_powf64(self, p)),
+            quote!(lane_cos64(self)),
+        )
+    };
+    quote! {
+        #select
         /// `min` / `max` with `minpd` / `maxpd` semantics: a NaN receiver yields the bound, as
-        /// the scalar `BranchFree` does.
+        /// the scalar `BranchFree` does; `exp`, `ln`, `powf` and `cos` that vectorise.
         #[allow(dead_code)]
         trait Lanewise {
             fn lane_at_most(self, bound: Self) -> Self;
             fn lane_at_least(self, bound: Self) -> Self;
+            fn lane_exp(self) -> Self;
+            fn lane_ln(self) -> Self;
+            fn lane_powf(self, p: Self) -> Self;
+            fn lane_cos(self) -> Self;
         }
         impl Lanewise for #float {
+            #min_max
             #[inline(always)]
-            fn lane_at_most(self, bound: Self) -> Self {
-                if self < bound { self } else { bound }
-            }
+            fn lane_exp(self) -> Self { #exp }
             #[inline(always)]
-            fn lane_at_least(self, bound: Self) -> Self {
-                if self > bound { self } else { bound }
+            fn lane_ln(self) -> Self { #ln }
+            #[inline(always)]
+            fn lane_powf(self, p: Self) -> Self { #powf }
+            #[inline(always)]
+            fn lane_cos(self) -> Self { #cos }
+        }
+        #math
+    }
+}
+
+/// Whether `tokens` call one of the libm functions [`lane_math`] replaces (a method named
+/// `exp`, `ln`, `powf` or `cos`), at any depth: only then are the lane versions emitted.
+fn calls_libm(tokens: TokenStream) -> bool {
+    tokens.into_iter().any(|tree| match tree {
+        TokenTree::Ident(id) => ["exp", "ln", "powf", "cos"].iter().any(|f| id == f),
+        TokenTree::Group(g) => calls_libm(g.stream()),
+        _ => false,
+    })
+}
+
+/// Coefficients as literals, computed here: `1 / k!` for `k` in `ks`.
+fn inverse_factorials(ks: impl Iterator<Item = u32>) -> Vec<Literal> {
+    ks.map(|k| {
+        let factorial: f64 = (2..=k).map(f64::from).product();
+        Literal::f64_suffixed(1.0 / factorial)
+    })
+    .collect()
+}
+
+/// `exp`, `ln`, `powf` and `cos` for `f64` lanes in straight-line arithmetic (bit moves,
+/// comparisons that become blends, a Taylor series after an exact reduction), within 2 ulps of
+/// libm on the ranges membership functions use: `tests/tests/lanes.rs` flies
+/// `tests/fz/curved_lanes.fz`, whose `membership_probes` outputs are single memberships, against
+/// `eval` (1.5 epsilon at worst) and the engine. The generated code needs no `std`.
+fn lane_math() -> TokenStream {
+    // e^r = sum r^k / k!, k = 0..13 (|r| <= ln2 / 2: the first term left out is 4e-18).
+    let exp_terms = inverse_factorials(0..14);
+    let exp_top = &exp_terms[13];
+    let exp_rest = exp_terms[..13].iter().rev();
+    // ln m = 2 atanh s = 2 (s + s^3/3 + ... ), eleven terms past s (|s| <= 0.1716).
+    let ln_terms: Vec<Literal> = (1..12)
+        .map(|k| Literal::f64_suffixed(1.0 / f64::from(2 * k + 1)))
+        .collect();
+    let ln_top = &ln_terms[10];
+    let ln_rest = ln_terms[..10].iter().rev();
+    // cos r = sum (-1)^k r^2k / (2k)!, sin r = sum (-1)^k r^(2k+1) / (2k+1)!, |r| <= pi/4.
+    let signed = |k: u32, l: Literal| {
+        if (k / 2).is_multiple_of(2) {
+            quote!(#l)
+        } else {
+            quote!((-#l))
+        }
+    };
+    let cos_terms: Vec<TokenStream> = (1..9)
+        .map(|k| signed(2 * k, inverse_factorials(std::iter::once(2 * k)).remove(0)))
+        .collect();
+    let sin_terms: Vec<TokenStream> = (1..8)
+        .map(|k| {
+            signed(
+                2 * k + 1,
+                inverse_factorials(std::iter::once(2 * k + 1)).remove(0),
+            )
+        })
+        .collect();
+    let cos_top = &cos_terms[7];
+    let cos_rest = cos_terms[..7].iter().rev();
+    let sin_top = &sin_terms[6];
+    let sin_rest = sin_terms[..6].iter().rev();
+    quote! {
+        /// 1.5 x 2^52: `(x + R) - R` rounds |x| < 2^51 to an integer, ties to even.
+        #[allow(dead_code)]
+        const LANE_ROUNDER: f64 = 6755399441055744.0;
+        /// ln 2 in two parts, the first with 32 zero bits (fdlibm's `ln2_hi`, `ln2_lo`).
+        #[allow(dead_code)]
+        const LANE_LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+        #[allow(dead_code)]
+        const LANE_LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
+
+        /// `e^x`: 0 below -708, infinity above 709, NaN for NaN.
+        #[inline(always)]
+        #[allow(dead_code)]
+        fn lane_exp64(x: f64) -> f64 {
+            let c = if x < -708.0 { -708.0 } else if x > 709.0 { 709.0 } else { x };
+            let n = (c * ::core::f64::consts::LOG2_E + LANE_ROUNDER) - LANE_ROUNDER;
+            let r = (c - n * LANE_LN2_HI) - n * LANE_LN2_LO;
+            let mut s = #exp_top;
+            #( s = #exp_rest + r * s; )*
+            let scale = f64::from_bits(((n + (1023.0 + 4503599627370496.0)).to_bits() & 0x7ff) << 52);
+            let y = s * scale;
+            let y = if x > 709.0 { f64::INFINITY } else { y };
+            let y = if x < -708.0 { 0.0 } else { y };
+            if x != x { x } else { y }
+        }
+
+        /// `ln x`: -infinity at 0, NaN below 0 or for NaN, infinity at infinity.
+        #[inline(always)]
+        #[allow(dead_code)]
+        fn lane_ln64(x: f64) -> f64 {
+            // Subnormals scaled into the normal range first.
+            let tiny = x < f64::MIN_POSITIVE;
+            let v = if tiny { x * 18014398509481984.0 } else { x };
+            let bits = v.to_bits();
+            let m = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
+            let e = f64::from_bits(0x4330_0000_0000_0000 | ((bits >> 52) & 0x7ff))
+                - (4503599627370496.0 + 1023.0);
+            let e = if tiny { e - 54.0 } else { e };
+            let big = m > ::core::f64::consts::SQRT_2;
+            let m = if big { m * 0.5 } else { m };
+            let e = if big { e + 1.0 } else { e };
+            let f = m - 1.0;
+            let s = f / (2.0 + f);
+            let z = s * s;
+            let mut series = #ln_top;
+            #( series = #ln_rest + z * series; )*
+            let y = e * LANE_LN2_HI + ((2.0 * s + 2.0 * s * z * series) + e * LANE_LN2_LO);
+            let y = if x == 0.0 { f64::NEG_INFINITY } else { y };
+            let y = if x == f64::INFINITY { x } else { y };
+            if x < 0.0 || x != x { f64::NAN } else { y }
+        }
+
+        /// `x^p`: the whole powers 1, 2, 3, 4, 6 and 8 by multiplying (any sign of `x`), others
+        /// `e^(p ln x)` with libm's values at 0, infinity and NaN (and NaN for negative `x`,
+        /// which curved terms and hedges never pass). `p` is the same in every lane (a
+        /// constant or a parameter), so its tests are not per-lane branches.
+        #[inline(always)]
+        #[allow(dead_code)]
+        fn lane_powf64(x: f64, p: f64) -> f64 {
+            if p == 1.0 {
+                return x;
             }
+            if p == 2.0 {
+                return x * x;
+            }
+            if p == 3.0 {
+                return x * x * x;
+            }
+            if p == 4.0 {
+                let y = x * x;
+                return y * y;
+            }
+            if p == 6.0 {
+                let y = x * x * x;
+                return y * y;
+            }
+            if p == 8.0 {
+                let y = x * x;
+                let y = y * y;
+                return y * y;
+            }
+            let y = lane_exp64(p * lane_ln64(x));
+            let at_zero = if p > 0.0 { 0.0 } else { f64::INFINITY };
+            let y = if x == 0.0 { at_zero } else { y };
+            let y = if x != x || p != p { f64::NAN } else { y };
+            if p == 0.0 { 1.0 } else { y }
+        }
+
+        /// `cos x` for |x| < 1e6 (reduced by pi/2 in two parts, Cody and Waite, fdlibm's
+        /// `pio2_1` and `pio2_1t`); NaN for NaN and infinity.
+        #[inline(always)]
+        #[allow(dead_code)]
+        fn lane_cos64(x: f64) -> f64 {
+            let q = (x * ::core::f64::consts::FRAC_2_PI + LANE_ROUNDER) - LANE_ROUNDER;
+            let r = (x - q * f64::from_bits(0x3ff9_21fb_5440_0000))
+                - q * f64::from_bits(0x3dd0_b461_1a62_6331);
+            let quarter = q - 4.0 * ((q * 0.25 + LANE_ROUNDER) - LANE_ROUNDER);
+            let r2 = r * r;
+            let mut c = #cos_top;
+            #( c = #cos_rest + r2 * c; )*
+            let c = 1.0 + r2 * c;
+            let mut s = #sin_top;
+            #( s = #sin_rest + r2 * s; )*
+            let s = r + r * r2 * s;
+            // cos(r + quarter pi/2) for quarter in -2..=2.
+            let y = if quarter == 1.0 { -s } else if quarter == -1.0 { s } else { c };
+            if quarter == 2.0 || quarter == -2.0 { -c } else { y }
         }
     }
 }
@@ -286,7 +513,8 @@ pub(super) struct LaneBody<'a> {
     pub statements: &'a [TokenStream],
     /// The slots holding the outputs.
     pub results: &'a [TokenStream],
-    pub straight_line: bool,
+    /// Whether the statements run lane by lane as vector code (otherwise `eval` once a lane).
+    pub vectorised: bool,
     pub doc: String,
     /// For `eval_lanes_with`: the parameter struct's type (the lanes share one parameter set).
     pub params: Option<&'a Ident>,
@@ -323,7 +551,7 @@ pub(super) fn eval_lanes(rw: &Rewriter<'_>, b: &LaneBody<'_>) -> TokenStream {
         #[allow(clippy::all, unused_variables, unused_mut, non_snake_case)]
         pub fn #name<const N: usize>(#params inputs: [[#float; N]; #n_in]) -> [[#float; N]; #n_out]
     };
-    if !b.straight_line {
+    if !b.vectorised {
         return quote! {
             #signature {
                 let mut outputs = [[#zero; N]; #n_out];

@@ -10,7 +10,8 @@
 //! centroid over continuous straight-line terms is summed per piece in closed form (straight-line
 //! code), anything else in fixed-count loops.
 //! The generated code names only `core` items; curved membership functions call `exp`/`powf`
-//! and so need `std`.
+//! in `eval` and so need `std` (`eval_lanes` computes them in straight-line arithmetic of its
+//! own, which vectorises).
 
 mod emit;
 mod lanes;
@@ -223,6 +224,26 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
         .map(|r| crate::display::rule_text(controller, r));
     // Curved terms call `exp`/`powf`; sampled outputs loop unless their sums have a closed
     // form: everything else is straight-line.
+    let sampled_in_closed_form = controller.outputs.iter().all(|o| {
+        o.resolution.is_none()
+            || o.defuzzifier.is_weighted()
+            || mamdani::sampled_in_closed_form(controller, o)
+    });
+    // Lanes are vector code wherever no output loops over samples and no output term is curved:
+    // curved inputs' and hedges' `exp`, `powf` and `cos` have lane versions
+    // (`lanes::lane_helpers`). A curved Tsukamoto term is inverted near full activation, where
+    // an ulp of activation (the lanes multiply by reciprocals where `eval` divides) moves the
+    // output by 1e-8 of its range: those outputs keep `eval` per lane.
+    let vectorised_lanes = sampled_in_closed_form
+        && controller
+            .outputs
+            .iter()
+            .flat_map(|o| &o.variable.terms)
+            .all(|t| {
+                t.shape.is_piecewise_linear()
+                    || t.shape.is_sugeno()
+                    || matches!(t.shape, crate::ir::Shape::Singleton { .. })
+            });
     let straight_line = controller
         .inputs
         .iter()
@@ -233,11 +254,7 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
                 || t.shape.is_sugeno()
                 || matches!(t.shape, crate::ir::Shape::Singleton { .. })
         })
-        && controller.outputs.iter().all(|o| {
-            o.resolution.is_none()
-                || o.defuzzifier.is_weighted()
-                || mamdani::sampled_in_closed_form(controller, o)
-        });
+        && sampled_in_closed_form;
     let (lane_helpers, lane_methods) = if options.lanes {
         let lane_body = lanes::LaneBody {
             float: &float,
@@ -247,14 +264,14 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
             arrays: lanes::lane_arrays(e.arrays().iter().map(|(_, len)| len).sum()),
             statements: &e.statements,
             results,
-            straight_line,
+            vectorised: vectorised_lanes,
             doc: String::new(),
             params: None,
         };
         let lanes = lane_items(&e, &lane_body, &input_fields);
         let with = tunable.as_ref().map(|t| {
             let template = lanes::LaneBody {
-                doc: lane_doc(straight_line, e.float()),
+                doc: lane_doc(vectorised_lanes, e.float()),
                 ..lane_body.clone()
             };
             t.lane_method(&lane_rewriter(&e, &input_fields), &template)
@@ -386,6 +403,9 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
             /// Whether every term is piecewise linear (or a Sugeno value) and no output is
             /// sampled in a loop: then `eval` is straight-line code without a conditional jump.
             pub const STRAIGHT_LINE: bool = #straight_line;
+            /// Whether `eval_lanes` runs as vector code (no output sampled in a loop, no curved
+            /// output term); otherwise it calls `eval` once a lane.
+            pub const LANES_VECTORISED: bool = #vectorised_lanes;
             /// The rules as text, in the order of `eval_traced`'s strengths.
             pub const RULES: [&'static str; #n_rules] = [#(#rule_texts),*];
 
@@ -466,7 +486,7 @@ struct LaneItems {
 
 fn lane_items(e: &Emitter, body: &lanes::LaneBody<'_>, input_fields: &[Ident]) -> LaneItems {
     let rewriter = lane_rewriter(e, input_fields);
-    let doc = lane_doc(body.straight_line, e.float());
+    let doc = lane_doc(body.vectorised, e.float());
     let method = lanes::eval_lanes(
         &rewriter,
         &lanes::LaneBody {
@@ -474,7 +494,7 @@ fn lane_items(e: &Emitter, body: &lanes::LaneBody<'_>, input_fields: &[Ident]) -
             ..body.clone()
         },
     );
-    if !body.straight_line {
+    if !body.vectorised {
         return LaneItems {
             helpers: TokenStream::new(),
             methods: method,
@@ -482,7 +502,7 @@ fn lane_items(e: &Emitter, body: &lanes::LaneBody<'_>, input_fields: &[Ident]) -
     }
     let sqrt = rewriter.helper(e.helpers());
     LaneItems {
-        helpers: lanes::lane_helpers(body.float),
+        helpers: lanes::lane_helpers(body.float, body.statements),
         methods: quote!(#method #sqrt),
     }
 }
