@@ -29,7 +29,7 @@
 
 use nalgebra::Vector3;
 
-use super::{Disturbance, Environment, LaneDisturbance};
+use super::{in_lanes, Disturbance, Environment, InLanes, LaneDisturbance};
 use crate::error::SimError;
 use crate::lane_math::exp;
 use crate::lanes::{Gather, Lanes, Real, LANE_COUNT};
@@ -240,25 +240,20 @@ impl Dryden<Lanes> {
     }
 }
 
-/// Eight flights' turbulence stepped in lanes, written back when the batch ends.
-struct DrydenBatch<'a> {
-    lanes: Dryden<Lanes>,
-    fields: &'a mut [Dryden; LANE_COUNT],
-}
-
-impl LaneDisturbance for DrydenBatch<'_> {
-    fn environment(&mut self, t: f64, state: &State<Lanes>) -> Environment<Lanes> {
-        let lanes = &mut self.lanes;
-        Lanes::out_of_line(
-            #[inline(always)]
-            || lanes.at(t, &state.velocity),
-        )
+impl InLanes for Dryden {
+    type Lanes = Dryden<Lanes>;
+    fn stream_point(&self) -> (Option<f64>, u64) {
+        (self.last_time, self.normals.position())
     }
-}
-
-impl Drop for DrydenBatch<'_> {
-    fn drop(&mut self) {
-        self.lanes.scatter(self.fields);
+    fn gather(batch: &[Self; LANE_COUNT]) -> Dryden<Lanes> {
+        Dryden::gather(batch)
+    }
+    fn scatter(lanes: &Dryden<Lanes>, batch: &mut [Self; LANE_COUNT]) {
+        lanes.scatter(batch);
+    }
+    #[inline(always)]
+    fn step(lanes: &mut Dryden<Lanes>, t: f64, state: &State<Lanes>) -> Environment<Lanes> {
+        lanes.at(t, &state.velocity)
     }
 }
 
@@ -269,15 +264,6 @@ impl Disturbance for Dryden {
     fn lanes<'a>(
         batch: &'a mut [Self; LANE_COUNT],
     ) -> Result<Box<dyn LaneDisturbance + 'a>, &'a mut [Self; LANE_COUNT]> {
-        let aligned = batch.iter().all(|f| {
-            f.last_time == batch[0].last_time && f.normals.position() == batch[0].normals.position()
-        });
-        if !aligned {
-            return Err(batch);
-        }
-        Ok(Box::new(DrydenBatch {
-            lanes: Dryden::gather(batch),
-            fields: batch,
-        }))
+        in_lanes(batch)
     }
 }

@@ -3,7 +3,7 @@
 
 use nalgebra::{Scalar, Vector3};
 
-use crate::lanes::{Gather, Lanes, LANE_COUNT};
+use crate::lanes::{Gather, Lanes, Real, LANE_COUNT};
 use crate::state::State;
 
 mod dryden;
@@ -88,6 +88,65 @@ pub trait Disturbance {
 pub trait LaneDisturbance {
     /// Every lane's environment for the step starting at `t`.
     fn environment(&mut self, t: f64, state: &State<Lanes>) -> Environment<Lanes>;
+}
+
+/// A disturbance whose eight instances step together as one value in lanes (the paper force,
+/// Dryden): the parts [`in_lanes`] builds a [`Disturbance::lanes`] from.
+pub(crate) trait InLanes: Sized {
+    /// Eight of them in lanes.
+    type Lanes;
+    /// Where this one stands in time and in its random stream: eight share lanes only at the
+    /// same point, or the lanes would draw other samples than the flights would.
+    fn stream_point(&self) -> (Option<f64>, u64);
+    /// The eight in lanes, instance `i` in lane `i`.
+    fn gather(batch: &[Self; LANE_COUNT]) -> Self::Lanes;
+    /// Writes lane `i`'s state back into `batch[i]`.
+    fn scatter(lanes: &Self::Lanes, batch: &mut [Self; LANE_COUNT]);
+    /// Every lane's environment for the step starting at `t` (`#[inline(always)]`, so that it
+    /// is compiled for the selected lane level).
+    fn step(lanes: &mut Self::Lanes, t: f64, state: &State<Lanes>) -> Environment<Lanes>;
+}
+
+/// Eight disturbances stepped in lanes, written back when the batch ends.
+struct Batched<'a, D: InLanes> {
+    lanes: D::Lanes,
+    batch: &'a mut [D; LANE_COUNT],
+}
+
+impl<D: InLanes> LaneDisturbance for Batched<'_, D> {
+    fn environment(&mut self, t: f64, state: &State<Lanes>) -> Environment<Lanes> {
+        let lanes = &mut self.lanes;
+        Lanes::out_of_line(
+            #[inline(always)]
+            || D::step(lanes, t, state),
+        )
+    }
+}
+
+impl<D: InLanes> Drop for Batched<'_, D> {
+    fn drop(&mut self) {
+        D::scatter(&self.lanes, self.batch);
+    }
+}
+
+/// [`Disturbance::lanes`] for an [`InLanes`] kind: its lane form when all eight stand at the
+/// same point of their streams, otherwise `batch` back.
+#[allow(clippy::type_complexity)]
+pub(crate) fn in_lanes<'a, D>(
+    batch: &'a mut [D; LANE_COUNT],
+) -> Result<Box<dyn LaneDisturbance + 'a>, &'a mut [D; LANE_COUNT]>
+where
+    D: InLanes + 'a,
+    D::Lanes: 'a,
+{
+    let first = batch[0].stream_point();
+    if batch.iter().any(|d| d.stream_point() != first) {
+        return Err(batch);
+    }
+    Ok(Box::new(Batched {
+        lanes: D::gather(batch),
+        batch,
+    }))
 }
 
 impl<D: Disturbance + ?Sized> Disturbance for Box<D> {

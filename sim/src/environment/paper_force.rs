@@ -27,7 +27,7 @@ use std::f64::consts::TAU;
 
 use nalgebra::Vector3;
 
-use super::{Disturbance, Environment, LaneDisturbance};
+use super::{in_lanes, Disturbance, Environment, InLanes, LaneDisturbance};
 use crate::error::SimError;
 use crate::lane_math::{sin_cos, sin_cos_turns};
 use crate::lanes::{Gather, Lanes, Real, LANE_COUNT};
@@ -311,25 +311,20 @@ impl PaperForce<Lanes> {
     }
 }
 
-/// Eight flights' paper forces stepped in lanes, written back when the batch ends.
-struct PaperForceBatch<'a> {
-    lanes: PaperForce<Lanes>,
-    forces: &'a mut [PaperForce; LANE_COUNT],
-}
-
-impl LaneDisturbance for PaperForceBatch<'_> {
-    fn environment(&mut self, t: f64, _state: &State<Lanes>) -> Environment<Lanes> {
-        let lanes = &mut self.lanes;
-        Lanes::out_of_line(
-            #[inline(always)]
-            || lanes.at(t),
-        )
+impl InLanes for PaperForce {
+    type Lanes = PaperForce<Lanes>;
+    fn stream_point(&self) -> (Option<f64>, u64) {
+        (self.last_time, self.normals.position())
     }
-}
-
-impl Drop for PaperForceBatch<'_> {
-    fn drop(&mut self) {
-        self.lanes.scatter(self.forces);
+    fn gather(batch: &[Self; LANE_COUNT]) -> PaperForce<Lanes> {
+        PaperForce::gather(batch)
+    }
+    fn scatter(lanes: &PaperForce<Lanes>, batch: &mut [Self; LANE_COUNT]) {
+        lanes.scatter(batch);
+    }
+    #[inline(always)]
+    fn step(lanes: &mut PaperForce<Lanes>, t: f64, _state: &State<Lanes>) -> Environment<Lanes> {
+        lanes.at(t)
     }
 }
 
@@ -343,15 +338,6 @@ impl Disturbance for PaperForce {
     fn lanes<'a>(
         batch: &'a mut [Self; LANE_COUNT],
     ) -> Result<Box<dyn LaneDisturbance + 'a>, &'a mut [Self; LANE_COUNT]> {
-        let aligned = batch.iter().all(|f| {
-            f.last_time == batch[0].last_time && f.normals.position() == batch[0].normals.position()
-        });
-        if !aligned {
-            return Err(batch);
-        }
-        Ok(Box::new(PaperForceBatch {
-            lanes: PaperForce::gather(batch),
-            forces: batch,
-        }))
+        in_lanes(batch)
     }
 }
