@@ -192,7 +192,6 @@ mod tests {
                 );
             }
         }
-        let _ = Lanes::gather(&[0.0; LANE_COUNT]);
     }
 
     #[test]

@@ -342,13 +342,10 @@ fn calls_libm(tokens: TokenStream) -> bool {
     })
 }
 
-/// Coefficients as literals, computed here: `1 / k!` for `k` in `ks`.
-fn inverse_factorials(ks: impl Iterator<Item = u32>) -> Vec<Literal> {
-    ks.map(|k| {
-        let factorial: f64 = (2..=k).map(f64::from).product();
-        Literal::f64_suffixed(1.0 / factorial)
-    })
-    .collect()
+/// A series coefficient as a literal, computed here: `1 / k!`.
+fn inverse_factorial(k: u32) -> Literal {
+    let factorial: f64 = (2..=k).map(f64::from).product();
+    Literal::f64_suffixed(1.0 / factorial)
 }
 
 /// `exp`, `ln`, `powf` and `cos` for `f64` lanes in straight-line arithmetic (bit moves,
@@ -358,7 +355,7 @@ fn inverse_factorials(ks: impl Iterator<Item = u32>) -> Vec<Literal> {
 /// `eval` (1.5 epsilon at worst) and the engine. The generated code needs no `std`.
 fn lane_math() -> TokenStream {
     // e^r = sum r^k / k!, k = 0..13 (|r| <= ln2 / 2: the first term left out is 4e-18).
-    let exp_terms = inverse_factorials(0..14);
+    let exp_terms: Vec<Literal> = (0..14).map(inverse_factorial).collect();
     let exp_top = &exp_terms[13];
     let exp_rest = exp_terms[..13].iter().rev();
     // ln m = 2 atanh s = 2 (s + s^3/3 + ... ), eleven terms past s (|s| <= 0.1716).
@@ -368,24 +365,16 @@ fn lane_math() -> TokenStream {
     let ln_top = &ln_terms[10];
     let ln_rest = ln_terms[..10].iter().rev();
     // cos r = sum (-1)^k r^2k / (2k)!, sin r = sum (-1)^k r^(2k+1) / (2k+1)!, |r| <= pi/4.
-    let signed = |k: u32, l: Literal| {
-        if (k / 2).is_multiple_of(2) {
+    let signed = |n: u32| {
+        let l = inverse_factorial(n);
+        if (n / 2).is_multiple_of(2) {
             quote!(#l)
         } else {
             quote!((-#l))
         }
     };
-    let cos_terms: Vec<TokenStream> = (1..9)
-        .map(|k| signed(2 * k, inverse_factorials(std::iter::once(2 * k)).remove(0)))
-        .collect();
-    let sin_terms: Vec<TokenStream> = (1..8)
-        .map(|k| {
-            signed(
-                2 * k + 1,
-                inverse_factorials(std::iter::once(2 * k + 1)).remove(0),
-            )
-        })
-        .collect();
+    let cos_terms: Vec<TokenStream> = (1..9).map(|k| signed(2 * k)).collect();
+    let sin_terms: Vec<TokenStream> = (1..8).map(|k| signed(2 * k + 1)).collect();
     let cos_top = &cos_terms[7];
     let cos_rest = cos_terms[..7].iter().rev();
     let sin_top = &sin_terms[6];
