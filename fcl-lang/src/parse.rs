@@ -368,19 +368,23 @@ fn expr(pair: Pair<'_, Rule>) -> Expr {
     match pair.as_rule() {
         Rule::expr | Rule::conjunction => {
             let is_or = pair.as_rule() == Rule::expr;
-            let mut operands: Vec<Expr> = pair
+            let mut inner = pair
                 .into_inner()
                 .filter(|p| !matches!(p.as_rule(), Rule::kw_or | Rule::kw_and))
-                .map(expr)
-                .collect();
+                .map(expr);
+            let first = inner.next().expect("grammar requires an operand");
+            // Most conditions are one conjunction: no list for a single operand.
+            let Some(second) = inner.next() else {
+                return first;
+            };
+            let mut operands = vec![first, second];
+            operands.extend(inner);
             // The pair's own span runs on over the blanks and comments after the last operand.
             let span = match (operands.first(), operands.last()) {
                 (Some(first), Some(last)) => first.span().join(last.span()),
                 _ => span,
             };
-            if operands.len() == 1 {
-                operands.pop().expect("one operand")
-            } else if is_or {
+            if is_or {
                 Expr::Or(operands, span)
             } else {
                 Expr::And(operands, span)

@@ -460,3 +460,70 @@ fn a_rule_concluding_one_output_twice_writes_as_rules_that_read_back_the_same() 
         );
     }
 }
+
+#[test]
+fn copies_of_a_rule_are_compared_once_and_each_copy_is_still_reported() {
+    // Rule 1 is more general than rule 2, which is pasted three times; rule 5 has rule 2's
+    // condition written another way round, rule 6 the same propositions with a hedge on the
+    // conclusion (another class: neither a copy of rule 2 nor subsumed by rule 1).
+    let text = "controller c {\n input x in [0, 1] { a = ramp(0, 1) }\n \
+                input z in [0, 1] { p = ramp(0, 1) }\n \
+                output y in [0, 1] { b = triangle(0, 0.5, 1) }\n rules {\n\
+                if x is a then y is b\n\
+                if x is a and z is p then y is b\n\
+                if x is a and z is p then y is b\n\
+                if x is a and z is p then y is b\n\
+                if z is p and x is a then y is b\n\
+                if x is a and z is p then y is very b\n }\n}\n";
+    let file = SourceFile::new("classes.fz", text);
+    let report = fcl_lang::lint::check_source(&file, &fcl_lang::lint::Options::default());
+    let lines = |code| -> Vec<usize> {
+        report
+            .lints
+            .iter()
+            .filter(|l| l.code == code)
+            .map(|l| file.line_col(l.span.start).0)
+            .collect()
+    };
+    assert_eq!(
+        lines(fcl_lang::lint::LintCode::SubsumedRule),
+        vec![7, 8, 9, 10],
+        "{report:?}"
+    );
+    let duplicates: Vec<&fcl_lang::lint::Lint> = report
+        .lints
+        .iter()
+        .filter(|l| l.code == fcl_lang::lint::LintCode::DuplicateRule)
+        .collect();
+    // Rules 3 and 4 are written like rule 2, rule 5 is equivalent, rule 6 concludes a hedged
+    // `b` (weaker under `max`): one finding at rule 3, three more places.
+    assert_eq!(duplicates.len(), 1, "{report:?}");
+    assert_eq!(
+        duplicates[0].primary_label,
+        "same condition, same conclusion"
+    );
+    let also: Vec<usize> = duplicates[0]
+        .also
+        .iter()
+        .map(|s| file.line_col(s.start).0)
+        .collect();
+    assert_eq!(also, vec![9, 10, 11]);
+    let equivalent = fcl_lang::lint::check_source(
+        &SourceFile::new(
+            "equivalent.fz",
+            "controller c {\n input x in [0, 1] { a = ramp(0, 1) }\n \
+             input z in [0, 1] { p = ramp(0, 1) }\n \
+             output y in [0, 1] { b = triangle(0, 0.5, 1) }\n rules {\n\
+             if x is a and z is p then y is b\n\
+             if z is p and x is a then y is b\n }\n}\n",
+        ),
+        &fcl_lang::lint::Options::default(),
+    );
+    let primaries: Vec<&str> = equivalent
+        .lints
+        .iter()
+        .filter(|l| l.code == fcl_lang::lint::LintCode::DuplicateRule)
+        .map(|l| l.primary_label.as_str())
+        .collect();
+    assert_eq!(primaries, vec!["an equivalent condition, same conclusion"]);
+}

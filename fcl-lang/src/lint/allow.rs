@@ -40,7 +40,7 @@ pub(crate) fn apply(
 ) -> Vec<Lint> {
     let mut own = Vec::new();
     let mut directives = parse(file, syntax, &mut own);
-    let mut out = Vec::new();
+    let mut out = Vec::with_capacity(found.len());
     for mut lint in found {
         match verdict(&mut directives, &lint) {
             Some(Kind::Allow) => continue,

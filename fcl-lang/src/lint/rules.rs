@@ -7,19 +7,15 @@ use std::collections::{HashMap, HashSet};
 
 use super::{normal, Lint, LintCode, MAX_RULES};
 use crate::display::rule_text;
-use crate::ir::{Aggregation, Controller, Expr, OutputId, Rule};
+use crate::ir::{Aggregation, Controller, Expr, Hedge, OutputId, Rule};
 
 /// All lints of this module.
 pub(crate) fn lint(c: &Controller) -> Vec<Lint> {
     let mut found = Vec::new();
-    let keys: Vec<String> = c
-        .rules
-        .iter()
-        .map(|r| normal::key(c, &r.antecedent))
-        .collect();
-    found.extend(same_condition(c, &keys));
+    let classes = Classes::new(c);
+    found.extend(same_condition(c, &classes));
     if c.operators.aggregation == Aggregation::Max {
-        found.extend(subsumed(c, &keys));
+        found.extend(subsumed(c, &classes));
     }
     for r in &c.rules {
         for q in &r.consequents {
@@ -57,6 +53,145 @@ pub(crate) fn lint(c: &Controller) -> Vec<Lint> {
     found
 }
 
+/// Rules grouped by what they say: conditions written alike (the same propositions, hedges
+/// and connectives, wherever they are) share one canonical key, and rules that also conclude
+/// alike share every comparison. A rule pasted 10^5 times is keyed and compared once.
+struct Classes {
+    /// Per rule: the index of its condition's shape in `conditions`.
+    condition: Vec<usize>,
+    /// Per distinct condition shape: its canonical key ([`normal::key`]) as a small number,
+    /// equal for equivalent conditions.
+    key: Vec<usize>,
+    /// Per rule: the index of its (condition shape, conclusions) class.
+    class: Vec<usize>,
+    /// Per class: its first rule.
+    first: Vec<usize>,
+    /// Per rule: whether it is the first with its condition key and its conclusions (the
+    /// only rules FZW0403 takes as the more general one).
+    candidate: Vec<bool>,
+}
+
+impl Classes {
+    fn new(c: &Controller) -> Self {
+        let mut shapes: HashMap<Vec<u64>, usize> = HashMap::new();
+        let mut keys: HashMap<String, usize> = HashMap::new();
+        let mut classes: HashMap<Vec<u64>, usize> = HashMap::new();
+        let mut meanings: HashSet<Vec<u64>> = HashSet::new();
+        let (mut condition, mut key, mut class, mut first, mut candidate) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let mut words = Vec::new();
+        for (i, rule) in c.rules.iter().enumerate() {
+            words.clear();
+            shape(&rule.antecedent, &mut words);
+            let next = shapes.len();
+            let shape_index = match shapes.get(&words) {
+                Some(&known) => known,
+                None => {
+                    shapes.insert(words.clone(), next);
+                    next
+                }
+            };
+            if shape_index == next {
+                let next_key = keys.len();
+                key.push(
+                    *keys
+                        .entry(normal::key(c, &rule.antecedent))
+                        .or_insert(next_key),
+                );
+            }
+            condition.push(shape_index);
+            // The class is the condition's shape and the conclusions, as one list of words.
+            words.clear();
+            words.push(shape_index as u64);
+            for q in &rule.consequents {
+                words.extend([
+                    q.output.index() as u64,
+                    q.term.index() as u64,
+                    q.weight.to_bits(),
+                ]);
+                hedge_words(&q.hedges, &mut words);
+            }
+            let next = classes.len();
+            let class_index = match classes.get(&words) {
+                Some(&known) => known,
+                None => {
+                    classes.insert(words.clone(), next);
+                    next
+                }
+            };
+            if class_index == next {
+                first.push(i);
+                // What it means: the condition's key in place of its shape.
+                words[0] = key[shape_index] as u64;
+                candidate.push(meanings.insert(words.clone()));
+            } else {
+                candidate.push(false);
+            }
+            class.push(class_index);
+        }
+        Classes {
+            condition,
+            key,
+            class,
+            first,
+            candidate,
+        }
+    }
+
+    /// The canonical key of rule `i`'s condition.
+    fn key_of(&self, i: usize) -> usize {
+        self.key[self.condition[i]]
+    }
+}
+
+/// The structure of a condition as words, spans left out: equal words, equal conditions as
+/// written.
+fn shape(e: &Expr, out: &mut Vec<u64>) {
+    match e {
+        Expr::Is {
+            input,
+            hedges,
+            term,
+            ..
+        } => {
+            out.extend([0, input.index() as u64, term.index() as u64]);
+            hedge_words(hedges, out);
+        }
+        Expr::Concluded {
+            output,
+            hedges,
+            term,
+            ..
+        } => {
+            out.extend([1, output.index() as u64, term.index() as u64]);
+            hedge_words(hedges, out);
+        }
+        Expr::And(items, _) | Expr::Or(items, _) => {
+            out.extend([2 + u64::from(matches!(e, Expr::Or(..))), items.len() as u64]);
+            items.iter().for_each(|i| shape(i, out));
+        }
+        Expr::Not(inner, _) => {
+            out.push(4);
+            shape(inner, out);
+        }
+    }
+}
+
+/// Hedges as words: their count, then one word each (a power by its bits).
+fn hedge_words(hedges: &[Hedge], out: &mut Vec<u64>) {
+    out.push(hedges.len() as u64);
+    for h in hedges {
+        match h {
+            Hedge::Not => out.push(0),
+            Hedge::Very => out.push(1),
+            Hedge::Somewhat => out.push(2),
+            Hedge::Extremely => out.push(3),
+            Hedge::Seldom => out.push(4),
+            Hedge::Power(p) => out.extend([5, p.to_bits()]),
+        }
+    }
+}
+
 fn flatten<'e>(e: &'e Expr, and: bool, out: &mut Vec<&'e Expr>) {
     match (e, and) {
         (Expr::And(items, _), true) | (Expr::Or(items, _), false) => {
@@ -71,24 +206,23 @@ fn describe(c: &Controller, i: usize, r: &Rule) -> String {
 }
 
 /// FZW0401 and FZW0402: a later rule with the same condition as an earlier one.
-fn same_condition(c: &Controller, keys: &[String]) -> Vec<Lint> {
+fn same_condition(c: &Controller, classes: &Classes) -> Vec<Lint> {
     let mut found = Vec::new();
-    // Per condition, per output: the first rule concluding it and that conclusion. One lookup
-    // per conclusion, so a rule repeated 10^5 times costs 10^5 lookups, not 10^10 comparisons.
-    let mut first: HashMap<&str, HashMap<OutputId, (usize, usize)>> = HashMap::new();
+    // Per condition key, per output: the first rule concluding it and that conclusion. One
+    // lookup per conclusion, so a rule repeated 10^5 times costs 10^5 lookups, not 10^10
+    // comparisons.
+    let mut first: HashMap<usize, HashMap<OutputId, (usize, usize)>> = HashMap::new();
     // The text of each rule that was copied, written once however many copies it has.
     let mut described: HashMap<usize, String> = HashMap::new();
     for (j, rule) in c.rules.iter().enumerate() {
-        let earlier = first.entry(keys[j].as_str()).or_default();
+        let earlier = first.entry(classes.key_of(j)).or_default();
         for q in &rule.consequents {
             let output = &c.outputs[q.output.index()].variable;
             let Some(&(i, k)) = earlier.get(&q.output) else {
                 continue;
             };
             let p = &c.rules[i].consequents[k];
-            let same_text = crate::display::expr_text(c, &rule.antecedent)
-                == crate::display::expr_text(c, &c.rules[i].antecedent);
-            let condition = if same_text {
+            let condition = if classes.condition[i] == classes.condition[j] {
                 "same condition"
             } else {
                 "an equivalent condition"
@@ -158,57 +292,33 @@ fn conjunction(e: &Expr) -> Option<Vec<String>> {
     Some(keys)
 }
 
-/// A rule's conclusions as comparable values: output, term, weight bits.
-type Conclusions = Vec<(OutputId, usize, u64, Vec<String>)>;
-
 /// FZW0403: rule A whose propositions include all of rule B's and more (or all of one operand of
 /// B's `or`), with B concluding at least as much. Every t-norm is at most each operand and
 /// every s-norm at least each, so A is never stronger than B, and under `aggregation = max` A
 /// never changes an output.
-fn subsumed(c: &Controller, keys: &[String]) -> Vec<Lint> {
+fn subsumed(c: &Controller, classes: &Classes) -> Vec<Lint> {
     /// Rules with more propositions than this are not compared (2^n subsets).
     const MAX_PROPOSITIONS: usize = 10;
-    let sets: Vec<Option<Vec<String>>> =
-        c.rules.iter().map(|r| conjunction(&r.antecedent)).collect();
+    // Rules of one class have the same propositions: found once, for its first rule.
+    let sets: Vec<Option<Vec<String>>> = classes
+        .first
+        .iter()
+        .map(|&i| conjunction(&c.rules[i].antecedent))
+        .collect();
+    let set_of = |i: usize| sets[classes.class[i]].as_ref();
     // A general rule is found by its propositions, or, for an `or`, by those of any operand:
     // every s-norm is at least each operand, so an `or` rule is at least as strong as each.
     //
     // Of rules with the same condition and the same conclusions only the first is kept as a
     // candidate: a copy is more general exactly where its first is, and the first is the one
     // reported. This keeps a rule repeated many times linear instead of quadratic.
-    let mut seen: HashSet<(&str, Conclusions)> = HashSet::new();
-    let first_copy: Vec<bool> = c
-        .rules
-        .iter()
-        .zip(keys)
-        .map(|(rule, key)| {
-            let conclusions = rule
-                .consequents
-                .iter()
-                .map(|q| {
-                    (
-                        q.output,
-                        q.term.index(),
-                        q.weight.to_bits(),
-                        q.hedges
-                            .iter()
-                            .map(|h| format!("{h:?}"))
-                            .collect::<Vec<_>>(),
-                    )
-                })
-                .collect();
-            seen.insert((key.as_str(), conclusions))
-        })
-        .collect();
     let mut general_by_set: HashMap<String, Vec<usize>> = HashMap::new();
-    for (i, set) in sets.iter().enumerate() {
-        if let (Some(set), true) = (set, first_copy[i]) {
-            general_by_set.entry(set.join(",")).or_default().push(i);
-        }
-    }
     for (i, rule) in c.rules.iter().enumerate() {
-        if !first_copy[i] {
+        if !classes.candidate[i] {
             continue;
+        }
+        if let Some(set) = set_of(i) {
+            general_by_set.entry(set.join(",")).or_default().push(i);
         }
         let mut operands = Vec::new();
         if matches!(rule.antecedent, Expr::Or(..)) {
@@ -220,27 +330,39 @@ fn subsumed(c: &Controller, keys: &[String]) -> Vec<Lint> {
             }
         }
     }
+    // The more general rule of each class: every rule of a class has the same propositions,
+    // key and conclusions, and a candidate never has its own key, so one search serves all.
+    let general_of_class: Vec<Option<usize>> = classes
+        .first
+        .iter()
+        .map(|&a| {
+            let set = set_of(a)?;
+            let n = set.len();
+            if !(1..=MAX_PROPOSITIONS).contains(&n) {
+                return None;
+            }
+            // Every non-empty subset, the whole set included (an `or` with this very
+            // condition as an operand is more general too; a rule with the same key is a
+            // duplicate instead).
+            (1..1u32 << n).find_map(|mask| {
+                let subset: Vec<&str> = (0..n)
+                    .filter(|k| mask & (1 << k) != 0)
+                    .map(|k| set[k].as_str())
+                    .collect();
+                general_by_set
+                    .get(&subset.join(","))?
+                    .iter()
+                    .copied()
+                    .find(|&b| {
+                        classes.key_of(b) != classes.key_of(a)
+                            && dominates(&c.rules[b], &c.rules[a])
+                    })
+            })
+        })
+        .collect();
     let mut found = Vec::new();
-    for (a, set) in sets.iter().enumerate() {
-        let Some(set) = set else { continue };
-        let n = set.len();
-        if !(1..=MAX_PROPOSITIONS).contains(&n) {
-            continue;
-        }
-        // Every non-empty subset, the whole set included (an `or` with this very condition
-        // as an operand is more general too; a rule with the same key is a duplicate instead).
-        let general = (1..1u32 << n).find_map(|mask| {
-            let subset: Vec<&str> = (0..n)
-                .filter(|k| mask & (1 << k) != 0)
-                .map(|k| set[k].as_str())
-                .collect();
-            general_by_set
-                .get(&subset.join(","))?
-                .iter()
-                .copied()
-                .find(|&b| b != a && keys[b] != keys[a] && dominates(&c.rules[b], &c.rules[a]))
-        });
-        if let Some(b) = general {
+    for a in 0..c.rules.len() {
+        if let Some(b) = general_of_class[classes.class[a]] {
             found.push(
                 Lint::new(
                     LintCode::SubsumedRule,

@@ -157,7 +157,7 @@ impl Lowerer<'_> {
     fn controller(&mut self, c: &ast::Controller) -> Controller {
         // Names of tunable numbers (`NAME`, `-NAME`) stand for their values from here on.
         let resolved = self.resolve_references(c);
-        let c = &resolved;
+        let c: &ast::Controller = &resolved;
         let mut scope = Scope {
             inputs: Vec::new(),
             outputs: Vec::new(),

@@ -3,6 +3,7 @@
 //! where a number goes refers to it: [`Lowerer::resolve_references`] gives those places their
 //! values before the shapes are built, [`Lowerer::tunables`] collects the places after.
 
+use std::borrow::Cow;
 use std::collections::BTreeMap;
 
 use super::{Lowerer, Scope, SHAPES};
@@ -89,10 +90,37 @@ fn numbers_mut(
     out
 }
 
+/// Whether any number is declared with a name (`as NAME`) or is a name (`NAME`, `-NAME`): only
+/// then has [`Lowerer::resolve_references`] anything to do.
+fn names_a_number(c: &ast::Controller) -> bool {
+    let named = |bounds: &Option<Box<ast::Bounds>>, reference: &Option<Box<ast::Reference>>| {
+        reference.is_some() || bounds.as_ref().is_some_and(|b| b.name.is_some())
+    };
+    c.items.iter().any(|item| match item {
+        ast::Item::Variable(v) => v.terms.iter().flat_map(|t| &t.args).any(|arg| match arg {
+            ast::Arg::Point(x, y, _) => [x, y].iter().any(|n| named(&n.bounds, &n.reference)),
+            ast::Arg::Sum(terms, _) => terms.iter().any(|s| named(&s.bounds, &s.reference)),
+        }),
+        ast::Item::Rule(r) => r
+            .consequents
+            .iter()
+            .filter_map(|q| q.weight.as_ref())
+            .any(|w| named(&w.bounds, &w.reference)),
+        ast::Item::Setting(_) | ast::Item::Table(_) => false,
+    })
+}
+
 impl Lowerer<'_> {
     /// The controller with every reference to a named tunable number (`NAME`, `-NAME`) given
     /// the number's value; unknown names and names declared twice are errors.
-    pub(super) fn resolve_references(&mut self, c: &ast::Controller) -> ast::Controller {
+    /// A controller that names no number is returned as it is, without a copy.
+    pub(super) fn resolve_references<'c>(
+        &mut self,
+        c: &'c ast::Controller,
+    ) -> Cow<'c, ast::Controller> {
+        if !names_a_number(c) {
+            return Cow::Borrowed(c);
+        }
         let mut resolved = c.clone();
         let mut declared: BTreeMap<String, Declared> = BTreeMap::new();
         let inputs: Vec<String> = c
@@ -168,7 +196,7 @@ impl Lowerer<'_> {
         for d in errors {
             self.error(d);
         }
-        resolved
+        Cow::Owned(resolved)
     }
 
     /// Every tunable number of the controller that made it into the IR, in the order written,
