@@ -1,5 +1,6 @@
 //! Sampled outputs with curved terms (`resolution = 500`, Gaussians, bells, sigmoids): the
-//! generated `eval` and the engine on the same 64 points.
+//! generated `eval` and the engine on the same 64 points; and the engine on the tipper at
+//! fuzzylite's resolution 1000 (three straight terms, each 0 on two thirds of the range).
 //!
 //! `cargo bench -p fuzzy-tests --bench sampled`
 
@@ -40,6 +41,25 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             for &(x, z) in &points {
                 black_box(engine.eval(black_box(&[x, z])).unwrap());
+            }
+        })
+    });
+    group.finish();
+
+    let text =
+        std::fs::read_to_string(format!("{}/../rules/tipper.fz", env!("CARGO_MANIFEST_DIR")))
+            .unwrap()
+            .replace("default = 15", "default = 15\n        resolution = 1000");
+    let tipper = compile(&SourceFile::new("tipper.fz", text))
+        .unwrap()
+        .remove(0);
+    assert_eq!(tipper.outputs[0].resolution, Some(1000));
+    let engine = Engine::new(&tipper);
+    let mut group = c.benchmark_group("sampled_tipper_x64");
+    group.bench_function("engine", |b| {
+        b.iter(|| {
+            for &(t, z) in &points {
+                black_box(engine.eval(black_box(&[10.0 * t, z + 5.0])).unwrap());
             }
         })
     });

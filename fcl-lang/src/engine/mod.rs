@@ -64,7 +64,7 @@ pub struct Engine<'c> {
     /// Per output with `resolution = N`: each term's membership at the N sample points,
     /// computed at the first evaluation that needs it (a curved term's `exp`/`powf` once per
     /// sample, not once per sample per evaluation). Empty where it would be too large.
-    sample_tables: Vec<std::sync::OnceLock<Vec<Vec<f64>>>>,
+    sample_tables: Vec<std::sync::OnceLock<Vec<sampled::Tabulated>>>,
 }
 
 /// The most values an engine tabulates for one sampled output (8 MB).
@@ -242,15 +242,16 @@ impl<'c> Engine<'c> {
                     if terms.len() * n as usize > MAX_TABULATED {
                         return Vec::new();
                     }
-                    let table = |t: &crate::ir::Term| sampled::table(range, &t.shape, n, o.grid);
+                    let table =
+                        |t: &crate::ir::Term| sampled::Tabulated::new(range, &t.shape, n, o.grid);
                     terms.iter().map(table).collect()
                 });
                 // Each activation's term, found by its shape's address in the output.
-                let tabulated: Option<Vec<(f64, &[f64])>> = activations
+                let tabulated: Option<Vec<(f64, &sampled::Tabulated)>> = activations
                     .iter()
                     .map(|a| {
                         let t = terms.iter().position(|t| std::ptr::eq(&t.shape, a.shape))?;
-                        Some((a.degree, tables.get(t)?.as_slice()))
+                        Some((a.degree, tables.get(t)?))
                     })
                     .collect();
                 match tabulated {

@@ -30,14 +30,14 @@ pub fn defuzzify(
     resolution: u32,
     grid: Grid,
 ) -> Option<f64> {
-    let tables: Vec<Vec<f64>> = activations
+    let tables: Vec<Tabulated> = activations
         .iter()
-        .map(|a| table(range, a.shape, resolution, grid))
+        .map(|a| Tabulated::new(range, a.shape, resolution, grid))
         .collect();
-    let degrees: Vec<(f64, &[f64])> = activations
+    let degrees: Vec<(f64, &Tabulated)> = activations
         .iter()
         .zip(&tables)
-        .map(|(a, t)| (a.degree, t.as_slice()))
+        .map(|(a, t)| (a.degree, t))
         .collect();
     defuzzify_tabulated(
         range,
@@ -50,29 +50,91 @@ pub fn defuzzify(
     )
 }
 
-/// The same as [`defuzzify`] from each activation's degree and its term's membership at the
-/// sample points ([`table`]): the same numbers, folded in the same order, without evaluating
-/// a membership function.
+/// A term's membership at the sample points ([`table`]) and the samples where it is not 0.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tabulated {
+    /// The membership at every sample point.
+    pub values: Vec<f64>,
+    /// From the first sample where the membership is not 0 to the last (empty when none is).
+    pub support: std::ops::Range<usize>,
+}
+
+impl Tabulated {
+    /// The term's table on the grid.
+    pub fn new(range: Range, shape: &crate::ir::Shape, resolution: u32, grid: Grid) -> Self {
+        let values = table(range, shape, resolution, grid);
+        let first = values.iter().position(|m| *m != 0.0).unwrap_or(0);
+        let end = values.iter().rposition(|m| *m != 0.0).map_or(0, |i| i + 1);
+        Tabulated {
+            support: first..end.max(first),
+            values,
+        }
+    }
+}
+
+/// The same as [`defuzzify`] from each activation's degree and its term's table: the same
+/// numbers, folded in the same order, without evaluating a membership function.
+///
+/// Only each term's support is folded. Where a term is 0 its conclusion implies
+/// `t(degree, 0) = 0` under every implication, and every aggregation leaves a sample as it is
+/// when 0 is added (`s(a, 0) = a`), in floating point too (tested for every pair): skipping
+/// those samples gives the same bits, in the time of the samples that matter.
 pub fn defuzzify_tabulated(
     range: Range,
-    activations: &[(f64, &[f64])],
+    activations: &[(f64, &Tabulated)],
     implication: Implication,
     aggregation: Aggregation,
     defuzzifier: Defuzzifier,
     resolution: u32,
     grid: Grid,
 ) -> Option<f64> {
-    let samples: Vec<f64> = (0..resolution as usize)
-        .map(|i| {
-            activations
-                .iter()
-                .map(|(degree, table)| implication.apply(*degree, table[i]))
-                .fold(0.0, |acc, m| aggregation.apply(acc, m))
-        })
-        .collect();
+    let mut samples = vec![0.0; resolution as usize];
+    for (degree, table) in activations {
+        let support = table.support.clone();
+        aggregate_into(
+            &mut samples[support.clone()],
+            &table.values[support],
+            *degree,
+            implication,
+            aggregation,
+        );
+    }
     match grid {
         Grid::Midpoints => from_samples(range, &samples, defuzzifier, resolution),
         Grid::Endpoints => from_endpoint_samples(range, &samples, defuzzifier),
+    }
+}
+
+/// `samples[i] = aggregation(samples[i], implication(degree, values[i]))`, with the operators
+/// chosen once rather than at every sample for the usual pairs.
+fn aggregate_into(
+    samples: &mut [f64],
+    values: &[f64],
+    degree: f64,
+    implication: Implication,
+    aggregation: Aggregation,
+) {
+    fn fold(samples: &mut [f64], values: &[f64], step: impl Fn(f64, f64) -> f64) {
+        for (s, v) in samples.iter_mut().zip(values) {
+            *s = step(*s, *v);
+        }
+    }
+    fn with_implication(
+        samples: &mut [f64],
+        values: &[f64],
+        aggregation: Aggregation,
+        implied: impl Fn(f64) -> f64,
+    ) {
+        match aggregation {
+            Aggregation::Max => fold(samples, values, |s, v| s.max(implied(v))),
+            Aggregation::Sum => fold(samples, values, |s, v| s + implied(v)),
+            other => fold(samples, values, |s, v| other.apply(s, implied(v))),
+        }
+    }
+    match implication {
+        Implication::Min => with_implication(samples, values, aggregation, |v| degree.min(v)),
+        Implication::Prod => with_implication(samples, values, aggregation, |v| degree * v),
+        other => with_implication(samples, values, aggregation, |v| other.apply(degree, v)),
     }
 }
 
@@ -230,6 +292,107 @@ fn from_samples(
 mod tests {
     use super::*;
     use crate::ir::Shape;
+
+    const IMPLICATIONS: [Implication; 7] = [
+        Implication::Min,
+        Implication::Prod,
+        Implication::Lukasiewicz,
+        Implication::Drastic,
+        Implication::Einstein,
+        Implication::Hamacher,
+        Implication::Nilpotent,
+    ];
+    const AGGREGATIONS: [Aggregation; 8] = [
+        Aggregation::Max,
+        Aggregation::Sum,
+        Aggregation::ProbSum,
+        Aggregation::BoundedSum,
+        Aggregation::DrasticSum,
+        Aggregation::EinsteinSum,
+        Aggregation::HamacherSum,
+        Aggregation::NilpotentMax,
+    ];
+
+    #[test]
+    fn folding_only_the_supports_gives_the_bits_of_folding_every_sample() {
+        let range = Range {
+            lo: -1.0,
+            hi: 3.0,
+            span: Default::default(),
+        };
+        // Supports inside the range, over its end, touching it at one point, the whole range,
+        // a degree of 1 (where the drastic and nilpotent operators switch), a curved term.
+        let shapes = [
+            Shape::Triangle {
+                a: -0.5,
+                b: 0.25,
+                c: 1.0,
+            },
+            Shape::Triangle {
+                a: 0.0,
+                b: 1.0,
+                c: 2.0,
+            },
+            Shape::Trapezoid {
+                a: 1.5,
+                b: 2.5,
+                c: 3.0,
+                d: 4.0,
+            },
+            Shape::Triangle {
+                a: 3.0,
+                b: 4.0,
+                c: 5.0,
+            },
+            Shape::Gauss {
+                mean: 1.0,
+                sigma: 0.4,
+            },
+            Shape::Triangle {
+                a: -2.0,
+                b: 1.0,
+                c: 4.0,
+            },
+        ];
+        let degrees = [0.8, 0.35, 1.0, 0.6, 0.2, 0.45];
+        for grid in [Grid::Midpoints, Grid::Endpoints] {
+            let n = 101;
+            let tables: Vec<Tabulated> = shapes
+                .iter()
+                .map(|s| Tabulated::new(range, s, n, grid))
+                .collect();
+            assert!(tables[0].support.len() < n as usize / 2);
+            assert!(tables[3].support.is_empty());
+            for implication in IMPLICATIONS {
+                for aggregation in AGGREGATIONS {
+                    let every_sample: Vec<f64> = (0..n as usize)
+                        .map(|i| {
+                            degrees.iter().zip(&tables).fold(0.0, |acc, (d, t)| {
+                                aggregation.apply(acc, implication.apply(*d, t.values[i]))
+                            })
+                        })
+                        .collect();
+                    let mut supports = vec![0.0; n as usize];
+                    for (d, t) in degrees.iter().zip(&tables) {
+                        let s = t.support.clone();
+                        aggregate_into(
+                            &mut supports[s.clone()],
+                            &t.values[s],
+                            *d,
+                            implication,
+                            aggregation,
+                        );
+                    }
+                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(
+                        bits(&supports),
+                        bits(&every_sample),
+                        "{implication:?} {aggregation:?} {grid:?}"
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn a_full_triangle_sampled_has_its_centroid_and_peak() {
