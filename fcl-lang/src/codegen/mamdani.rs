@@ -796,7 +796,10 @@ fn sampled_closed_form(
         let Piece {
             u, v, mu_u, mu_v, ..
         } = piece;
-        if piece.empty {
+        // A plateau at a known 0 adds `count * 0` and `0 * sums`: +0 to non-negative sums,
+        // the same bits as leaving it out.
+        let flat = piece.slope == Some(0.0);
+        if piece.empty || (flat && e.constant(*mu_u) == Some(0.0)) {
             continue;
         }
         let (a, b) = (index_of(e, *u), index_of(e, *v));
@@ -816,6 +819,14 @@ fn sampled_closed_form(
         let d0 = e.bind(quote!(#lo + (#a + #offset_l) * #h - #u_value));
         let pairs = e.bind(quote!(#count * (#count - #one)));
         let t1 = e.bind(quote!(#count * #d0 + #pairs * #half_h));
+        if flat {
+            // No slope terms on a plateau: the products with 0 added nothing (the sums are
+            // finite), and the sum of squares is not needed.
+            let piece_area = e.bind(quote!(#count * #mu_u));
+            area = e.bind(quote!(#area + #piece_area));
+            moment = e.bind(quote!(#moment + (#u_value - #lo) * #piece_area + #mu_u * #t1));
+            continue;
+        }
         let t2 = e.bind(quote!(
             #count * #d0 * #d0 + #d0 * #pairs * #h + #pairs * (#count + #count - #one) * #h2_sixth
         ));
