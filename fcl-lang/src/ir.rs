@@ -58,6 +58,13 @@ pub struct Controller {
 }
 
 impl Controller {
+    /// Whether every output aggregates with `aggregation` (its own or the controller's).
+    pub fn aggregates_with(&self, aggregation: Aggregation) -> bool {
+        self.outputs
+            .iter()
+            .all(|o| o.operators(self.operators).aggregation == aggregation)
+    }
+
     /// Whether a rule's condition reads an output (rules chained in fuzzylite's order).
     pub fn reads_outputs(&self) -> bool {
         self.rules.iter().any(|r| r.antecedent.reads_outputs())
@@ -156,6 +163,21 @@ pub struct Output {
     /// Whether the value is clamped to the range (the default; `clamp = false` lets a weighted
     /// output leave it, as MATLAB's Sugeno systems and fuzzylite's `lock-range: false` do).
     pub clamp: bool,
+    /// `aggregation = ...` in the output's block where it differs from the controller's (as
+    /// fuzzylite's outputs and FCL's DEFUZZIFY blocks each have their own); `None`: the
+    /// controller's.
+    pub aggregation: Option<Aggregation>,
+}
+
+impl Output {
+    /// The operators this output's conclusions are combined with: the controller's, with
+    /// the output's own aggregation where it has one.
+    pub fn operators(&self, controller: Operators) -> Operators {
+        Operators {
+            aggregation: self.aggregation.unwrap_or(controller.aggregation),
+            ..controller
+        }
+    }
 }
 
 /// The sample points of an output that is not integrated exactly.

@@ -349,8 +349,9 @@ fn cosine_spike_concave_in_both_spellings() {
 
 /// A mamdani output's `ACCU : MAX` must not become the aggregation of a COGS output that
 /// concludes one term twice: fuzzylite adds those activations (its hybrid tipper gives tsTip
-/// 18.333 at service 7.5, food 5, where MAX would give 15). Refused; with one conclusion per
-/// term the reading is exact (sum and max agree) and the answer is fuzzylite's.
+/// 18.333 at service 7.5, food 5, where MAX would give 15). The COGS output sums on its own
+/// (`aggregation = sum` on that output) and the answer is fuzzylite's; with one conclusion per
+/// term sum and max agree.
 #[test]
 fn a_cogs_output_does_not_take_another_outputs_accu() {
     let block = |rule4: &str| {
@@ -382,14 +383,29 @@ fn a_cogs_output_does_not_take_another_outputs_accu() {
         )
     };
     let twice = block("if service is excellent and food is delicious then s is generous");
-    let errors = fcl::read(&SourceFile::new("hybrid.fcl", twice)).expect_err("refused");
-    assert_eq!(errors.len(), 1, "{errors:?}");
+    let c = fcl::read(&SourceFile::new("hybrid.fcl", twice))
+        .expect("reads")
+        .remove(0);
+    assert_eq!(c.operators.aggregation, Aggregation::Max);
+    assert_eq!(c.outputs[0].aggregation, None);
+    assert_eq!(c.outputs[1].aggregation, Some(Aggregation::Sum));
+    let y = Engine::new(&c).eval(&[7.5, 5.0]).unwrap();
+    // s: cheap 0.5, generous 0.5 (rule 3, with 0.5) + 0.5 (rule 4, prod(1, 0.5)) = 1:
+    // (5 x 0.5 + 25 x 1) / 1.5 = 18.333, fuzzylite's tsTip.
+    assert!((y[1] - 55.0 / 3.0).abs() < 1e-12, "{y:?}");
+    // Written back as fuzzylite's FCL, each DEFUZZIFY has its ACCU, and it reads the same.
+    let written = fcl::write_dialect(&c, fcl::Dialect::Fuzzylite).expect("writes");
+    assert!(written.contains("ACCU : UnboundedSum;"), "{written}");
+    let again = fcl::read(&SourceFile::new("again.fcl", written))
+        .expect("reads back")
+        .remove(0);
+    assert_eq!(again.outputs[1].aggregation, Some(Aggregation::Sum));
+    assert_eq!(Engine::new(&again).eval(&[7.5, 5.0]).unwrap(), y);
+    // IEC 61131-7 has one ACCU, in the rule block: refused with the reason.
+    let iec = fcl::write_dialect(&c, fcl::Dialect::Iec).expect_err("one ACCU in IEC");
     assert!(
-        errors[0]
-            .message
-            .contains("`s` concluding `generous` in 2 rules"),
-        "{}",
-        errors[0].message
+        iec.construct.contains("`aggregation = sum` of one output"),
+        "{iec:?}"
     );
     // Once per term: sum and max agree, and the reading is exact.
     let once = block("if service is excellent and food is delicious then m is generous");

@@ -365,6 +365,7 @@ fn controller() -> impl Strategy<Value = Controller> {
                         resolution: None,
                         grid: Default::default(),
                         clamp: true,
+                        aggregation: None,
                     }],
                     operators: Operators {
                         and: tnorms[ops.0],

@@ -312,6 +312,9 @@ fn one_per_output(c: &fcl_lang::Controller) -> Vec<fcl_lang::Controller> {
         .map(|k| {
             let mut one = c.clone();
             one.outputs = vec![c.outputs[k].clone()];
+            // The output's own aggregation becomes the controller's: it is the only one.
+            one.operators = c.outputs[k].operators(c.operators);
+            one.outputs[0].aggregation = None;
             one.rules = c
                 .rules
                 .iter()

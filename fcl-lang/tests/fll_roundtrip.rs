@@ -406,6 +406,7 @@ fn controller(negations: bool) -> impl Strategy<Value = Controller> {
                         resolution: (!weighted).then_some(resolution),
                         grid: Default::default(),
                         clamp: true,
+                        aggregation: None,
                     })
             })
             .collect();

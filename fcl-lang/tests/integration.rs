@@ -39,5 +39,6 @@ mod lint;
 mod lint_cli;
 mod lint_planted;
 mod parser_fuzz;
+mod per_output;
 mod plot;
 mod tunables;

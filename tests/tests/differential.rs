@@ -207,6 +207,8 @@ differential!(sampled_endpoints: "fz/sampled_grids.fz" :: sampled_endpoints);
 differential!(unclamped_nan_default: "fz/sampled_grids.fz" :: unclamped_nan_default);
 differential!(sampled_norms_einstein: "fz/sampled_grids.fz" :: sampled_norms_einstein);
 differential!(sampled_norms_hamacher: "fz/sampled_grids.fz" :: sampled_norms_hamacher);
+differential!(per_output_aggregation: "fz/sampled_grids.fz" :: per_output_aggregation);
+differential!(per_output_aggregation_f32: "fz/sampled_grids.fz" :: per_output_aggregation, f32);
 differential!(sampled_closed_min_max: "fz/coverage.fz" :: sampled_closed_min_max);
 differential!(sampled_closed_prod_sum: "fz/coverage.fz" :: sampled_closed_prod_sum);
 differential!(sampled_closed_min_bounded_sum: "fz/coverage.fz" :: sampled_closed_min_bounded_sum);

@@ -275,7 +275,9 @@ impl Emitter {
                     let sum = match slot.take() {
                         None => quote!(#degree),
                         Some(so_far) => self.aggregate(
-                            c.operators.aggregation,
+                            c.outputs[q.output.index()]
+                                .operators(c.operators)
+                                .aggregation,
                             &quote!(#so_far),
                             &quote!(#degree),
                         ),
@@ -308,7 +310,7 @@ impl Emitter {
                     o,
                     index,
                     &conclusions,
-                    c.operators.aggregation,
+                    o.operators(c.operators).aggregation,
                     &linear_inputs,
                 )
             } else if self.has_params_in(OutputId(index as u32)) {

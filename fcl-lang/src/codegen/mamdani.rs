@@ -62,7 +62,7 @@ pub(super) fn generate(
         output: o.variable.name.clone(),
         what: what.to_string(),
     };
-    let ops = c.operators;
+    let ops = o.operators(c.operators);
     if let Some(n) = o.resolution {
         if sampled_in_closed_form(c, o) {
             return Ok(sampled_closed_form(e, c, o, conclusions, n));
@@ -152,7 +152,7 @@ fn aggregated_pieces(
     o: &Output,
     conclusions: &[(usize, Slot)],
 ) -> Option<Vec<Piece>> {
-    let ops = c.operators;
+    let ops = o.operators(c.operators);
     let range = o.variable.range;
     let mut used: Vec<usize> = conclusions.iter().map(|(t, _)| *t).collect();
     used.sort_unstable();
@@ -675,7 +675,7 @@ fn maxima(e: &mut Emitter, pieces: &[Piece], d: Defuzzifier, default: &TokenStre
 /// every term piecewise linear and continuous, and min or prod implication with max, sum or
 /// bounded-sum aggregation, so that the aggregated set is linear between knots.
 pub(super) fn sampled_in_closed_form(c: &Controller, o: &Output) -> bool {
-    let ops = c.operators;
+    let ops = o.operators(c.operators);
     let Some(n) = o.resolution else {
         return false;
     };

@@ -149,7 +149,11 @@ impl<'c> Engine<'c> {
                     .collect()
             })
             .collect();
-        let aggregation = c.operators.aggregation;
+        let aggregations: Vec<Aggregation> = c
+            .outputs
+            .iter()
+            .map(|o| o.operators(c.operators).aggregation)
+            .collect();
         let mut activations: Vec<Vec<Activation<'c>>> = vec![Vec::new(); c.outputs.len()];
         let mut term_activations: Vec<Vec<f64>> = c
             .outputs
@@ -170,6 +174,7 @@ impl<'c> Engine<'c> {
                     .rev()
                     .fold(strength * q.weight, |m, h| h.apply(m));
                 let output = &c.outputs[q.output.index()];
+                let aggregation = aggregations[q.output.index()];
                 let slot = &mut term_activations[q.output.index()][q.term.index()];
                 *slot = aggregation.apply(*slot, degree);
                 if degree > 0.0 && aggregation != Aggregation::Max {
@@ -180,16 +185,17 @@ impl<'c> Engine<'c> {
                 }
             }
         }
-        if aggregation == Aggregation::Max {
-            // Under `max`, a term's implied sets are all below the one of its largest
-            // activation (both implications grow with the degree): one set per term gives the
-            // same aggregate, and a rule repeated 10^5 times costs no more than one.
-            for ((o, acts), terms) in c
-                .outputs
-                .iter()
-                .zip(&mut activations)
-                .zip(&term_activations)
-            {
+        // Under `max`, a term's implied sets are all below the one of its largest activation
+        // (both implications grow with the degree): one set per term gives the same
+        // aggregate, and a rule repeated 10^5 times costs no more than one.
+        for (((o, acts), terms), aggregation) in c
+            .outputs
+            .iter()
+            .zip(&mut activations)
+            .zip(&term_activations)
+            .zip(&aggregations)
+        {
+            if *aggregation == Aggregation::Max {
                 for (t, degree) in o.variable.terms.iter().zip(terms) {
                     if *degree > 0.0 {
                         acts.push(Activation {
@@ -230,7 +236,7 @@ impl<'c> Engine<'c> {
         let value = if o.defuzzifier.is_weighted() {
             weighted(o, term_weights, inputs)
         } else {
-            let ops = self.controller.operators;
+            let ops = o.operators(self.controller.operators);
             let piecewise_linear = o
                 .variable
                 .terms

@@ -43,6 +43,9 @@ pub fn write(controller: &Controller) -> String {
         if !o.clamp {
             settings.push("clamp = false".to_string());
         }
+        if let Some(a) = o.aggregation {
+            settings.push(format!("aggregation = {}", aggregation(a)));
+        }
         let variable_id = OutputId(i as u32);
         let bounds = |term, slot| {
             tunable(Site::Output {

@@ -23,16 +23,23 @@ pub(crate) struct Unflattened {
 /// The controller with every condition on an output replaced by the same condition on the
 /// inputs, or where and why the strengths would differ.
 pub(crate) fn flatten(c: &Controller) -> Result<Controller, Unflattened> {
-    let same_fold = matches!(
-        (c.operators.aggregation, c.operators.or),
-        (Aggregation::Max, SNorm::Max)
-            | (Aggregation::ProbSum, SNorm::ProbSum)
-            | (Aggregation::BoundedSum, SNorm::BoundedSum)
-            | (Aggregation::DrasticSum, SNorm::DrasticSum)
-            | (Aggregation::EinsteinSum, SNorm::EinsteinSum)
-            | (Aggregation::HamacherSum, SNorm::HamacherSum)
-            | (Aggregation::NilpotentMax, SNorm::NilpotentMax)
-    );
+    // Per output: whether its aggregation folds like the controller's `or`.
+    let same_fold: Vec<bool> = c
+        .outputs
+        .iter()
+        .map(|o| {
+            matches!(
+                (o.operators(c.operators).aggregation, c.operators.or),
+                (Aggregation::Max, SNorm::Max)
+                    | (Aggregation::ProbSum, SNorm::ProbSum)
+                    | (Aggregation::BoundedSum, SNorm::BoundedSum)
+                    | (Aggregation::DrasticSum, SNorm::DrasticSum)
+                    | (Aggregation::EinsteinSum, SNorm::EinsteinSum)
+                    | (Aggregation::HamacherSum, SNorm::HamacherSum)
+                    | (Aggregation::NilpotentMax, SNorm::NilpotentMax)
+            )
+        })
+        .collect();
     let mut flat = c.clone();
     // concluded[output][term]: the flattened conditions of the rules above that conclude it;
     // `None` for a weighted or hedged conclusion, which no condition on the inputs matches.
@@ -42,7 +49,7 @@ pub(crate) fn flatten(c: &Controller) -> Result<Controller, Unflattened> {
         .map(|o| vec![Vec::new(); o.variable.terms.len()])
         .collect();
     for rule in &mut flat.rules {
-        rule.antecedent = substitute(&rule.antecedent, &concluded, same_fold)?;
+        rule.antecedent = substitute(&rule.antecedent, &concluded, &same_fold)?;
         for q in &rule.consequents {
             let plain = q.weight == 1.0 && q.hedges.is_empty();
             concluded[q.output.index()][q.term.index()]
@@ -55,7 +62,7 @@ pub(crate) fn flatten(c: &Controller) -> Result<Controller, Unflattened> {
 fn substitute(
     e: &Expr,
     concluded: &[Vec<Vec<Option<Expr>>>],
-    same_fold: bool,
+    same_fold: &[bool],
 ) -> Result<Expr, Unflattened> {
     Ok(match e {
         Expr::Is { .. } => e.clone(),
@@ -82,7 +89,7 @@ fn substitute(
             }
             if sources.len() == 1 {
                 sources[0].clone()
-            } else if same_fold {
+            } else if same_fold[output.index()] {
                 Expr::Or(sources, *span)
             } else {
                 return Err(refuse(

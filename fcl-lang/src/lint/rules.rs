@@ -14,7 +14,8 @@ pub(crate) fn lint(c: &Controller) -> Vec<Lint> {
     let mut found = Vec::new();
     let classes = Classes::new(c);
     found.extend(same_condition(c, &classes));
-    if c.operators.aggregation == Aggregation::Max {
+    // Only where every output takes the largest: a weaker rule may still add under a sum.
+    if c.aggregates_with(Aggregation::Max) {
         found.extend(subsumed(c, &classes));
     }
     for r in &c.rules {
@@ -244,7 +245,9 @@ fn same_condition(c: &Controller, classes: &Classes) -> Vec<Lint> {
                 )
                 .with_primary(format!("{condition}, same conclusion"))
                 .with_label(p.span, "first concluded here")
-                .with_help(if c.operators.aggregation == Aggregation::Max {
+                .with_help(if c.outputs[q.output.index()].operators(c.operators).aggregation
+                    == Aggregation::Max
+                {
                     "delete one of the two; with `aggregation = max` the copy changes nothing"
                 } else {
                     "delete one of the two; with a summing aggregation the copy doubles its weight"

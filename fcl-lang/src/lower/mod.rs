@@ -473,6 +473,7 @@ impl Lowerer<'_> {
         let mut resolution = settings.resolution;
         let mut seen = BTreeMap::new();
         let mut clamp = true;
+        let mut aggregation = None;
         for s in &v.settings {
             if !self.first_setting(&mut seen, s) {
                 continue;
@@ -491,6 +492,7 @@ impl Lowerer<'_> {
                         .named(s, &[("true", true), ("false", false)])
                         .unwrap_or(true)
                 }
+                "aggregation" => aggregation = self.named(s, AGGREGATIONS),
                 key => self.error(
                     Diagnostic::new(
                         Code::MisplacedSetting,
@@ -516,6 +518,8 @@ impl Lowerer<'_> {
             resolution: resolution.map(|r| r.0),
             grid: resolution.map_or(Grid::default(), |r| r.1),
             clamp,
+            // The controller's own is no override: one IR for one meaning.
+            aggregation: aggregation.filter(|a| *a != settings.operators.aggregation),
             variable,
         }
     }

@@ -52,6 +52,16 @@ struct Var<'a> {
     block: Option<&'a VarBlock>,
 }
 
+/// An `ACCU` written in a DEFUZZIFY block.
+pub(super) struct Accu {
+    /// The operator's name, upper case.
+    pub value: String,
+    /// Where it is written.
+    pub span: Span,
+    /// Whether the block's METHOD is a weighted one (COGS, COGSS).
+    pub weighted: bool,
+}
+
 pub(super) fn name(text: &str, span: Span) -> Name {
     Name {
         text: text.to_string(),
@@ -103,9 +113,15 @@ impl Builder<'_> {
             .map(|v| v.name.text.clone())
             .collect();
         let mut items = Vec::new();
-        let mut accus: Vec<(String, Span)> = Vec::new();
+        let mut accus: Vec<Accu> = Vec::new();
+        // An ACCU in a rule block is every output's; without one, each output has its own.
+        let shared_accu = fb.rule_blocks.iter().any(|rb| {
+            rb.settings
+                .iter()
+                .any(|s| s.key.text.eq_ignore_ascii_case("ACCU"))
+        });
         for v in &vars {
-            let variable = self.variable(v, &input_names, &mut accus);
+            let variable = self.variable(v, &input_names, &mut accus, shared_accu);
             items.push(ast::Item::Variable(variable));
         }
         self.operators(fb, accus, &mut items);
@@ -194,7 +210,8 @@ impl Builder<'_> {
         &mut self,
         v: &Var<'_>,
         inputs: &[String],
-        accus: &mut Vec<(String, Span)>,
+        accus: &mut Vec<Accu>,
+        shared_accu: bool,
     ) -> ast::Variable {
         let Some(block) = v.block else {
             let kind = if v.output { "DEFUZZIFY" } else { "FUZZIFY" };
@@ -225,6 +242,7 @@ impl Builder<'_> {
         }
         let mut settings = Vec::new();
         let mut default_seen = false;
+        let mut accu: Option<(String, Span)> = None;
         for s in &block.settings {
             let key = s.key.text.to_ascii_uppercase();
             let first = s.values.first();
@@ -240,7 +258,7 @@ impl Builder<'_> {
                 }
                 ("ACCU", true) => {
                     if let Some(Value::Word(n)) = first {
-                        accus.push((n.text.to_ascii_uppercase(), n.span));
+                        accu = Some((n.text.to_ascii_uppercase(), n.span));
                     }
                 }
                 ("DEFAULT", true) => {
@@ -265,6 +283,38 @@ impl Builder<'_> {
                         _ => "a FUZZIFY block takes `TERM` and `RANGE`",
                     },
                 )),
+            }
+        }
+        if v.output {
+            // The output's own ACCU is its aggregation (lowering drops it where it is the
+            // controller's). A COGS output without one, and no ACCU in a rule block, sums its
+            // activations, as fuzzylite and jFuzzyLogic both do, whatever the other outputs
+            // accumulate with.
+            let weighted = settings.iter().any(|s: &ast::Setting| {
+                s.key.text == "defuzzify"
+                    && matches!(&s.value, ast::SettingValue::Name(n)
+                        if n.text == "weighted_average" || n.text == "weighted_sum")
+            });
+            let own = match (&accu, weighted) {
+                (Some((value, span)), _) => Some((value.clone(), *span)),
+                (None, true) if !shared_accu => Some(("SUM".to_string(), block.name.span)),
+                (None, _) => None,
+            };
+            if let Some((value, span)) = own {
+                if let Some(aggregation) = self.accu_name(&name(&value, span)) {
+                    settings.push(ast::Setting {
+                        key: name("aggregation", span),
+                        value: ast::SettingValue::Name(name(aggregation, span)),
+                        span,
+                    });
+                }
+            }
+            if let Some((value, span)) = accu {
+                accus.push(Accu {
+                    value,
+                    span,
+                    weighted,
+                });
             }
         }
         if v.output && !default_seen {

@@ -32,7 +32,8 @@
 //! | fuzzylite's `Triangle`, ..., `PiShape`, `Cosine`, `Spike`, `Concave`, `Constant`, `Linear c1 .. cn c0` | the `.fz` shape of the same name (`Cosine` spelt exactly so; other casings of COSINE than all upper or all lower are ambiguous) |
 //! | `WITH w` after the last conclusion / after one followed by `,` | every conclusion's weight times `w` / that conclusion's weight |
 //! | `a AND b OR c` (no parentheses) | error by default (jFuzzyLogic reads it left to right, fuzzylite binds AND tighter); see [`MixedAndOr`] |
-//! | several RULEBLOCKs / an `ACCU` per DEFUZZIFY | merged, if their operators agree; else an error |
+//! | several RULEBLOCKs | merged, if their operators agree; else an error |
+//! | `ACCU` in a DEFUZZIFY | that output's own `aggregation`; a COGS output without one (and no RULEBLOCK `ACCU`) sums, as fuzzylite and jFuzzyLogic do |
 //!
 //! Centroids: FCL's COG is the centre of gravity, which the engine integrates exactly.
 //! jFuzzyLogic samples it at 1000 points `min + i (max - min) / 1000`, `i = 0..999` (left
@@ -84,69 +85,6 @@ pub fn read(file: &SourceFile) -> Result<Vec<Controller>, Vec<Diagnostic>> {
     read_with(file, &ReadOptions::default())
 }
 
-/// The outputs of a function block that state no `ACCU` (in their DEFUZZIFY block or a
-/// RULEBLOCK).
-fn outputs_without_accu(fb: &parser::FunctionBlock) -> Vec<String> {
-    let accu = |settings: &[parser::Setting]| {
-        settings
-            .iter()
-            .any(|s| s.key.text.eq_ignore_ascii_case("ACCU"))
-    };
-    if fb.rule_blocks.iter().any(|rb| accu(&rb.settings)) {
-        return Vec::new();
-    }
-    fb.blocks
-        .iter()
-        .filter(|b| b.output && !accu(&b.settings))
-        .map(|b| b.name.text.clone())
-        .collect()
-}
-
-/// A COGS output without an `ACCU` of its own concluding one term in several rules, next to an
-/// output whose ACCU is not SUM: fuzzylite adds its activations (and jFuzzyLogic's default is
-/// SUM), but a `.fz` controller has one aggregation, and taking the other output's would change
-/// the answer (fuzzylite's hybrid tipper: tsTip 18.333 there, 15 with MAX). Refused, naming the
-/// rules.
-fn summed_singletons(c: &Controller, without_accu: &[String]) -> Option<Diagnostic> {
-    use crate::ir::Aggregation;
-    if c.operators.aggregation == Aggregation::Sum {
-        return None;
-    }
-    for (k, o) in c.outputs.iter().enumerate() {
-        if !o.defuzzifier.is_weighted() || !without_accu.contains(&o.variable.name) {
-            continue;
-        }
-        for t in 0..o.variable.terms.len() {
-            let spans: Vec<crate::Span> = c
-                .rules
-                .iter()
-                .flat_map(|r| &r.consequents)
-                .filter(|q| q.output.index() == k && q.term.index() == t && q.weight > 0.0)
-                .map(|q| q.span)
-                .collect();
-            if let [first, second, ..] = spans[..] {
-                return Some(
-                    Diagnostic::new(
-                        crate::Code::ImportUnsupported,
-                        format!(
-                            "weighted output `{}` concluding `{}` in {} rules under `ACCU : {}` cannot be expressed",
-                            o.variable.name,
-                            o.variable.terms[t].name,
-                            spans.len(),
-                            crate::formats::fz::aggregation(c.operators.aggregation).to_ascii_uppercase()
-                        ),
-                        second,
-                    )
-                    .with_primary("a second conclusion of the term")
-                    .with_label(first, "the first")
-                    .with_help("fuzzylite adds a COGS output's activations whatever the ACCU, and a .fz controller has one aggregation: put this output in a FUNCTION_BLOCK of its own, or use ACCU : SUM"),
-                );
-            }
-        }
-    }
-    None
-}
-
 /// Reads every function block of an FCL file: its controllers, or every error found (sorted
 /// by position; a syntax error stops the reading).
 pub fn read_with(
@@ -182,12 +120,6 @@ fn read_with_notes_and(
             })
     }));
     errors.extend(crate::check::check(&controllers));
-    let without_accu: Vec<String> = blocks.iter().flat_map(outputs_without_accu).collect();
-    errors.extend(
-        controllers
-            .iter()
-            .filter_map(|c| summed_singletons(c, &without_accu)),
-    );
     if errors.is_empty() {
         let mut controllers = controllers;
         let mut notes = Vec::new();

@@ -2,7 +2,7 @@
 
 use std::collections::BTreeMap;
 
-use super::build::{name, unsupported, Builder};
+use super::build::{name, unsupported, Accu, Builder};
 use super::parser::{FunctionBlock, Value};
 use crate::ast::{self, Name};
 use crate::diag::{Code, Diagnostic};
@@ -13,9 +13,10 @@ impl Builder<'_> {
     pub(super) fn operators(
         &mut self,
         fb: &FunctionBlock,
-        mut accus: Vec<(String, Span)>,
+        accus: Vec<Accu>,
         items: &mut Vec<ast::Item>,
     ) {
+        let mut rule_block_accus: Vec<(String, Span)> = Vec::new();
         let mut chosen: BTreeMap<&'static str, (String, Span)> = BTreeMap::new();
         for rb in &fb.rule_blocks {
             let mut and: Option<(&'static str, Span)> = None;
@@ -40,7 +41,7 @@ impl Builder<'_> {
                     "AND" => and = self.lookup(n, TNORMS, "AND").map(|v| (v, n.span)),
                     "OR" => or = self.lookup(n, SNORMS, "OR").map(|v| (v, n.span)),
                     "ACT" => act = self.lookup(n, ACTS, "ACT").map(|v| (v, n.span)),
-                    "ACCU" => accus.push((value, n.span)),
+                    "ACCU" => rule_block_accus.push((value, n.span)),
                     "ENABLED" if value == "TRUE" => {}
                     _ => self.errors.push(unsupported(
                         format!("`{}` is not supported in a RULEBLOCK", s.key.text),
@@ -64,16 +65,26 @@ impl Builder<'_> {
                 self.agree(&mut chosen, key, value, at);
             }
         }
-        // jFuzzyLogic accumulates with SUM when no ACCU is written.
-        if accus.is_empty() {
-            accus.push((
+        // The controller's aggregation: the rule blocks' ACCU (which must agree); else the
+        // first Mamdani output's, then any output's (each output keeps its own, above); else
+        // SUM, jFuzzyLogic's when no ACCU is written.
+        let from_outputs = accus
+            .iter()
+            .find(|a| !a.weighted)
+            .or(accus.first())
+            .map(|a| (a.value.clone(), a.span));
+        let controller_accus = if !rule_block_accus.is_empty() {
+            rule_block_accus
+        } else if let Some(first) = from_outputs {
+            vec![first]
+        } else {
+            vec![(
                 "SUM".into(),
                 fb.rule_blocks.first().map_or(fb.keyword, |r| r.keyword),
-            ));
-        }
-        for (value, span) in accus {
-            let n = name(&value, span);
-            if let Some(v) = self.lookup(&n, ACCUS, "ACCU") {
+            )]
+        };
+        for (value, span) in controller_accus {
+            if let Some(v) = self.accu_name(&name(&value, span)) {
                 self.agree(&mut chosen, "aggregation", v, span);
             }
         }
@@ -84,6 +95,11 @@ impl Builder<'_> {
                 span,
             }));
         }
+    }
+
+    /// The `.fz` aggregation an FCL `ACCU` names, or an error naming the ones there are.
+    pub(super) fn accu_name(&mut self, n: &Name) -> Option<&'static str> {
+        self.lookup(n, ACCUS, "ACCU")
     }
 
     /// Records an operator; reports one that differs from the first choice.

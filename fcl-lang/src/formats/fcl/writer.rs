@@ -228,16 +228,24 @@ impl Writer<'_> {
             }
         };
         let _ = writeln!(out, "    METHOD : {method};");
+        let aggregation = o.operators(self.c.operators).aggregation;
         if self.dialect == Dialect::Fuzzylite {
-            let _ = writeln!(out, "    ACCU : {};", self.accu()?);
+            let _ = writeln!(out, "    ACCU : {};", self.accu(aggregation)?);
+        } else if o.aggregation.is_some() {
+            // IEC 61131-7 and jFuzzyLogic accumulate in the rule block, once for every output.
+            return Err(self.err(
+                format!("`aggregation = {}` of one output", fz::aggregation(aggregation)),
+                format!("output `{}`", v.name),
+                "IEC 61131-7 and jFuzzyLogic have one ACCU for the rule block; fuzzylite's FCL (`--dialect fuzzylite`) has one per DEFUZZIFY block",
+            ));
         }
         let _ = writeln!(out, "    DEFAULT := {};", num(o.default));
         out.push_str("END_DEFUZZIFY\n\n");
         Ok(())
     }
 
-    fn accu(&self) -> Result<&'static str, ExportError> {
-        Ok(match (self.c.operators.aggregation, self.dialect) {
+    fn accu(&self, aggregation: Aggregation) -> Result<&'static str, ExportError> {
+        Ok(match (aggregation, self.dialect) {
             (Aggregation::Max, _) => "MAX",
             (Aggregation::BoundedSum, _) => "BSUM",
             (Aggregation::Sum, Dialect::JFuzzyLogic) => "SUM",
@@ -297,7 +305,11 @@ impl Writer<'_> {
         };
         let _ = writeln!(out, "    ACT : {act};");
         if self.dialect != Dialect::Fuzzylite {
-            let _ = writeln!(out, "    ACCU : {};", self.accu()?);
+            let _ = writeln!(
+                out,
+                "    ACCU : {};",
+                self.accu(self.c.operators.aggregation)?
+            );
         }
         out.push('\n');
         // A rule concluding an output twice is written as one rule per conclusion group.

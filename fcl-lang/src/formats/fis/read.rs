@@ -181,6 +181,8 @@ pub(super) fn read(file: &SourceFile) -> Result<Import, Vec<Diagnostic>> {
                 grid: Grid::Endpoints,
                 // MATLAB leaves a Sugeno value where the rules put it, in range or not.
                 clamp: !sugeno,
+                // One aggMethod for the whole system.
+                aggregation: None,
             }
         })
         .collect();

@@ -80,7 +80,18 @@ pub fn write(c: &Controller) -> Result<String, ExportError> {
         }
     }
     let ops = c.operators;
-    if sugeno && ops.aggregation != Aggregation::Sum && concludes_a_term_twice(c) {
+    if !sugeno {
+        if let Some(o) = c.outputs.iter().find(|o| o.aggregation.is_some()) {
+            return fail(
+                format!(
+                    "output `{}` has its own aggregation; a .fis system has one aggMethod for every output",
+                    o.variable.name
+                ),
+                o.defuzzifier_span,
+            );
+        }
+    }
+    if sugeno && concludes_a_term_twice(c) {
         return fail(
             "a weighted output concludes one term in several rules under an aggregation other than `sum`; MATLAB weighs every rule on its own: set `aggregation = sum`".into(),
             None,
@@ -154,11 +165,18 @@ pub fn write(c: &Controller) -> Result<String, ExportError> {
     Ok(out)
 }
 
+/// Whether an output that does not sum its activations concludes one term in several rules.
 fn concludes_a_term_twice(c: &Controller) -> bool {
     let mut seen = std::collections::BTreeSet::new();
     c.rules
         .iter()
         .flat_map(|r| &r.consequents)
+        .filter(|q| {
+            c.outputs[q.output.index()]
+                .operators(c.operators)
+                .aggregation
+                != Aggregation::Sum
+        })
         .any(|q| !seen.insert((q.output, q.term)))
 }
 

@@ -216,40 +216,17 @@ impl Builder {
         }
     }
 
-    /// The controller's aggregation: the Mamdani outputs' common one, else `sum` (what fuzzylite's
-    /// weighted defuzzifiers do); an error where outputs need different ones.
-    pub(super) fn aggregation(&mut self, outputs: &[ReadOutput], rules: &[Rule]) -> Aggregation {
-        let mut chosen: Merged<Aggregation> = None;
-        for (o, aggregation, span) in outputs {
-            if o.defuzzifier.is_weighted() {
-                continue;
-            }
-            match (aggregation, span) {
-                (Some(a), _) => self.merge(&mut chosen, Some(*a), "aggregation"),
-                (None, None) => {}
-                (None, Some(span)) => self.error(
-                    Diagnostic::new(
-                        Code::ImportSyntax,
-                        format!("output `{}` has no aggregation", o.variable.name),
-                        *span,
-                    )
-                    .with_primary("aggregation none")
-                    .with_help("fuzzylite cannot evaluate a Mamdani output without one either: add `aggregation: Maximum`"),
-                ),
-            }
-        }
-        if !outputs.iter().any(|(o, _, _)| !o.defuzzifier.is_weighted()) {
-            // fuzzylite ignores a weighted output's aggregation; keep the one named (so that a
-            // file we wrote reads back the same) when every output names the same.
-            let named: Vec<Option<Aggregation>> =
-                outputs.iter().map(|(_, a, _)| a.map(|a| a.0)).collect();
-            if let Some(Some(first)) = named.first() {
-                if named.iter().all(|a| *a == Some(*first)) {
-                    chosen = Some((*first, Span::default()));
-                }
-            }
-        }
-        let aggregation = chosen.map_or(Aggregation::Sum, |c| c.0);
+    /// The controller's aggregation, with each output's own set where it differs. A Mamdani
+    /// output aggregates with the one it names. A weighted output adds its activations, as
+    /// fuzzylite does whatever it names; where it concludes each term once any aggregation
+    /// gives that, and it is left to the controller's. The controller's is the first Mamdani
+    /// output's; without one, the one every output names (so that a file we wrote reads back
+    /// the same), else `sum`.
+    pub(super) fn aggregation(
+        &mut self,
+        outputs: &mut [ReadOutput],
+        rules: &[Rule],
+    ) -> Aggregation {
         let mut concluded: BTreeMap<(OutputId, TermId), Vec<Span>> = BTreeMap::new();
         for r in rules {
             for q in &r.consequents {
@@ -259,54 +236,71 @@ impl Builder {
                     .push(q.span);
             }
         }
+        let mut summed = vec![false; outputs.len()];
         for ((output, term), spans) in &concluded {
             let o = &outputs[output.index()].0;
             let t = &o.variable.terms[term.index()];
+            if !o.defuzzifier.is_weighted() || spans.len() < 2 {
+                continue;
+            }
+            if !t.shape.is_monotonic() {
+                summed[output.index()] = true;
+                continue;
+            }
             // fuzzylite inverts each activation on its own; `.fz` inverts the term's aggregate.
-            if o.defuzzifier.is_weighted() && t.shape.is_monotonic() && spans.len() > 1 {
-                self.error(
-                    Diagnostic::new(
-                        Code::ImportUnsupported,
-                        format!(
-                            "Tsukamoto output `{}` concluding `{}` in {} rules cannot be expressed",
-                            o.variable.name,
-                            t.name,
-                            spans.len()
-                        ),
-                        spans[1],
-                    )
-                    .with_primary("second conclusion of the term")
-                    .with_label(spans[0], "first conclusion")
-                    .with_help("fuzzylite inverts each activation of a Tsukamoto term on its own; a .fz controller inverts their aggregate: conclude each term once"),
-                );
-            }
+            self.error(
+                Diagnostic::new(
+                    Code::ImportUnsupported,
+                    format!(
+                        "Tsukamoto output `{}` concluding `{}` in {} rules cannot be expressed",
+                        o.variable.name,
+                        t.name,
+                        spans.len()
+                    ),
+                    spans[1],
+                )
+                .with_primary("second conclusion of the term")
+                .with_label(spans[0], "first conclusion")
+                .with_help("fuzzylite inverts each activation of a Tsukamoto term on its own; a .fz controller inverts their aggregate: conclude each term once"),
+            );
         }
-        if aggregation == Aggregation::Sum {
-            return aggregation;
+        // Each output's own: named (Mamdani), summed (weighted, a term concluded twice), or
+        // free (weighted otherwise).
+        let mut own: Vec<Option<Aggregation>> = Vec::with_capacity(outputs.len());
+        for ((o, aggregation, span), summed) in outputs.iter().zip(&summed) {
+            own.push(match (o.defuzzifier.is_weighted(), aggregation, span) {
+                (true, _, _) => summed.then_some(Aggregation::Sum),
+                (false, Some((a, _)), _) => Some(*a),
+                (false, None, None) => None,
+                (false, None, Some(span)) => {
+                    self.error(
+                        Diagnostic::new(
+                            Code::ImportSyntax,
+                            format!("output `{}` has no aggregation", o.variable.name),
+                            *span,
+                        )
+                        .with_primary("aggregation none")
+                        .with_help("fuzzylite cannot evaluate a Mamdani output without one either: add `aggregation: Maximum`"),
+                    );
+                    None
+                }
+            });
         }
-        for ((output, term), spans) in concluded {
-            let o = &outputs[output.index()].0;
-            if o.defuzzifier.is_weighted()
-                && !o.variable.terms[term.index()].shape.is_monotonic()
-                && spans.len() > 1
-            {
-                self.error(
-                    Diagnostic::new(
-                        Code::ImportUnsupported,
-                        format!(
-                            "weighted output `{}` concluding `{}` in {} rules next to {aggregation:?}-aggregated outputs cannot be expressed",
-                            o.variable.name,
-                            o.variable.terms[term.index()].name,
-                            spans.len()
-                        ),
-                        spans[1],
-                    )
-                    .with_primary("second conclusion of the term")
-                    .with_label(spans[0], "first conclusion")
-                    .with_help("fuzzylite adds a weighted term's activations; a .fz controller aggregates them with its one aggregation: put this output in its own engine"),
-                );
-            }
+        let first_mamdani = outputs
+            .iter()
+            .zip(&own)
+            .find(|((o, _, _), _)| !o.defuzzifier.is_weighted())
+            .and_then(|(_, a)| *a);
+        let named: Vec<Option<Aggregation>> =
+            outputs.iter().map(|(_, a, _)| a.map(|a| a.0)).collect();
+        let common = match named.first() {
+            Some(Some(first)) if named.iter().all(|a| *a == Some(*first)) => Some(*first),
+            _ => None,
+        };
+        let controller = first_mamdani.or(common).unwrap_or(Aggregation::Sum);
+        for ((o, _, _), own) in outputs.iter_mut().zip(own) {
+            o.aggregation = own.filter(|a| *a != controller);
         }
-        aggregation
+        controller
     }
 }

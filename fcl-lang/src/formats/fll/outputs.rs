@@ -203,6 +203,8 @@ impl Builder {
             resolution,
             grid: Grid::Midpoints,
             clamp: true,
+            // Set from the output's `aggregation:` once the controller's is chosen.
+            aggregation: None,
             variable,
         }
     }

@@ -108,7 +108,7 @@ pub(super) fn read(file: &SourceFile) -> Result<Import, Vec<Diagnostic>> {
         .collect();
     let plain: Vec<Output> = outputs.iter().map(|o| o.0.clone()).collect();
     let (operators, rules) = b.rules(&blocks, &inputs, &plain);
-    let aggregation = b.aggregation(&outputs, &rules);
+    let aggregation = b.aggregation(&mut outputs, &rules);
     for (o, _, _) in &mut outputs {
         if o.defuzzifier.is_weighted() {
             o.resolution = None;

@@ -62,7 +62,7 @@ pub fn write_with(controller: &Controller, options: WriteOptions) -> Result<Stri
             weighted_sums_match(c, o)?;
         }
         // fuzzylite ignores it on weighted outputs; written so that the file reads back the same.
-        let aggregation = aggregation(c.operators.aggregation);
+        let aggregation = aggregation(o.operators(c.operators).aggregation);
         let _ = writeln!(out, "  aggregation: {aggregation}");
         let _ = writeln!(out, "  defuzzifier: {defuzzifier}");
         let default = match o.default.is_nan() {
@@ -258,7 +258,8 @@ fn weighted_sums_match(c: &Controller, o: &Output) -> Result<(), ExportError> {
     // A Tsukamoto term is inverted per activation there, at its aggregate here: only single
     // conclusions agree, whatever the aggregation.
     let tsukamoto = o.variable.terms.iter().all(|t| t.shape.is_monotonic());
-    if c.operators.aggregation == Aggregation::Sum && !tsukamoto {
+    let own = o.operators(c.operators).aggregation;
+    if own == Aggregation::Sum && !tsukamoto {
         return Ok(());
     }
     let id = c.output(&o.variable.name);
@@ -275,7 +276,7 @@ fn weighted_sums_match(c: &Controller, o: &Output) -> Result<(), ExportError> {
                 o.variable.name,
                 o.variable.terms[term.index()].name,
                 spans.len(),
-                crate::formats::fz::aggregation(c.operators.aggregation)
+                crate::formats::fz::aggregation(own)
             ),
             span: Some(spans[1]),
         }),
