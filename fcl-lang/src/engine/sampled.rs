@@ -88,6 +88,20 @@ pub fn defuzzify_tabulated(
     resolution: u32,
     grid: Grid,
 ) -> Option<f64> {
+    let samples = aggregated(activations, implication, aggregation, resolution);
+    match grid {
+        Grid::Midpoints => from_samples(range, &samples, defuzzifier, resolution),
+        Grid::Endpoints => from_endpoint_samples(range, &samples, defuzzifier),
+    }
+}
+
+/// The aggregated set at the sample points, each term folded over its support.
+fn aggregated(
+    activations: &[(f64, &Tabulated)],
+    implication: Implication,
+    aggregation: Aggregation,
+    resolution: u32,
+) -> Vec<f64> {
     let mut samples = vec![0.0; resolution as usize];
     for (degree, table) in activations {
         let support = table.support.clone();
@@ -99,10 +113,7 @@ pub fn defuzzify_tabulated(
             aggregation,
         );
     }
-    match grid {
-        Grid::Midpoints => from_samples(range, &samples, defuzzifier, resolution),
-        Grid::Endpoints => from_endpoint_samples(range, &samples, defuzzifier),
-    }
+    samples
 }
 
 /// `samples[i] = aggregation(samples[i], implication(degree, values[i]))`, with the operators
@@ -372,17 +383,9 @@ mod tests {
                             })
                         })
                         .collect();
-                    let mut supports = vec![0.0; n as usize];
-                    for (d, t) in degrees.iter().zip(&tables) {
-                        let s = t.support.clone();
-                        aggregate_into(
-                            &mut supports[s.clone()],
-                            &t.values[s],
-                            *d,
-                            implication,
-                            aggregation,
-                        );
-                    }
+                    let activations: Vec<(f64, &Tabulated)> =
+                        degrees.iter().copied().zip(&tables).collect();
+                    let supports = aggregated(&activations, implication, aggregation, n);
                     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
                     assert_eq!(
                         bits(&supports),

@@ -84,15 +84,8 @@ impl Classes {
         for (i, rule) in c.rules.iter().enumerate() {
             words.clear();
             shape(&rule.antecedent, &mut words);
-            let next = shapes.len();
-            let shape_index = match shapes.get(&words) {
-                Some(&known) => known,
-                None => {
-                    shapes.insert(words.clone(), next);
-                    next
-                }
-            };
-            if shape_index == next {
+            let (shape_index, new_shape) = intern(&mut shapes, &words);
+            if new_shape {
                 let next_key = keys.len();
                 key.push(
                     *keys
@@ -112,15 +105,8 @@ impl Classes {
                 ]);
                 hedge_words(&q.hedges, &mut words);
             }
-            let next = classes.len();
-            let class_index = match classes.get(&words) {
-                Some(&known) => known,
-                None => {
-                    classes.insert(words.clone(), next);
-                    next
-                }
-            };
-            if class_index == next {
+            let (class_index, new_class) = intern(&mut classes, &words);
+            if new_class {
                 first.push(i);
                 // What it means: the condition's key in place of its shape.
                 words[0] = key[shape_index] as u64;
@@ -143,6 +129,17 @@ impl Classes {
     fn key_of(&self, i: usize) -> usize {
         self.key[self.condition[i]]
     }
+}
+
+/// The number of `words` in `seen` (a new one if not there, copied only then) and whether it
+/// is new.
+fn intern(seen: &mut HashMap<Vec<u64>, usize>, words: &[u64]) -> (usize, bool) {
+    if let Some(&known) = seen.get(words) {
+        return (known, false);
+    }
+    let next = seen.len();
+    seen.insert(words.to_vec(), next);
+    (next, true)
 }
 
 /// The structure of a condition as words, spans left out: equal words, equal conditions as
