@@ -199,3 +199,51 @@ RuleBlock: r
         .iter()
         .any(|n| n.message.contains("carries the hedges")));
 }
+
+/// pyfuzzylite 8's `juggler.fll` defines one term name nine times: its rules take the last
+/// (fuzzylite 6 the first). The reader follows pyfuzzylite 8 and renames the earlier ones.
+#[test]
+fn a_term_defined_twice_is_the_last_for_the_rules_and_the_earlier_one_renamed() {
+    let text = "Engine: twice
+InputVariable: x
+  range: 0 1
+  term: low Ramp 1 0
+  term: low Ramp 0 1
+  term: low_2 Triangle 0 0.5 1
+OutputVariable: y
+  range: 0 1
+  aggregation: Maximum
+  defuzzifier: Centroid 100
+  default: 0
+  term: a Triangle 0 0.25 0.5
+  term: a Triangle 0.5 0.75 1
+RuleBlock: r
+  conjunction: Minimum
+  implication: Minimum
+  rule: if x is low then y is a
+";
+    let import = fll::read_with_notes(&SourceFile::new("twice.fll", text)).expect("reads");
+    let c = &import.controllers[0];
+    let names: Vec<&str> = c.inputs[0].terms.iter().map(|t| t.name.as_str()).collect();
+    // `low_2` is taken further down: the first `low` becomes `low_3`.
+    assert_eq!(names, vec!["low_3", "low", "low_2"]);
+    let outputs: Vec<&str> = c.outputs[0]
+        .variable
+        .terms
+        .iter()
+        .map(|t| t.name.as_str())
+        .collect();
+    assert_eq!(outputs, vec!["a_2", "a"]);
+    // The rule reads the second `low` (rising) and concludes the second `a`.
+    let q = &c.rules[0].consequents[0];
+    assert_eq!(q.term.index(), 1);
+    let y = fcl_lang::Engine::new(c).eval(&[0.9]).unwrap()[0];
+    assert!(y > 0.5, "{y}");
+    let renamed: Vec<&str> = import
+        .notes
+        .iter()
+        .map(|n| n.message.as_str())
+        .filter(|m| m.contains("is defined again below"))
+        .collect();
+    assert_eq!(renamed.len(), 2, "{:?}", import.notes);
+}

@@ -163,6 +163,39 @@ pub(super) fn read(file: &SourceFile) -> Result<Import, Vec<Diagnostic>> {
     }
 }
 
+/// A term name a variable defines more than once (pyfuzzylite 8's `juggler`, nine `out1mf`):
+/// the rules name the last such term, as pyfuzzylite 8 binds them (its `.fld` follows the
+/// last; fuzzylite 6's `Variable::getTerm` takes the first). Each earlier one is renamed
+/// `NAME_2`, `NAME_3`, ... (unique in the variable), which no rule names, with a note.
+fn rename_repeated_terms(terms: &mut [Term], variable: &str, notes: &mut Vec<Note>) {
+    let written: Vec<String> = terms.iter().map(|t| t.name.clone()).collect();
+    let mut taken = written.clone();
+    for i in 0..terms.len() {
+        let name = &written[i];
+        let Some(last) = written.iter().rposition(|n| n == name) else {
+            continue;
+        };
+        if last == i {
+            continue;
+        }
+        let mut k = 2;
+        let mut mapped = format!("{name}_{k}");
+        while taken.contains(&mapped) {
+            k += 1;
+            mapped = format!("{name}_{k}");
+        }
+        notes.push(Note {
+            span: terms[i].name_span,
+            message: format!(
+                "term `{name}` of `{variable}` is defined again below: rules name the last one, as pyfuzzylite 8 does (fuzzylite 6 takes the first); this one is read as `{mapped}`, which no rule names"
+            ),
+            format: "fll",
+        });
+        taken.push(mapped.clone());
+        terms[i].name = mapped;
+    }
+}
+
 /// A controller name from the file name, for engines without one (`Engine:` left empty).
 pub(crate) fn stem_name(path: &str) -> String {
     let stem = std::path::Path::new(path)
@@ -364,26 +397,6 @@ impl Builder {
             let Some(term) = self.name(*term_name) else {
                 continue;
             };
-            if let Some(first) = terms.iter().find(|t| t.name == term) {
-                let first = first.name_span;
-                self.error(
-                    Diagnostic::new(
-                        Code::DuplicateTerm,
-                        format!("term `{term}` is defined twice in `{name}`"),
-                        term_name.span,
-                    )
-                    .with_primary("second definition")
-                    .with_label(first, "first defined here")
-                    // Measured on pyfuzzylite 8's juggler.fll (nine `out1mf`): its .fld follows
-                    // the last; fuzzylite 6's `Variable::getTerm` returns the first.
-                    .with_help(
-                        "the tools disagree on such a file (fuzzylite 6 binds a rule to the first \
-                         term of the name, pyfuzzylite 8 to the last; a MATLAB .fis numbers them): \
-                         give each term its own name and each rule the term it means",
-                    ),
-                );
-                continue;
-            }
             let Some(shape) = terms::shape(*class, params, inputs, &mut self.errors) else {
                 continue;
             };
@@ -397,6 +410,7 @@ impl Builder {
                     .join(params.last().map_or(class.span, |p| p.span)),
             });
         }
+        rename_repeated_terms(&mut terms, &name, &mut self.notes);
         for (key, value) in &s.entries {
             let flag = || matches!(key.text, "enabled" | "lock-range" | "lock-valueInRange");
             let off = flag() && self.flag(*value) == Some(false);
