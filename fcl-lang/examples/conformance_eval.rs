@@ -158,11 +158,13 @@ fn compare(c: &Controller, inputs: &str, peer: &str) -> Result<String, String> {
         })
         .collect::<Result<_, _>>()?;
     let engine = Engine::new(c);
+    // The peers evaluate the rows in order, as one sequence (fuzzylite's `lock-previous`).
+    let mut memory = fcl_lang::engine::Memory::new(c);
     let (mut worst, mut worst_at, mut nan_rows, mut nan_bad) = (0.0f64, String::from("-"), 0, 0);
     let mut clamped = 0;
     for (r, (row, peer_row)) in rows.iter().zip(&expected).enumerate() {
         let x: Vec<f64> = order.iter().map(|&i| row[i]).collect();
-        let ours = engine.eval(&x).map_err(|e| e.to_string())?;
+        let ours = engine.step(&mut memory, &x).map_err(|e| e.to_string())?;
         for (k, &o) in outputs.iter().enumerate() {
             let out = &c.outputs[o];
             if peer_row[k].is_nan() {

@@ -193,6 +193,14 @@ pub enum SettingValue {
     Name(Name),
     /// A number such as the `0` of `default = 0`.
     Number(Number),
+    /// `hold(v)` of `default = hold(v)`: the output keeps its last value where no rule fires,
+    /// `v` (a number or `nan`) before it has one.
+    Hold {
+        /// The value before there is a last one.
+        initial: Box<SettingValue>,
+        /// `hold(...)` as written.
+        span: Span,
+    },
 }
 
 /// `key = value`.

@@ -498,6 +498,14 @@ fn shape_error(shape: &Shape, t: &Term) -> Option<Diagnostic> {
                 return degenerate("width must be > 0", "give the shape a positive width");
             }
         }
+        Shape::Arc { start, end } | Shape::SemiEllipse { start, end } => {
+            if start == end {
+                return degenerate(
+                    "start == end gives zero width",
+                    "give the shape two different ends",
+                );
+            }
+        }
         Shape::Singleton { .. } | Shape::Constant { .. } | Shape::Linear { .. } => {}
     }
     None

@@ -65,6 +65,11 @@ impl Controller {
             .all(|o| o.operators(self.operators).aggregation == aggregation)
     }
 
+    /// Whether an output has `default = hold(v)`: the controller then has state.
+    pub fn holds(&self) -> bool {
+        self.outputs.iter().any(|o| o.hold)
+    }
+
     /// Whether a rule's condition reads an output (rules chained in fuzzylite's order).
     pub fn reads_outputs(&self) -> bool {
         self.rules.iter().any(|r| r.antecedent.reads_outputs())
@@ -149,8 +154,12 @@ pub struct Output {
     pub variable: Variable,
     /// How the aggregated fuzzy set becomes a number.
     pub defuzzifier: Defuzzifier,
-    /// The value when no rule fires for this output.
+    /// The value when no rule fires for this output (with `hold`, until it has had a value).
     pub default: f64,
+    /// `default = hold(v)`: where no rule fires, the output keeps the last value it had that is
+    /// not NaN (as fuzzylite's `lock-previous` and FCL's `DEFAULT := NC`); `default` before it
+    /// has one. Such a controller has state: see [`crate::engine::Memory`].
+    pub hold: bool,
     /// Where `defuzzify = ...` was written, if it was.
     pub defuzzifier_span: Option<Span>,
     /// Where `default = ...` was written, if it was.
@@ -351,6 +360,22 @@ pub enum Shape {
         /// A tenth of the decay length.
         width: f64,
     },
+    /// `arc(start, end)`: a quarter circle (scaled to the width) from 0 at `start` to 1 at
+    /// `end`, centred at `end`; 1 beyond `end`, 0 beyond `start` (pyfuzzylite 8's `Arc`).
+    Arc {
+        /// Where the membership is 0.
+        start: f64,
+        /// Where it reaches 1.
+        end: f64,
+    },
+    /// `semiellipse(start, end)`: a half ellipse over `[start, end]`, 1 at the middle (pyfuzzylite
+    /// 8's `SemiEllipse`).
+    SemiEllipse {
+        /// Left end (membership 0).
+        start: f64,
+        /// Right end (membership 0).
+        end: f64,
+    },
     /// `singleton(x)`: 1 at exactly `x`, 0 elsewhere; a Sugeno output value `x`.
     Singleton {
         /// The one point of the set.
@@ -408,6 +433,8 @@ impl Shape {
             Shape::Concave { .. } => "concave",
             Shape::Cosine { .. } => "cosine",
             Shape::Spike { .. } => "spike",
+            Shape::Arc { .. } => "arc",
+            Shape::SemiEllipse { .. } => "semiellipse",
             Shape::Singleton { .. } => "singleton",
             Shape::Constant { .. } => "constant",
             Shape::Linear { .. } => "linear",

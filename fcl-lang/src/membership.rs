@@ -182,6 +182,8 @@ impl Shape {
                 }
             }
             Shape::Spike { center, width } => (-(10.0 * (x - center) / width).abs()).exp(),
+            Shape::Arc { start, end } => arc(x, start, end),
+            Shape::SemiEllipse { start, end } => semi_ellipse(x, start, end),
             Shape::Singleton { x: at } => f64::from(u8::from(x == at)),
             Shape::Constant { .. } | Shape::Linear { .. } => 0.0,
         }
@@ -271,9 +273,48 @@ impl Shape {
                 center + 0.1 * width,
                 center + 0.5 * width,
             ],
+            // The vertical tangent at the circle's foot, the middle, and the top.
+            Shape::Arc { start, end } => {
+                let mut p = vec![start, 0.5 * (start + end), end];
+                p.sort_by(f64::total_cmp);
+                p
+            }
+            Shape::SemiEllipse { start, end } => {
+                let (s, e) = (start.min(end), start.max(end));
+                vec![s, 0.5 * (s + e), e]
+            }
             Shape::Singleton { x } => vec![x],
             Shape::Constant { .. } | Shape::Linear { .. } => Vec::new(),
         }
+    }
+}
+
+/// pyfuzzylite 8's `Arc`: the quarter circle of radius `|end - start|` centred at `(end, 0)`,
+/// scaled to height 1: `sqrt(r^2 - (x - end)^2) / |r|` between the two, 1 past `end`.
+pub(crate) fn arc(x: f64, start: f64, end: f64) -> f64 {
+    let r = end - start;
+    let inside = if r > 0.0 {
+        start <= x && x <= end
+    } else {
+        end <= x && x <= start
+    };
+    if inside {
+        (r * r - (x - end) * (x - end)).max(0.0).sqrt() / r.abs()
+    } else {
+        f64::from(u8::from((r > 0.0 && x > end) || (r < 0.0 && x < end)))
+    }
+}
+
+/// pyfuzzylite 8's `SemiEllipse`: `sqrt(r^2 - (x - c)^2) / r` on `[start, end]` (either order),
+/// `c` the middle and `r` the half width; 0 outside.
+pub(crate) fn semi_ellipse(x: f64, start: f64, end: f64) -> f64 {
+    let (s, e) = (start.min(end), start.max(end));
+    let r = 0.5 * (e - s);
+    let c = s + r;
+    if s <= x && x <= e {
+        (r * r - (x - c) * (x - c)).max(0.0).sqrt() / r
+    } else {
+        0.0
     }
 }
 

@@ -331,11 +331,26 @@ fn setting(pair: Pair<'_, Rule>) -> Setting {
     let mut inner = pair.into_inner();
     let key = name(inner.next().expect("grammar requires a key"));
     let value = inner.next().expect("grammar requires a value");
-    let value = match value.as_rule() {
-        Rule::number => SettingValue::Number(number(value)),
-        _ => SettingValue::Name(name(value)),
-    };
-    Setting { key, value, span }
+    Setting {
+        key,
+        value: setting_value(value),
+        span,
+    }
+}
+
+fn setting_value(pair: Pair<'_, Rule>) -> SettingValue {
+    match pair.as_rule() {
+        Rule::number => SettingValue::Number(number(pair)),
+        Rule::held => {
+            let span = pair.as_span().into();
+            let initial = pair.into_inner().next().expect("grammar requires a value");
+            SettingValue::Hold {
+                initial: Box::new(setting_value(initial)),
+                span,
+            }
+        }
+        _ => SettingValue::Name(name(pair)),
+    }
 }
 
 fn rule(pair: Pair<'_, Rule>) -> crate::ast::Rule {
@@ -583,6 +598,7 @@ fn describe(rule: Rule) -> &'static str {
         Rule::table_row => "a table row such as `small: low high -`",
         Rule::table_cell | Rule::no_rule => "an output term or `-`",
         Rule::number => "a number",
+        Rule::held => "`hold(v)`",
         Rule::ident => "a name",
         Rule::kw_in => "`in`",
         Rule::kw_then => "`then`",

@@ -61,6 +61,7 @@ impl Shape {
             Shape::Cosine { center, width } | Shape::Spike { center, width } => {
                 vec![center, width]
             }
+            Shape::Arc { start, end } | Shape::SemiEllipse { start, end } => vec![start, end],
             Shape::Singleton { x } => vec![x],
             Shape::Constant { value } => vec![value],
             Shape::Linear {

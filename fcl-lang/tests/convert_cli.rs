@@ -135,11 +135,11 @@ fn bad_input_exits_2_with_diagnostics() {
     assert_eq!(out.status.code(), Some(2));
     let stderr = text(&out.stderr);
     assert!(
-        stderr.contains("error[FZE0402]: term class `Binary` cannot be expressed"),
+        stderr.contains("error[FZE0402]: activation method `Highest 2` cannot be expressed"),
         "{stderr}"
     );
     assert!(
-        stderr.contains("tests/fll/bad/unsupported.fll:6:14"),
+        stderr.contains("tests/fll/bad/unsupported.fll:19:15"),
         "{stderr}"
     );
 }

@@ -365,6 +365,7 @@ fn controller() -> impl Strategy<Value = Controller> {
                         resolution: None,
                         grid: Default::default(),
                         clamp: true,
+                        hold: false,
                         aggregation: None,
                     }],
                     operators: Operators {

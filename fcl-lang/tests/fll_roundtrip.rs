@@ -154,7 +154,6 @@ fn shipped_controllers_survive_fll_or_say_why_not() {
                 assert!(
                     [
                         "Bisector",
-                        "MeanOfMaximum",
                         "not (...)",
                         "singleton",
                         "different weights",
@@ -171,7 +170,7 @@ fn shipped_controllers_survive_fll_or_say_why_not() {
         }
     }
     // tipper, pd and the quadrotor's Sugeno controllers; the coverage controllers mostly hold
-    // `bisector`/`mom` outputs or `not (...)` groups, which FLL cannot say.
+    // `bisector` outputs or `not (...)` groups, which FLL cannot say.
     assert!(written >= 6, "only {written} controllers written as FLL");
 }
 
@@ -406,6 +405,8 @@ fn controller(negations: bool) -> impl Strategy<Value = Controller> {
                         resolution: (!weighted).then_some(resolution),
                         grid: Default::default(),
                         clamp: true,
+                        // fuzzylite's `lock-previous`, on one output in two.
+                        hold: t < 0.5,
                         aggregation: None,
                     })
             })

@@ -78,9 +78,11 @@ fn fixtures_match_fuzzylite() {
             })
             .collect();
         let engine = Engine::new(c);
+        // fuzzylite evaluated the rows in order, as one sequence (`lock-previous`).
+        let mut memory = fcl_lang::engine::Memory::new(c);
         for (r, row) in rows.iter().enumerate() {
             let x: Vec<f64> = inputs.iter().map(|&i| row[i]).collect();
-            let ours = engine.eval(&x).expect("one value per input");
+            let ours = engine.step(&mut memory, &x).expect("one value per input");
             for (o, &k) in c.outputs.iter().zip(&outputs) {
                 let id = c.output(&o.variable.name).expect("the output").index();
                 let theirs = row[k];

@@ -32,6 +32,7 @@ mod fmt;
 mod fuzz_readers;
 mod fuzzylite_fixtures;
 mod hardening;
+mod hold;
 mod ir_snapshots;
 mod jfuzzylogic;
 mod lint;

@@ -41,7 +41,14 @@ pub(super) struct Emitter {
     constants: Vec<(Slot, f64)>,
     /// The numbers read at run time (`eval_with`): where each lives, its expression and bounds.
     params: Vec<(Site, TokenStream, f64, f64)>,
+    /// Per output with `default = hold(v)`, by name: the slot of the value it takes where no
+    /// rule fires (its last value, read from `__last`, else `v`).
+    held: Vec<(String, Slot)>,
 }
+
+/// The local array of each output's last value that is not NaN, which the statements of a
+/// controller with `default = hold(v)` read (NaN before there is one).
+pub(super) const LAST: &str = "__last";
 
 /// What the body computes, as expressions over its statements' names.
 pub(super) struct Body {
@@ -61,6 +68,16 @@ impl Emitter {
             needs_sqrt: false,
             constants: Vec::new(),
             params: Vec::new(),
+            held: Vec::new(),
+        }
+    }
+
+    /// The value an output takes where no rule reaches it: its default, or for an output with
+    /// `default = hold(v)` its last value (`v` before it has one).
+    pub fn fallback(&self, o: &Output) -> TokenStream {
+        match self.held.iter().find(|(name, _)| *name == o.variable.name) {
+            Some((_, slot)) => quote!(#slot),
+            None => self.lit(o.default),
         }
     }
 
@@ -226,6 +243,12 @@ impl Emitter {
     }
 
     pub fn body(&mut self, c: &Controller, fields: &[Ident]) -> Result<Body, CodegenError> {
+        let last = format_ident!("{}", LAST);
+        for (k, o) in c.outputs.iter().enumerate().filter(|(_, o)| o.hold) {
+            let (k, default) = (Literal::usize_unsuffixed(k), self.lit(o.default));
+            let slot = self.bind(quote!(select(#last[#k] == #last[#k], #last[#k], #default)));
+            self.held.push((o.variable.name.clone(), slot));
+        }
         // Inputs: NaN flag, clamped value, memberships (0 for NaN).
         let mut memberships: Vec<Vec<Slot>> = Vec::new();
         let mut linear_inputs: Vec<Slot> = Vec::new();
@@ -677,7 +700,7 @@ impl Emitter {
         let (lo, hi, default) = (
             self.lit(o.variable.range.lo),
             self.lit(o.variable.range.hi),
-            self.lit(o.default),
+            self.fallback(o),
         );
         let result = match o.defuzzifier {
             crate::ir::Defuzzifier::WeightedSum => quote!(#weighted),

@@ -131,6 +131,16 @@ impl Rewriter<'_> {
                     }
                     out.extend([trees[i].clone()]);
                 }
+                // A controller's last values (`default = hold(v)`): `__last[k]` of lane `l`.
+                TokenTree::Ident(id) if index && id == super::emit::LAST => {
+                    out.extend([trees[i].clone()]);
+                    if let Some(TokenTree::Group(g)) = trees.get(i + 1) {
+                        out.extend([TokenTree::Group(g.clone())]);
+                        out.extend(lane());
+                        i += 2;
+                        continue;
+                    }
+                }
                 TokenTree::Ident(id) if index && is_numbered(id, "ok") => {
                     out.extend([trees[i].clone()]);
                     out.extend(lane());
@@ -507,6 +517,8 @@ pub(super) struct LaneBody<'a> {
     pub doc: String,
     /// For `eval_lanes_with`: the parameter struct's type (the lanes share one parameter set).
     pub params: Option<&'a Ident>,
+    /// The controller's state, if it holds outputs.
+    pub state: &'a super::state::State,
 }
 
 /// `eval_lanes`: the rewritten statements for straight-line controllers, otherwise `eval` once
@@ -514,7 +526,15 @@ pub(super) struct LaneBody<'a> {
 pub(super) fn eval_lanes(rw: &Rewriter<'_>, b: &LaneBody<'_>) -> TokenStream {
     let float = b.float;
     let input_ty = b.input_ty;
-    let doc = b.doc.lines().map(|line| {
+    let mut doc = b.doc.clone();
+    if b.state.holds() {
+        doc.push_str(
+            "\n\nThe controller has state (`default = hold(v)`): `last[k][l]` is output `k`'s last \
+             value in lane `l`, each lane a sequence of its own. Start it at `lanes_start()` and \
+             pass the same array at every step.",
+        );
+    }
+    let doc = doc.lines().map(|line| {
         let line = format!(" {line}");
         quote!(#[doc = #line])
     });
@@ -526,19 +546,21 @@ pub(super) fn eval_lanes(rw: &Rewriter<'_>, b: &LaneBody<'_>) -> TokenStream {
         Literal::usize_unsuffixed(b.n_inputs),
         Literal::usize_unsuffixed(b.n_outputs),
     );
-    let (name, params, scalar) = match b.params {
+    let (name, params, call) = match b.params {
         Some(ty) => (
             quote!(eval_lanes_with),
             quote!(params: &#ty,),
-            quote!(Self::eval_with(params, &input)),
+            quote!(eval_with(params, &input)),
         ),
-        None => (quote!(eval_lanes), quote!(), quote!(Self::eval(&input))),
+        None => (quote!(eval_lanes), quote!(), quote!(eval(&input))),
     };
+    let scalar = b.state.one_lane(&call);
+    let state = b.state.lane_parameter();
     let signature = quote! {
         #(#doc)*
         #[inline(always)]
         #[allow(clippy::all, unused_variables, unused_mut, non_snake_case)]
-        pub fn #name<const N: usize>(#params inputs: [[#float; N]; #n_in]) -> [[#float; N]; #n_out]
+        pub fn #name<const N: usize>(#params #state inputs: [[#float; N]; #n_in]) -> [[#float; N]; #n_out]
     };
     if !b.vectorised {
         return quote! {
@@ -569,12 +591,26 @@ pub(super) fn eval_lanes(rw: &Rewriter<'_>, b: &LaneBody<'_>) -> TokenStream {
         quote!(for l in 0..N { #s })
     });
     let results = b.results.iter().map(|r| rw.value(r.clone()));
+    let prologue = b.state.lane_prologue();
+    let result = match b.state.holds() {
+        false => quote!([#(#results),*]),
+        true => {
+            let outputs = format_ident!("__outputs");
+            let epilogue = b.state.lane_epilogue(&outputs);
+            quote! {
+                let #outputs = [#(#results),*];
+                #epilogue
+                #outputs
+            }
+        }
+    };
     quote! {
         #signature {
+            #prologue
             #(#arrays)*
             #(#flags)*
             #(#statements)*
-            [#(#results),*]
+            #result
         }
     }
 }

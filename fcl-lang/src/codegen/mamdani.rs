@@ -110,7 +110,7 @@ pub(super) fn generate(
         )));
     }
     let range = o.variable.range;
-    let default = e.lit(o.default);
+    let default = e.fallback(o);
     let Some(pieces) = aggregated_pieces(e, c, o, conclusions) else {
         return Ok(e.bind(default));
     };
@@ -724,7 +724,7 @@ fn sampled_closed_form(
     n: u32,
 ) -> Slot {
     let range = o.variable.range;
-    let default = e.lit(o.default);
+    let default = e.fallback(o);
     let Some(pieces) = aggregated_pieces(e, c, o, conclusions) else {
         return e.bind(default);
     };
@@ -886,7 +886,7 @@ fn sampled(
     let (lo, hi, default, zero, half) = (
         e.lit(range.lo),
         e.lit(range.hi),
-        e.lit(o.default),
+        e.fallback(o),
         e.lit(0.0),
         e.lit(0.5),
     );
@@ -1050,20 +1050,39 @@ fn sampled(
                 .push(quote!(for i in 0..#n_lit { #height = #height.at_least(#at); }));
             let four = e.lit(4.0);
             let threshold = e.bind(quote!(#height * (1.0 - #four * #ty::EPSILON)));
-            let smallest = e.bind(quote!(#ty::INFINITY));
-            let largest = e.bind(quote!(#ty::NEG_INFINITY));
-            e.statements.push(quote!(
-                for i in 0..#n_lit {
-                    let x: #ty = #lo + (i as #ty + #half) * #h;
-                    let m: #ty = #at;
-                    #smallest = #smallest.at_most(select(m >= #threshold, x, #ty::INFINITY));
-                    #largest = #largest.at_least(select(m >= #threshold, x, #ty::NEG_INFINITY));
-                }
-            ));
             let value = match o.defuzzifier {
-                Defuzzifier::SmallestOfMaximum => quote!(#smallest),
-                Defuzzifier::LargestOfMaximum => quote!(#largest),
-                _ => quote!((#smallest + #largest) * #half),
+                Defuzzifier::SmallestOfMaximum | Defuzzifier::LargestOfMaximum => {
+                    let smallest = e.bind(quote!(#ty::INFINITY));
+                    let largest = e.bind(quote!(#ty::NEG_INFINITY));
+                    e.statements.push(quote!(
+                        for i in 0..#n_lit {
+                            let x: #ty = #lo + (i as #ty + #half) * #h;
+                            let m: #ty = #at;
+                            #smallest = #smallest.at_most(select(m >= #threshold, x, #ty::INFINITY));
+                            #largest = #largest.at_least(select(m >= #threshold, x, #ty::NEG_INFINITY));
+                        }
+                    ));
+                    match o.defuzzifier {
+                        Defuzzifier::SmallestOfMaximum => quote!(#smallest),
+                        _ => quote!(#largest),
+                    }
+                }
+                // The mean of every sample at the height (`engine::sampled`), its offsets from
+                // `lo` summed as the engine sums them.
+                _ => {
+                    let (count, sum) = (e.bind(quote!(#zero)), e.bind(quote!(#zero)));
+                    let one = e.lit(1.0);
+                    e.statements.push(quote!(
+                        for i in 0..#n_lit {
+                            let x: #ty = #lo + (i as #ty + #half) * #h;
+                            let m: #ty = #at;
+                            let at_height = m >= #threshold;
+                            #count = #count + select(at_height, #one, #zero);
+                            #sum = #sum + select(at_height, x - #lo, #zero);
+                        }
+                    ));
+                    quote!(#lo + #sum / #count)
+                }
             };
             let value = e.bind(value);
             quote!(select(#height > #zero, #value, #default))
@@ -1094,7 +1113,7 @@ fn endpoint_defuzzified(
     n_lit: proc_macro2::Literal,
 ) -> TokenStream {
     let ty = e.float_type();
-    let (default, zero, half, one) = (e.lit(o.default), e.lit(0.0), e.lit(0.5), e.lit(1.0));
+    let (default, zero, half, one) = (e.fallback(o), e.lit(0.0), e.lit(0.5), e.lit(1.0));
     match o.defuzzifier {
         Defuzzifier::Centroid => {
             let (area, moment) = (e.bind(quote!(#zero)), e.bind(quote!(#zero)));

@@ -17,6 +17,7 @@ mod emit;
 mod lanes;
 mod mamdani;
 mod shapes;
+mod state;
 mod tunable;
 
 use proc_macro2::{Ident, Span, TokenStream};
@@ -147,6 +148,7 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
     }
     let results = &body.outputs;
     let strengths = &body.strengths;
+    let state = state::State::new(controller.holds(), &float, controller.outputs.len());
     let bits = match options.float {
         Float::F64 => quote!(u64),
         Float::F32 => quote!(u32),
@@ -267,6 +269,7 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
             vectorised: vectorised_lanes,
             doc: String::new(),
             params: None,
+            state: &state,
         };
         let lanes = lane_items(&e, &lane_body, &input_fields);
         let with = tunable.as_ref().map(|t| {
@@ -289,15 +292,93 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
                 &output_ty,
                 &output_fields,
                 controller.rules.len(),
+                &state,
             ),
         ),
         None => (TokenStream::new(), TokenStream::new()),
     };
 
+    let (receiver, call, prologue) = (state.receiver(), state.call(), state.prologue());
+    let epilogue = state.epilogue(&quote!([#(output.#output_fields),*]));
+    let holds = state.holds();
+    let (type_item, state_items) = match holds {
+        false => (
+            quote! {
+                #type_doc
+                #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+                #vis struct #ty;
+            },
+            TokenStream::new(),
+        ),
+        true => (
+            quote! {
+                #type_doc
+                ///
+                /// It has state: an output with `default = hold(v)` keeps its last value where
+                /// no rule fires (`v` before it has one), so `eval` takes `&mut self`.
+                #[derive(Debug, Clone, Copy, PartialEq)]
+                #vis struct #ty {
+                    /// Each output's last value that is not NaN (NaN before it has one).
+                    last: [#float; #n_outputs],
+                }
+
+                impl ::core::default::Default for #ty {
+                    fn default() -> Self {
+                        Self::new()
+                    }
+                }
+            },
+            quote! {
+                /// A controller with no last value yet, as at the start of a sequence.
+                pub const fn new() -> Self {
+                    #ty { last: [#float::NAN; #n_outputs] }
+                }
+
+                /// Forgets the last values, as at the start of a sequence.
+                pub fn reset(&mut self) {
+                    *self = Self::new();
+                }
+
+                /// Each output's last value that is not NaN (NaN before it has one), in
+                /// declaration order.
+                pub fn last(&self) -> [#float; #n_outputs] {
+                    self.last
+                }
+
+                /// The state of `N` lanes at the start of a sequence, for `eval_lanes`.
+                pub const fn lanes_start<const N: usize>() -> [[#float; N]; #n_outputs] {
+                    [[#float::NAN; N]; #n_outputs]
+                }
+            },
+        ),
+    };
+    let eval_doc = doc_attrs(&match holds {
+        false => vec![
+            "Evaluates the controller. NaN inputs have no membership in any term; inputs".into(),
+            "outside their range are clamped; outputs no rule reaches take their default.".into(),
+        ],
+        true => vec![
+            "Evaluates the controller, one step of a sequence. NaN inputs have no membership"
+                .into(),
+            "in any term; inputs outside their range are clamped; outputs no rule reaches take"
+                .into(),
+            "their default, or with `default = hold(v)` their last value that was not NaN (`v`"
+                .into(),
+            "before they have one).".into(),
+        ],
+    });
+    // The result, kept as the new state first where the controller has one.
+    let result = match holds {
+        false => quote!((#output_ty { #( #output_fields: #results, )* }, [#(#strengths),*])),
+        true => quote! {
+            let output = #output_ty { #( #output_fields: #results, )* };
+            #epilogue
+            (output, [#(#strengths),*])
+        },
+    };
+
     Ok(quote! {
-        #type_doc
-        #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-        #vis struct #ty;
+        #type_item
 
         #[doc = #input_doc]
         #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -409,21 +490,27 @@ pub fn generate(controller: &Controller, options: &Options) -> Result<TokenStrea
             /// The rules as text, in the order of `eval_traced`'s strengths.
             pub const RULES: [&'static str; #n_rules] = [#(#rule_texts),*];
 
-            /// Evaluates the controller. NaN inputs have no membership in any term; inputs
-            /// outside their range are clamped; outputs no rule reaches take their default.
+            /// Whether an output has `default = hold(v)`: then the controller has state and
+            /// `eval` takes `&mut self`.
+            pub const HOLDS: bool = #holds;
+
+            #state_items
+
+            #eval_doc
             #[inline]
-            pub fn eval(input: &#input_ty) -> #output_ty {
-                Self::eval_traced(input).0
+            pub fn eval(#receiver input: &#input_ty) -> #output_ty {
+                #call eval_traced(input).0
             }
 
             /// Evaluates the controller and returns each rule's firing strength too.
             #[inline]
             #[allow(clippy::all, unused_variables, unused_mut, non_snake_case)]
-            pub fn eval_traced(input: &#input_ty) -> (#output_ty, [#float; #n_rules]) {
+            pub fn eval_traced(#receiver input: &#input_ty) -> (#output_ty, [#float; #n_rules]) {
+                #prologue
                 #declarations
                 #( #flags )*
                 #( #statements )*
-                (#output_ty { #( #output_fields: #results, )* }, [#(#strengths),*])
+                #result
             }
 
             #helpers

@@ -299,6 +299,30 @@ pub(super) fn membership(
             let at = v(0, e);
             quote!(select(#x == #at, #one, #zero))
         }
+        // As `membership::arc`: the circle where x lies between start and end, 1 past end.
+        Shape::Arc { .. } => {
+            let (start, end) = (v(0, e), v(1, e));
+            let root = e.sqrt(quote!((r * r - (#x - #end) * (#x - #end)).at_least(#zero)));
+            quote!({
+                let r = #end - #start;
+                let rising = r > #zero;
+                let inside = (rising & (#start <= #x) & (#x <= #end))
+                    | (!rising & (#end <= #x) & (#x <= #start));
+                let beyond = (rising & (#x > #end)) | (!rising & (#x < #end));
+                select(inside, #root / select(rising, r, -r), select(beyond, #one, #zero))
+            })
+        }
+        // As `membership::semi_ellipse`, on the interval between the two ends.
+        Shape::SemiEllipse { .. } => {
+            let (a, b) = (v(0, e), v(1, e));
+            let root = e.sqrt(quote!((r * r - (#x - middle) * (#x - middle)).at_least(#zero)));
+            quote!({
+                let (left, right) = (#a.at_most(#b), #a.at_least(#b));
+                let r = #half * (right - left);
+                let middle = left + r;
+                select((left <= #x) & (#x <= right), #root / r, #zero)
+            })
+        }
         Shape::Constant { .. } | Shape::Linear { .. } => quote!(#zero),
     }
 }

@@ -154,6 +154,7 @@ impl TunableBody {
         output_ty: &Ident,
         output_fields: &[Ident],
         n_rules: usize,
+        state: &super::state::State,
     ) -> TokenStream {
         let e = &self.emitter;
         let float = e.float_type();
@@ -164,6 +165,18 @@ impl TunableBody {
         let results = &self.body.outputs;
         let strengths = &self.body.strengths;
         let n_rules = Literal::usize_unsuffixed(n_rules);
+        let (receiver, call, prologue) = (state.receiver(), state.call(), state.prologue());
+        let result = match state.holds() {
+            false => quote!((#output_ty { #( #output_fields: #results, )* }, [#(#strengths),*])),
+            true => {
+                let epilogue = state.epilogue(&quote!([#(output.#output_fields),*]));
+                quote! {
+                    let output = #output_ty { #( #output_fields: #results, )* };
+                    #epilogue
+                    (output, [#(#strengths),*])
+                }
+            }
+        };
         quote! {
             /// Evaluates the controller with its tunable numbers taken from `params` instead of
             /// the file: for `params` within their bounds (`LOWER` to `UPPER`), the result is
@@ -172,18 +185,19 @@ impl TunableBody {
             /// the result is unspecified (never a panic); `clamped` moves `params` inside. NaN
             /// and out-of-range inputs are handled as by `eval`.
             #[inline]
-            pub fn eval_with(params: &#params_ty, input: &#input_ty) -> #output_ty {
-                Self::eval_with_traced(params, input).0
+            pub fn eval_with(#receiver params: &#params_ty, input: &#input_ty) -> #output_ty {
+                #call eval_with_traced(params, input).0
             }
 
             /// `eval_with`, with each rule's firing strength too.
             #[inline]
             #[allow(clippy::all, unused_variables, unused_mut, non_snake_case)]
-            pub fn eval_with_traced(params: &#params_ty, input: &#input_ty) -> (#output_ty, [#float; #n_rules]) {
+            pub fn eval_with_traced(#receiver params: &#params_ty, input: &#input_ty) -> (#output_ty, [#float; #n_rules]) {
+                #prologue
                 #declarations
                 #( #flags )*
                 #( #statements )*
-                (#output_ty { #( #output_fields: #results, )* }, [#(#strengths),*])
+                #result
             }
         }
     }

@@ -15,7 +15,10 @@
 //! - when no rule fires for an output (every activation is 0, or the aggregated set has no area),
 //!   the output takes its default. No input, finite or not, makes an output NaN or infinite,
 //!   unless the file says so: a `default = nan` is NaN where no rule fires, and a weighted output
-//!   with `clamp = false` is left where the rules put it.
+//!   with `clamp = false` is left where the rules put it;
+//! - an output with `default = hold(v)` has state: where no rule fires, [`Engine::step`] gives
+//!   its last value that was not NaN ([`Memory`]), `v` before it has one. The stateless calls
+//!   ([`Engine::eval`]) answer as the first step of a sequence.
 
 pub mod exact;
 pub mod numeric;
@@ -55,6 +58,32 @@ pub struct Evaluation {
     pub rule_strengths: Vec<f64>,
     /// Per output, per term: the activations of the conclusions naming that term, aggregated.
     pub term_activations: Vec<Vec<f64>>,
+}
+
+/// What a sequence of evaluations remembers: each output's last value that is not NaN (NaN
+/// before it has one), which an output with `default = hold(v)` takes where no rule reaches it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Memory {
+    last: Vec<f64>,
+}
+
+impl Memory {
+    /// A memory with no value yet, as at the start of a sequence.
+    pub fn new(controller: &Controller) -> Self {
+        Memory {
+            last: vec![f64::NAN; controller.outputs.len()],
+        }
+    }
+
+    /// Forgets every value, as fuzzylite's `Engine::restart`.
+    pub fn reset(&mut self) {
+        self.last.fill(f64::NAN);
+    }
+
+    /// Each output's last value that is not NaN (NaN before it has one).
+    pub fn last(&self) -> &[f64] {
+        &self.last
+    }
 }
 
 /// Evaluates one controller.
@@ -119,7 +148,39 @@ impl<'c> Engine<'c> {
     }
 
     /// The outputs with each rule's firing strength and each output term's activation.
+    ///
+    /// An output with `default = hold(v)` takes `v` where no rule fires, as at the first step of
+    /// a sequence: [`Engine::step`] keeps its last value.
     pub fn eval_traced(&self, inputs: &[f64]) -> Result<Evaluation, EngineError> {
+        self.traced(inputs, None)
+    }
+
+    /// One step of a sequence: the outputs for these inputs, where an output with
+    /// `default = hold(v)` that no rule reaches takes its last value in `memory` (`v` before it
+    /// has one); `memory` then keeps each output's value unless it is NaN.
+    pub fn step(&self, memory: &mut Memory, inputs: &[f64]) -> Result<Vec<f64>, EngineError> {
+        Ok(self.step_traced(memory, inputs)?.outputs)
+    }
+
+    /// [`Engine::step`] with each rule's firing strength and each output term's activation.
+    pub fn step_traced(
+        &self,
+        memory: &mut Memory,
+        inputs: &[f64],
+    ) -> Result<Evaluation, EngineError> {
+        if memory.last.len() != self.controller.outputs.len() {
+            *memory = Memory::new(self.controller);
+        }
+        let evaluation = self.traced(inputs, Some(&memory.last))?;
+        for (last, value) in memory.last.iter_mut().zip(&evaluation.outputs) {
+            if !value.is_nan() {
+                *last = *value;
+            }
+        }
+        Ok(evaluation)
+    }
+
+    fn traced(&self, inputs: &[f64], held: Option<&[f64]>) -> Result<Evaluation, EngineError> {
         let c = self.controller;
         if inputs.len() != c.inputs.len() {
             return Err(EngineError::InputCount {
@@ -212,7 +273,14 @@ impl<'c> Engine<'c> {
             .enumerate()
             .zip(&activations)
             .zip(&term_activations)
-            .map(|(((k, o), acts), terms)| self.output(k, o, acts, terms, &clamped))
+            .map(|(((k, o), acts), terms)| {
+                // Where no rule reaches it: the last value it had when it holds one.
+                let fallback = match held.map(|h| h[k]) {
+                    Some(last) if o.hold && !last.is_nan() => last,
+                    _ => o.default,
+                };
+                self.output(k, o, acts, terms, &clamped).unwrap_or(fallback)
+            })
             .collect();
         Ok(Evaluation {
             outputs,
@@ -228,9 +296,9 @@ impl<'c> Engine<'c> {
         activations: &[Activation<'_>],
         term_weights: &[f64],
         inputs: &[f64],
-    ) -> f64 {
+    ) -> Option<f64> {
         if activations.is_empty() {
-            return o.default;
+            return None;
         }
         let range = o.variable.range;
         let value = if o.defuzzifier.is_weighted() {
@@ -302,12 +370,12 @@ impl<'c> Engine<'c> {
             }
         };
         match value {
-            Some(v) if !o.clamp && !v.is_nan() => v,
-            Some(v) if v.is_finite() => range.clamp(v),
+            Some(v) if !o.clamp && !v.is_nan() => Some(v),
+            Some(v) if v.is_finite() => Some(range.clamp(v)),
             // An infinite Takagi-Sugeno conclusion lies out of range like any large one, on a
             // known side: clamped. NaN has no side and stays the default.
-            Some(v) if v.is_infinite() && o.defuzzifier.is_weighted() => range.clamp(v),
-            _ => o.default,
+            Some(v) if v.is_infinite() && o.defuzzifier.is_weighted() => Some(range.clamp(v)),
+            _ => None,
         }
     }
 }

@@ -292,7 +292,18 @@ fn from_samples(
             Some(match defuzzifier {
                 Defuzzifier::SmallestOfMaximum => first,
                 Defuzzifier::LargestOfMaximum => last,
-                _ => 0.5 * (first + last),
+                // The mean of every sample at the height, as pyfuzzylite 8 (and MATLAB on its
+                // grid): with two plateaus of maxima, between them by their widths.
+                _ => {
+                    let (mut count, mut sum) = (0.0, 0.0);
+                    for (i, m) in samples.iter().enumerate() {
+                        if *m >= threshold {
+                            count += 1.0;
+                            sum += x(i) - range.lo;
+                        }
+                    }
+                    range.lo + sum / count
+                }
             })
         }
         Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum => None,

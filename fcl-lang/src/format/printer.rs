@@ -487,11 +487,15 @@ impl<'t> Printer<'t> {
     }
 
     fn setting(&self, s: &Setting) -> String {
-        let value = match &s.value {
-            SettingValue::Name(n) => n.text.as_str(),
-            SettingValue::Number(n) => self.number(n),
-        };
-        format!("{} = {value}", s.key.text)
+        format!("{} = {}", s.key.text, self.setting_value(&s.value))
+    }
+
+    fn setting_value(&self, value: &SettingValue) -> String {
+        match value {
+            SettingValue::Name(n) => n.text.clone(),
+            SettingValue::Number(n) => self.number(n).to_string(),
+            SettingValue::Hold { initial, .. } => format!("hold({})", self.setting_value(initial)),
+        }
     }
 
     fn shape(&self, t: &Term) -> String {

@@ -28,13 +28,16 @@ pub fn write(controller: &Controller) -> String {
         variable(&mut out, "input", v, &inputs, &[], &bounds);
     }
     for (i, o) in controller.outputs.iter().enumerate() {
-        let mut settings = vec![
-            format!("defuzzify = {}", defuzzifier(o.defuzzifier)),
-            match o.default.is_nan() {
-                true => "default = nan".to_string(),
-                false => format!("default = {}", number(o.default)),
-            },
-        ];
+        let mut settings = vec![format!("defuzzify = {}", defuzzifier(o.defuzzifier)), {
+            let value = match o.default.is_nan() {
+                true => "nan".to_string(),
+                false => number(o.default),
+            };
+            match o.hold {
+                true => format!("default = hold({value})"),
+                false => format!("default = {value}"),
+            }
+        }];
         match (o.resolution, o.grid) {
             (Some(n), crate::ir::Grid::Midpoints) => settings.push(format!("resolution = {n}")),
             (Some(n), crate::ir::Grid::Endpoints) => settings.push(format!("samples = {n}")),

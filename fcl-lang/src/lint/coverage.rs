@@ -95,7 +95,6 @@ pub(crate) fn lint(c: &Controller, a: &Analysis) -> (Vec<Lint>, Vec<Coverage>) {
                     total - REGIONS_SHOWN
                 ));
             }
-            let default = output.default;
             found.push(
                 Lint::new(
                     LintCode::CoverageGap,
@@ -105,11 +104,7 @@ pub(crate) fn lint(c: &Controller, a: &Analysis) -> (Vec<Lint>, Vec<Coverage>) {
                     ),
                     output.variable.name_span,
                 )
-                .with_primary(format!(
-                    "`{}` falls back to its default {} there",
-                    output.variable.name,
-                    num(default)
-                ))
+                .with_primary(falls_back(output))
                 .with_help(help)
                 .with_witness(
                     c.inputs
@@ -544,6 +539,21 @@ fn gap_witness(c: &Controller, a: &Analysis, gap: &GapBox) -> Vec<f64> {
                 .map_or(c.inputs[i].range.lo, |cell| cell.witness()),
         })
         .collect()
+}
+
+/// What an output takes where no rule reaches it, for a gap's label.
+pub(super) fn falls_back(output: &crate::ir::Output) -> String {
+    let name = &output.variable.name;
+    match output.hold {
+        true => format!(
+            "`{name}` keeps its last value there ({} before it has one)",
+            num(output.default)
+        ),
+        false => format!(
+            "`{name}` falls back to its default {} there",
+            num(output.default)
+        ),
+    }
 }
 
 #[cfg(test)]

@@ -41,6 +41,8 @@ fn is_position(shape: &Shape, slot: usize) -> bool {
         | Shape::Z { .. }
         | Shape::Pi { .. }
         | Shape::Concave { .. }
+        | Shape::Arc { .. }
+        | Shape::SemiEllipse { .. }
         | Shape::Singleton { .. }
         | Shape::Constant { .. } => true,
         Shape::Points(_) => slot.is_multiple_of(2),

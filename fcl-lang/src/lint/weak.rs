@@ -82,11 +82,7 @@ pub(crate) fn lint(c: &Controller, coverage: &[Coverage], threshold: f64) -> Vec
                     ),
                     output.variable.name_span,
                 )
-                .with_primary(format!(
-                    "`{}` falls back to its default {} there",
-                    output.variable.name,
-                    num(output.default)
-                ))
+                .with_primary(super::coverage::falls_back(output))
                 .with_help(format!(
                     "found by searching the input space: with {operators} whether a rule fires \
                      depends on the degrees, not only on which terms are 0 or 1, so the exact \

@@ -113,6 +113,8 @@ pub(crate) const SHAPES: &[(&str, &str)] = &[
     ("concave", "inflection, end"),
     ("cosine", "center, width"),
     ("spike", "center, width"),
+    ("arc", "start, end"),
+    ("semiellipse", "start, end"),
     ("singleton", "x"),
     ("constant", "value"),
     ("linear", "c1 * input1 + c2 * input2 + ... + c0"),
@@ -276,7 +278,7 @@ impl Lowerer<'_> {
                 }
                 "defuzzify" => out.defuzzifier = self.named(s, DEFUZZIFIERS).map(|d| (d, s.span)),
                 "resolution" | "samples" => out.resolution = self.resolution(s),
-                _ => out.default = self.number(s).map(|v| (v, s.span)),
+                _ => out.default = self.default_setting(s).map(|(v, hold)| (v, hold, s.span)),
             }
         }
         out
@@ -346,6 +348,15 @@ impl Lowerer<'_> {
                 .with_primary("a number here")
                 .with_help(format!("`{}` takes one of {allowed}", s.key.text)),
             ),
+            ast::SettingValue::Hold { span, .. } => self.error(
+                Diagnostic::new(
+                    Code::UnknownSettingValue,
+                    format!("`{}` cannot be `hold(...)`", s.key.text),
+                    *span,
+                )
+                .with_primary("only a default holds")
+                .with_help(format!("`{}` takes one of {allowed}", s.key.text)),
+            ),
         }
         None
     }
@@ -381,8 +392,35 @@ impl Lowerer<'_> {
         None
     }
 
+    /// `default = v` or `default = hold(v)`: the value, and whether the output holds its last one.
+    fn default_setting(&mut self, s: &ast::Setting) -> Option<(f64, bool)> {
+        match &s.value {
+            ast::SettingValue::Hold { initial, .. } => {
+                let initial = ast::Setting {
+                    key: s.key.clone(),
+                    value: (**initial).clone(),
+                    span: s.span,
+                };
+                self.number(&initial).map(|v| (v, true))
+            }
+            _ => self.number(s).map(|v| (v, false)),
+        }
+    }
+
     fn number(&mut self, s: &ast::Setting) -> Option<f64> {
         match &s.value {
+            ast::SettingValue::Hold { span, .. } => {
+                self.error(
+                    Diagnostic::new(
+                        Code::UnknownSettingValue,
+                        format!("`{}` cannot be `hold(...)`", s.key.text),
+                        *span,
+                    )
+                    .with_primary("only a default holds")
+                    .with_help("`default = hold(0)` keeps an output's last value where no rule fires; other settings take a plain value"),
+                );
+                None
+            }
             ast::SettingValue::Number(n) => Some(n.value),
             // `default = nan`: the output is NaN where no rule fires, as fuzzylite's may be.
             ast::SettingValue::Name(n) if s.key.text == "default" && n.text == "nan" => {
@@ -485,7 +523,12 @@ impl Lowerer<'_> {
                         .map(|d| (d, s.span))
                         .or(defuzzifier)
                 }
-                "default" => default = self.number(s).map(|d| (d, s.span)).or(default),
+                "default" => {
+                    default = self
+                        .default_setting(s)
+                        .map(|(v, hold)| (v, hold, s.span))
+                        .or(default)
+                }
                 "resolution" | "samples" => resolution = self.resolution(s).or(resolution),
                 "clamp" => {
                     clamp = self
@@ -514,7 +557,8 @@ impl Lowerer<'_> {
             defuzzifier: defuzzifier.map_or(Defuzzifier::default(), |d| d.0),
             defuzzifier_span: defuzzifier.map(|d| d.1),
             default: default.map_or(implicit_default, |d| d.0),
-            default_span: default.map(|d| d.1),
+            hold: default.is_some_and(|d| d.1),
+            default_span: default.map(|d| d.2),
             resolution: resolution.map(|r| r.0),
             grid: resolution.map_or(Grid::default(), |r| r.1),
             clamp,
@@ -667,6 +711,14 @@ impl Lowerer<'_> {
             "spike" => Shape::Spike {
                 center: v(0),
                 width: v(1),
+            },
+            "arc" => Shape::Arc {
+                start: v(0),
+                end: v(1),
+            },
+            "semiellipse" => Shape::SemiEllipse {
+                start: v(0),
+                end: v(1),
             },
             "singleton" => Shape::Singleton { x: v(0) },
             _ => Shape::Constant { value: v(0) },
@@ -1194,7 +1246,8 @@ impl Lowerer<'_> {
 struct ControllerSettings {
     operators: Operators,
     defuzzifier: Option<(Defuzzifier, Span)>,
-    default: Option<(f64, Span)>,
+    /// The value, whether it is `hold(value)`, and where.
+    default: Option<(f64, bool, Span)>,
     resolution: Option<(u32, Grid)>,
 }
 

@@ -17,6 +17,8 @@ fuzzy_controller!(pub Defuzzifiers = "../fz/coverage.fz" :: defuzz_min_max, f32)
 // Every defuzzifier in lanes too, on the controller whose exact code is smallest: min/max's
 // lanes form alone is 700 kB of source, minutes of this crate's build for nothing more.
 fuzzy_controller!(pub DefuzzifiersLanes = "../fz/coverage.fz" :: defuzz_prod_sum, f32, lanes);
+// State (`default = hold(v)`): the controller value and the lanes' array hold it, no allocation.
+fuzzy_controller!(pub Held = "../fz/hold.fz" :: hold_exact, lanes);
 
 /// One evaluation of each controller, so that every generated function is type-checked in use.
 pub fn evaluate_all(x: f32) -> f32 {
@@ -32,7 +34,13 @@ pub fn evaluate_all(x: f32) -> f32 {
     })
     .y as f32;
     let d = Defuzzifiers::eval(&DefuzzifiersInput { x, z: 0.0 });
-    pd + pd32 + hedged + d.centroid + d.bisector + d.mom + evaluate_lanes(x)
+    let mut held = Held::new();
+    held.eval(&HeldInput {
+        x: f64::from(x),
+        z: 0.0,
+    });
+    let h = held.eval(&HeldInput { x: 3.0, z: 0.0 }).centroid as f32;
+    pd + pd32 + hedged + d.centroid + d.bisector + d.mom + h + evaluate_lanes(x)
 }
 
 /// `eval_lanes` of each controller on four lanes, summed.
@@ -42,7 +50,9 @@ pub fn evaluate_lanes(x: f32) -> f32 {
     let [pd32] = Pd32::eval_lanes([[x, -x, 0.0, 1.0], [x; 4]]);
     let [hedged] = Hedged::eval_lanes([[x64; 4], [5.0; 4]]);
     let d = DefuzzifiersLanes::eval_lanes([[x, 0.5, -x, 2.0], [0.0; 4]]);
-    (pd.iter().sum::<f64>() + hedged.iter().sum::<f64>()) as f32
+    let mut last = Held::lanes_start::<4>();
+    let [held, ..] = Held::eval_lanes(&mut last, [[x64, 1.0, 3.0, 6.0], [0.0; 4]]);
+    (pd.iter().sum::<f64>() + hedged.iter().sum::<f64>() + held.iter().sum::<f64>()) as f32
         + pd32.iter().sum::<f32>()
         + d.iter().flatten().sum::<f32>()
 }

@@ -18,7 +18,8 @@ use crate::common::{load, select, EXIT_ERRORS, EXIT_USAGE, STDIN};
         exactly once (else a usage error, exit 64). Inputs outside their range are clamped \
         to it.\n\n\
         With --csv, over a batch: the CSV's header names the controller's inputs, in any order \
-        (every input exactly once, no other column); each row is one point. Standard output \
+        (every input exactly once, no other column); each row is one point, in order: an output \
+        with `default = hold(v)` keeps its last value from row to row. Standard output \
         gets a CSV with the input columns as given followed by one column per output.\n\n\
         With --set, a tunable number of the file (`NUMBER in [lo, hi]`, named as in the \
         README: `e_zero_a`, `rule3_u_weight`) takes another value inside its bounds first, as a \
@@ -265,6 +266,8 @@ fn batch(controller: &Controller, path: &Path) -> Result<(), String> {
     writer.write_record(&out_header).map_err(write_failed)?;
 
     let engine = Engine::new(controller);
+    // The rows are a sequence: an output with `default = hold(v)` keeps its value across them.
+    let mut memory = fcl_lang::engine::Memory::new(controller);
     let mut x = vec![0.0; controller.inputs.len()];
     for record in reader.records() {
         let record = record.map_err(|e| format!("{name}: {}", csv_error(&e)))?;
@@ -280,7 +283,7 @@ fn batch(controller: &Controller, path: &Path) -> Result<(), String> {
                 )
             })?;
         }
-        let values = engine.eval(&x).map_err(|e| e.to_string())?;
+        let values = engine.step(&mut memory, &x).map_err(|e| e.to_string())?;
         let mut row: Vec<String> = record.iter().map(str::to_string).collect();
         row.extend(values.iter().map(f64::to_string));
         writer.write_record(&row).map_err(write_failed)?;

@@ -242,6 +242,8 @@ impl Builder<'_> {
         }
         let mut settings = Vec::new();
         let mut default_seen = false;
+        let mut default: Option<(DefaultValue, Span)> = None;
+        let mut lock_previous = false;
         let mut accu: Option<(String, Span)> = None;
         for s in &block.settings {
             let key = s.key.text.to_ascii_uppercase();
@@ -263,21 +265,26 @@ impl Builder<'_> {
                 }
                 ("DEFAULT", true) => {
                     default_seen = true;
-                    if let Some(setting) = self.default(s) {
-                        settings.push(setting);
-                    }
+                    default = self.default(s).map(|d| (d, s.span));
                 }
                 ("ENABLED", _) if word(first).as_deref() == Some("TRUE") => {}
-                ("LOCK", _)
+                // fuzzylite's `LOCK : PREVIOUS | RANGE`: PREVIOUS holds the last output.
+                ("LOCK", output)
                     if s.values.iter().all(|x| {
-                        matches!(x, Value::Word(n) if n.text.eq_ignore_ascii_case("RANGE"))
-                    }) => {}
+                        matches!(x, Value::Word(n) if n.text.eq_ignore_ascii_case("RANGE")
+                            || (output && n.text.eq_ignore_ascii_case("PREVIOUS")))
+                    }) =>
+                {
+                    lock_previous |= s.values.iter().any(
+                        |x| matches!(x, Value::Word(n) if n.text.eq_ignore_ascii_case("PREVIOUS")),
+                    );
+                }
                 _ => self.errors.push(unsupported(
                     format!("`{}` is not supported here", s.key.text),
                     s.span,
                     "unsupported setting",
                     match key.as_str() {
-                        "LOCK" => "only `LOCK : RANGE` (the engine always keeps values in range) is supported; `PREVIOUS` needs state the engine does not keep",
+                        "LOCK" => "`LOCK` takes `RANGE` (the engine keeps values in range) and, on an output, `PREVIOUS`",
                         "ENABLED" => "a disabled variable has no equivalent; remove it",
                         _ if v.output => "a DEFUZZIFY block takes `TERM`, `RANGE`, `METHOD`, `DEFAULT`, `ACCU`",
                         _ => "a FUZZIFY block takes `TERM` and `RANGE`",
@@ -326,8 +333,8 @@ impl Builder<'_> {
                 )
                 .with_primary("no `DEFAULT := ...;` in this block")
                 .with_help(
-                    "IEC 61131-7 requires the value taken when no rule fires; jFuzzyLogic then \
-                     keeps the previous output, which the engine cannot: write `DEFAULT := 0;`",
+                    "IEC 61131-7 requires the value taken when no rule fires: write `DEFAULT := 0;`, \
+                     or `DEFAULT := NC;` to keep the previous output there as jFuzzyLogic does",
                 ),
             );
         }
@@ -341,6 +348,25 @@ impl Builder<'_> {
                 span,
             }
         });
+        if let Some((d, span)) = default {
+            // `DEFAULT := NC` alone starts from the default `.fz` gives an output: 0 where the
+            // range allows.
+            let value = d
+                .value
+                .unwrap_or_else(|| 0.0_f64.max(range.lo.value).min(range.hi.value));
+            let number = ast::SettingValue::Number(Number::plain(value, d.span));
+            settings.push(ast::Setting {
+                key: name("default", span),
+                value: match d.hold || lock_previous {
+                    true => ast::SettingValue::Hold {
+                        initial: Box::new(number),
+                        span: d.span,
+                    },
+                    false => number,
+                },
+                span,
+            });
+        }
         ast::Variable {
             doc: v.doc.clone(),
             kind: if v.output {
@@ -455,39 +481,45 @@ impl Builder<'_> {
         })
     }
 
-    fn default(&mut self, s: &super::parser::Setting) -> Option<ast::Setting> {
-        if let Some(nc) = s
-            .values
-            .iter()
-            .find(|v| matches!(v, Value::Word(n) if n.text.eq_ignore_ascii_case("NC")))
-        {
-            self.errors.push(unsupported(
-                "DEFAULT NC (no change) is not supported".into(),
-                nc.span(),
-                "keeps the previous output",
-                "the engine is stateless: it cannot hold the last output when no rule fires; write a value such as `DEFAULT := 0;`",
-            ));
-            return None;
-        }
-        let [Value::Number(n)] = s.values.as_slice() else {
-            self.errors.push(unsupported(
-                "DEFAULT takes one number".into(),
-                s.span,
-                "not a number",
-                "write `DEFAULT := 0;`",
-            ));
-            return None;
+    /// `DEFAULT := v`, `DEFAULT := NC` (IEC 61131-7: no change) or fuzzylite's `DEFAULT := v | NC`.
+    fn default(&mut self, s: &super::parser::Setting) -> Option<DefaultValue> {
+        let is_nc = |v: &Value| matches!(v, Value::Word(n) if n.text.eq_ignore_ascii_case("NC"));
+        let (value, hold) = match s.values.as_slice() {
+            [Value::Number(n)] => (Some(n), false),
+            [Value::Number(n), nc] if is_nc(nc) => (Some(n), true),
+            [nc] if is_nc(nc) => (None, true),
+            _ => {
+                self.errors.push(unsupported(
+                    "DEFAULT takes a number, `NC`, or a number and `NC`".into(),
+                    s.span,
+                    "not a default",
+                    "write `DEFAULT := 0;`, or `DEFAULT := NC;` to keep the last output where no rule fires",
+                ));
+                return None;
+            }
         };
-        let value = if n.value.is_nan() {
-            // `default = nan`, as fuzzylite means it, unless the caller asks for a number.
-            self.options.nan_default.unwrap_or(f64::NAN)
-        } else {
-            n.value
+        let value = value.map(|n| {
+            if n.value.is_nan() {
+                // `default = nan`, as fuzzylite means it, unless the caller asks for a number.
+                self.options.nan_default.unwrap_or(f64::NAN)
+            } else {
+                n.value
+            }
+        });
+        let span = match s.values.first() {
+            Some(v) => v.span(),
+            None => s.span,
         };
-        Some(ast::Setting {
-            key: name("default", s.key.span),
-            value: ast::SettingValue::Number(Number::plain(value, n.span)),
-            span: s.span,
-        })
+        Some(DefaultValue { value, hold, span })
     }
+}
+
+/// A DEFUZZIFY block's `DEFAULT`.
+struct DefaultValue {
+    /// The number, if one is written (`NC` alone has none).
+    value: Option<f64>,
+    /// Whether `NC` is written: the output keeps its last value where no rule fires.
+    hold: bool,
+    /// Where the value is written.
+    span: Span,
 }

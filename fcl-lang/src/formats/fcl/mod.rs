@@ -21,7 +21,8 @@
 //! | `ACCU` MAX, SUM, BSUM, PROBOR/ASUM (missing: SUM, as jFuzzyLogic) | `aggregation` max, sum, bounded_sum, probsum |
 //! | `ACCU : NSUM` | error: IEC's global normalisation and jFuzzyLogic's pointwise BSUM differ |
 //! | `METHOD` COG, COA/BIS, LM/SOM, RM/LOM, MM/MOM, COGS, COGSS (missing: COG) | `defuzzify` centroid, bisector, som, lom, mom, weighted_average, weighted_sum |
-//! | `DEFAULT := v` | `default = v`; `nan` is `default = nan` (or [`ReadOptions::nan_default`]); missing or `NC`: error |
+//! | `DEFAULT := v` | `default = v`; `nan` is `default = nan` (or [`ReadOptions::nan_default`]); missing: error |
+//! | `DEFAULT := NC` / fuzzylite's `DEFAULT := v \| NC` or `LOCK : PREVIOUS` | `default = hold(0)` (0 clamped into the range, the `.fz` default) / `default = hold(v)` |
 //! | `RANGE := (a .. b)` (missing: the terms' extent, as jFuzzyLogic estimates it) | `in [a, b]` |
 //! | `(x, y) ...` / a number | `points(...)` / `singleton(x)` |
 //! | `TRIAN a b c`, `TRAPE a b c d`, `GAUSS m s`, `GAUSS2 m1 s1 m2 s2` | `triangle`, `trapezoid`, `gauss`, `gauss2` |

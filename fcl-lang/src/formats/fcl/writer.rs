@@ -239,7 +239,26 @@ impl Writer<'_> {
                 "IEC 61131-7 and jFuzzyLogic have one ACCU for the rule block; fuzzylite's FCL (`--dialect fuzzylite`) has one per DEFUZZIFY block",
             ));
         }
-        let _ = writeln!(out, "    DEFAULT := {};", num(o.default));
+        let implicit = 0.0_f64.max(v.range.lo).min(v.range.hi);
+        match (o.hold, self.dialect) {
+            (false, _) => {
+                let _ = writeln!(out, "    DEFAULT := {};", num(o.default));
+            }
+            (true, Dialect::Fuzzylite) => {
+                let _ = writeln!(out, "    DEFAULT := {} | NC;", num(o.default));
+            }
+            // IEC's NC has no value before the first; the reader starts it where `.fz` does.
+            (true, _) if o.default == implicit => {
+                out.push_str("    DEFAULT := NC;\n");
+            }
+            (true, _) => {
+                return Err(self.err(
+                    format!("`default = hold({})`", num(o.default)),
+                    format!("output `{}`", v.name),
+                    "IEC 61131-7's `DEFAULT := NC` starts from no value, read as 0 (or the range's end nearest it); fuzzylite's FCL (`--dialect fuzzylite`) writes `DEFAULT := v | NC`",
+                ))
+            }
+        }
         out.push_str("END_DEFUZZIFY\n\n");
         Ok(())
     }

@@ -175,6 +175,7 @@ pub(super) fn read(file: &SourceFile) -> Result<Import, Vec<Diagnostic>> {
                 defuzzifier,
                 // MATLAB's rule where no rule fires: the middle of the output's range.
                 default: 0.5 * (range.lo + range.hi),
+                hold: false,
                 defuzzifier_span: defuzz_span,
                 default_span: None,
                 resolution: sampled.then_some(SAMPLES),

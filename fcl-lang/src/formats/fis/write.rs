@@ -59,6 +59,12 @@ pub fn write(c: &Controller) -> Result<String, ExportError> {
                 o.defuzzifier_span,
             );
         }
+        if o.hold {
+            return fail(
+                format!("output `{name}` holds its last value where no rule fires (`default = hold(...)`), and a .fis system has no state: write a plain `default`"),
+                o.default_span,
+            );
+        }
         let middle = 0.5 * (o.variable.range.lo + o.variable.range.hi);
         if o.default != middle {
             return fail(

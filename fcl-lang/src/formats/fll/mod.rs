@@ -20,7 +20,7 @@
 //! | `lock-range: false` on an input | inputs are always clamped, with a [`Note`] | the same inside the range |
 //! | `lock-range: true` on an output | outputs are clamped (the default) | the same |
 //! | `lock-range: false` on an output | `clamp = false` | the same: a weighted output's value is left outside the range |
-//! | `lock-previous: true` | - | error: a `.fz` controller has no memory |
+//! | `lock-previous: true` | `default = hold(v)` | the same: where no rule fires, the last value that was not NaN (`v` before there is one) |
 //! | `enabled: false` | - | error |
 //! | rule `with W` | every conclusion of the rule `with W` | the same product `W x strength` |
 //! | hedges `not very somewhat extremely seldom` | the same hedges | the same functions; `any` (`x is any`, always 1) and `not` on a conclusion are errors |

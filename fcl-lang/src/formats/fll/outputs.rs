@@ -46,6 +46,7 @@ impl Builder {
         let mut defuzzifier = None;
         let mut resolution = None;
         let mut default = None;
+        let mut hold = false;
         let mut aggregation = None;
         // Where `aggregation: none` was written, or the section when no aggregation was.
         let mut aggregation_span = Some(s.name.span);
@@ -126,7 +127,7 @@ impl Builder {
                             if d == Defuzzifier::Bisector {
                                 "it sweeps from both ends by turns and interpolates; ours splits the sampled area in half"
                             } else {
-                                "it averages the first plateau of maxima; ours the first and last maximum"
+                                "fuzzylite 6 averages the first plateau of maxima; ours, as pyfuzzylite 8, every sample at the maximum"
                             }
                         ));
                     }
@@ -135,15 +136,8 @@ impl Builder {
                     Some(d) => default = Some((d, value.span)),
                     None => self.error(terms::not_a_number(*value)),
                 },
-                "lock-previous" | "lock-previousValue" => {
-                    if self.flag(*value) == Some(true) {
-                        self.unsupported(
-                            format!("lock-previous on output `{name}`"),
-                            value.span,
-                            "a .fz controller has no memory between evaluations; its `default` is the value when no rule fires",
-                        );
-                    }
-                }
+                // fuzzylite's previous value is `default = hold(v)`'s last value.
+                "lock-previous" | "lock-previousValue" => hold = self.flag(*value) == Some(true),
                 _ => self.unknown_key(
                     *key,
                     "an output variable",
@@ -184,6 +178,7 @@ impl Builder {
             matches!(key.text, "lock-range" | "lock-valueInRange")
                 && self.flag(*value) == Some(false)
         });
+        out.hold = hold;
         (out, aggregation, aggregation_span)
     }
 
@@ -203,6 +198,7 @@ impl Builder {
             resolution,
             grid: Grid::Midpoints,
             clamp: true,
+            hold: false,
             // Set from the output's `aggregation:` once the controller's is chosen.
             aggregation: None,
             variable,

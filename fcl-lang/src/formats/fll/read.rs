@@ -456,6 +456,18 @@ impl Builder {
                 span: s.name.span,
             }
         });
+        // A `Binary` term reaches to infinity on one side: to the range's end here (inputs are
+        // clamped to the range and outputs sampled in it, so the two agree there).
+        for t in &mut terms {
+            if let Shape::Rectangle { start, end } = &mut t.shape {
+                if *start == f64::NEG_INFINITY {
+                    *start = range.lo;
+                }
+                if *end == f64::INFINITY {
+                    *end = range.hi;
+                }
+            }
+        }
         Variable {
             name,
             name_span: s.name.span,

@@ -24,6 +24,9 @@ const MAPPED: &[(&str, usize)] = &[
     ("Concave", 2),
     ("Cosine", 2),
     ("Spike", 2),
+    ("Binary", 2),
+    ("Arc", 2),
+    ("SemiEllipse", 2),
     ("Constant", 1),
     ("Discrete", 0),
     ("Linear", 0),
@@ -31,10 +34,6 @@ const MAPPED: &[(&str, usize)] = &[
 
 /// fuzzylite's term classes that `.fz` has no shape for, with why.
 const UNSUPPORTED: &[(&str, &str)] = &[
-    (
-        "Binary",
-        "`.fz` has no binary (step) shape; a `ramp` with a steep slope is close",
-    ),
     ("Function", "`.fz` has no formula terms"),
     (
         "Activated",
@@ -222,6 +221,36 @@ pub(super) fn shape(
             center: v(0),
             width: v(1),
         },
+        // 1 from `start` towards `direction`: a rectangle to the range's end on that side
+        // (infinite here; the variable's range replaces it once read).
+        "Binary" if v(1) > v(0) => Shape::Rectangle {
+            start: v(0),
+            end: f64::INFINITY,
+        },
+        "Binary" if v(1) < v(0) => Shape::Rectangle {
+            start: f64::NEG_INFINITY,
+            end: v(0),
+        },
+        "Binary" => {
+            errors.push(
+                Diagnostic::new(
+                    Code::ImportUnsupported,
+                    "a `Binary` term whose direction is its start is 0 everywhere",
+                    whole,
+                )
+                .with_primary("no direction")
+                .with_help("write the direction as `inf` or `-inf`"),
+            );
+            return None;
+        }
+        "Arc" => Shape::Arc {
+            start: v(0),
+            end: v(1),
+        },
+        "SemiEllipse" => Shape::SemiEllipse {
+            start: v(0),
+            end: v(1),
+        },
         "Constant" => Shape::Constant { value: v(0) },
         "Discrete" => Shape::Points(values[..arity].chunks(2).map(|p| (p[0], p[1])).collect()),
         _ => {
@@ -258,6 +287,8 @@ fn example(class: &str) -> &'static str {
         "PiShape" => "PiShape a b c d",
         "Concave" => "Concave inflection end",
         "Cosine" | "Spike" => "Cosine center width",
+        "Binary" => "Binary start direction",
+        "Arc" | "SemiEllipse" => "Arc start end",
         "Constant" => "Constant value",
         "Discrete" => "Discrete x1 y1 x2 y2 ...",
         _ => "Linear c1 c2 ... c0",
@@ -314,6 +345,8 @@ pub(super) fn class_of(shape: &Shape) -> Result<(&'static str, Vec<f64>), &'stat
         Shape::Concave { inflection, end } => ("Concave", vec![*inflection, *end]),
         Shape::Cosine { center, width } => ("Cosine", vec![*center, *width]),
         Shape::Spike { center, width } => ("Spike", vec![*center, *width]),
+        Shape::Arc { start, end } => ("Arc", vec![*start, *end]),
+        Shape::SemiEllipse { start, end } => ("SemiEllipse", vec![*start, *end]),
         Shape::Singleton { .. } => return Err(
             "fuzzylite 6 has no singleton term (on a weighted output it is written as `Constant`)",
         ),

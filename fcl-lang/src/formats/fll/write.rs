@@ -70,7 +70,7 @@ pub fn write_with(controller: &Controller, options: WriteOptions) -> Result<Stri
             false => number(o.default),
         };
         let _ = writeln!(out, "  default: {default}");
-        out.push_str("  lock-previous: false\n");
+        let _ = writeln!(out, "  lock-previous: {}", o.hold);
         terms(&mut out, v, o.defuzzifier.is_weighted())?;
     }
     out.push_str("RuleBlock: rules\n  enabled: true\n");
@@ -231,9 +231,9 @@ fn defuzzifier(o: &Output, options: WriteOptions) -> Result<String, String> {
         Defuzzifier::Bisector => {
             return Err(format!("output `{name}`: fuzzylite's Bisector is another algorithm than our `bisector` (alternate sweeps from both ends); it cannot be written without changing the output"))
         }
-        Defuzzifier::MeanOfMaximum => {
-            return Err(format!("output `{name}`: fuzzylite's MeanOfMaximum averages the first plateau of maxima only, ours the first and last maximum; it cannot be written without changing the output"))
-        }
+        // pyfuzzylite 8's MeanOfMaximum is ours sampled: the mean of every sample at the
+        // height (fuzzylite 6 averages the first plateau only, which one plateau agrees with).
+        Defuzzifier::MeanOfMaximum => format!("MeanOfMaximum {}", resolution()?),
         Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum => {
             let kind = if o.variable.terms.iter().all(|t| t.shape.is_monotonic()) {
                 "Tsukamoto"
