@@ -1048,8 +1048,8 @@ fn sampled(
             let height = e.bind(quote!(#zero));
             e.statements
                 .push(quote!(for i in 0..#n_lit { #height = #height.at_least(#at); }));
-            let four = e.lit(4.0);
-            let threshold = e.bind(quote!(#height * (1.0 - #four * #ty::EPSILON)));
+            // Exactly equal (`engine::sampled`), as fuzzylite compares.
+            let threshold = height;
             let value = match o.defuzzifier {
                 Defuzzifier::SmallestOfMaximum | Defuzzifier::LargestOfMaximum => {
                     let smallest = e.bind(quote!(#ty::INFINITY));

@@ -286,7 +286,8 @@ fn from_samples(
             if height <= 0.0 {
                 return None;
             }
-            let threshold = height * (1.0 - 4.0 * f64::EPSILON);
+            // Exactly equal, as fuzzylite 6 (with its tolerance at 0) and pyfuzzylite 8 compare.
+            let threshold = height;
             let first = x(samples.iter().position(|m| *m >= threshold)?);
             let last = x(samples.iter().rposition(|m| *m >= threshold)?);
             Some(match defuzzifier {

@@ -92,11 +92,12 @@ pub(super) fn read(file: &SourceFile) -> Result<Import, Vec<Diagnostic>> {
         _ => stem_name(&file.name),
     };
     let name_span = engine_name.map_or(Span::default(), |n| n.span);
-    let inputs: Vec<Variable> = sections
+    let mut inputs: Vec<Variable> = sections
         .iter()
         .filter(|s| s.kind.text == "InputVariable")
         .map(|s| b.input(s))
         .collect();
+    b.any_terms(&sections, &mut inputs);
     let mut outputs: Vec<ReadOutput> = sections
         .iter()
         .filter(|s| s.kind.text == "OutputVariable")
@@ -475,6 +476,42 @@ impl Builder {
             range,
             unit: s.unit.clone(),
             terms,
+        }
+    }
+
+    /// fuzzylite's `x is any` (its `any` hedge, 1 whatever `x` is) names a term `any` that the
+    /// reader adds to `x`, 1 over its whole range, where `x` has no term of that name; with a
+    /// note, since a NaN input has no membership in it (fuzzylite's `any` is 1 there too).
+    fn any_terms(&mut self, sections: &[Section<'_>], inputs: &mut [Variable]) {
+        let rules = sections
+            .iter()
+            .filter(|s| s.kind.text == "RuleBlock")
+            .flat_map(|s| &s.items);
+        for (_, text) in rules {
+            for variable in super::rule::any_propositions(*text) {
+                let name = crate::formats::fz_name(variable.text);
+                let Some(v) = inputs.iter_mut().find(|v| v.name == name) else {
+                    continue;
+                };
+                if v.terms.iter().any(|t| t.name == "any") {
+                    continue;
+                }
+                v.terms.push(Term {
+                    name: "any".into(),
+                    name_span: variable.span,
+                    doc: vec!["fuzzylite's `any` hedge: 1 over the whole range.".into()],
+                    shape: Shape::Rectangle {
+                        start: v.range.lo,
+                        end: v.range.hi,
+                    },
+                    shape_span: variable.span,
+                });
+                self.note(variable.span, format!(
+                    "`{name} is any` (fuzzylite's `any` hedge) reads as a term `any = rectangle({}, {})` added to `{name}`: 1 for every number, 0 where `{name}` is NaN (fuzzylite: 1)",
+                    crate::display::number(v.range.lo),
+                    crate::display::number(v.range.hi)
+                ));
+            }
         }
     }
 

@@ -56,6 +56,33 @@ fn tokens(text: Tok<'_>) -> Vec<Tok<'_>> {
     out
 }
 
+/// The variables a rule names with fuzzylite's `any` hedge and no term (`x is any`, `x is not
+/// any`), with where: the reader gives each such input a term `any` for them to name.
+pub(super) fn any_propositions<'t>(text: Tok<'t>) -> Vec<Tok<'t>> {
+    let words = tokens(text);
+    let mut found = Vec::new();
+    for (i, w) in words.iter().enumerate() {
+        if w.text != "is" || i == 0 {
+            continue;
+        }
+        let mut j = i + 1;
+        while words.get(j).is_some_and(|h| {
+            HEDGES
+                .iter()
+                .any(|(name, hedge)| hedge.is_some() && *name == h.text)
+        }) {
+            j += 1;
+        }
+        let after = words.get(j + 1).map(|t| t.text);
+        if words.get(j).is_some_and(|t| t.text == "any")
+            && matches!(after, None | Some("and" | "or" | ")" | "then"))
+        {
+            found.push(words[i - 1]);
+        }
+    }
+    found
+}
+
 struct Parser<'t, 's> {
     tokens: Vec<Tok<'t>>,
     pos: usize,
