@@ -153,13 +153,16 @@ pub enum Arg {
     Point(Number, Number, Span),
     /// A sum of `number` or `number * input` terms; a plain number is a sum of one.
     Sum(Vec<SumTerm>, Span),
+    /// A quoted formula (`function("sin(x) / x")`): the text between the quotes, and where
+    /// the whole argument is, quotes included.
+    Text(String, Span),
 }
 
 impl Arg {
     /// Where the argument was written.
     pub fn span(&self) -> Span {
         match self {
-            Arg::Point(_, _, span) | Arg::Sum(_, span) => *span,
+            Arg::Point(_, _, span) | Arg::Sum(_, span) | Arg::Text(_, span) => *span,
         }
     }
 }

@@ -28,6 +28,7 @@ pub fn check(controllers: &[Controller]) -> Vec<Diagnostic> {
             check_variable(&o.variable, &mut errors);
             check_output(o, &mut errors);
         }
+        check_formulas(c, &mut errors);
         check_tunables(c, &mut errors);
         for r in &c.rules {
             for q in &r.consequents {
@@ -81,6 +82,75 @@ fn check_variable(v: &Variable, errors: &mut Vec<Diagnostic>) {
     }
 }
 
+/// What each formula term may read: on an input or an area-defuzzified output, only `x` (the
+/// value its membership is asked at); on a weighted output, the inputs and the outputs
+/// declared before it (computed first, as fuzzylite computes them in order), not `x`.
+fn check_formulas(c: &Controller, errors: &mut Vec<Diagnostic>) {
+    use crate::formula::Operand;
+    let name = |o: Operand| match o {
+        Operand::X => "x".to_string(),
+        Operand::Input(i) => c.inputs[i.index()].name.clone(),
+        Operand::Output(k) => c.outputs[k.index()].variable.name.clone(),
+    };
+    let membership_terms = c.inputs.iter().chain(
+        c.outputs
+            .iter()
+            .filter(|o| !o.defuzzifier.is_weighted())
+            .map(|o| &o.variable),
+    );
+    for t in membership_terms.flat_map(|v| &v.terms) {
+        let Shape::Function(f) = &t.shape else {
+            continue;
+        };
+        if let Some(other) = f.operands().into_iter().find(|o| **o != Operand::X) {
+            errors.push(
+                Diagnostic::new(
+                    Code::WrongRole,
+                    format!("the membership function `{}` reads `{}`", t.name, name(*other)),
+                    t.shape_span,
+                )
+                .with_primary("a membership formula of another variable")
+                .with_help("a membership function is a function of `x` alone; formulas that read inputs and outputs are the values of a weighted output's terms"),
+            );
+        }
+    }
+    for (k, o) in c.outputs.iter().enumerate() {
+        if !o.defuzzifier.is_weighted() {
+            continue;
+        }
+        for t in &o.variable.terms {
+            let Shape::Function(f) = &t.shape else {
+                continue;
+            };
+            let wrong = f.operands().into_iter().find(|op| match op {
+                Operand::X => true,
+                Operand::Input(_) => false,
+                Operand::Output(j) => j.index() >= k,
+            });
+            if let Some(op) = wrong {
+                let why = match op {
+                    Operand::X => "a weighted output's value reads the inputs by name: `x` is a membership function's argument".to_string(),
+                    _ => format!("an output's value is known only after its own evaluation: read outputs declared before `{}`", o.variable.name),
+                };
+                errors.push(
+                    Diagnostic::new(
+                        Code::WrongRole,
+                        format!(
+                            "the value `{}` of `{}` reads `{}`",
+                            t.name,
+                            o.variable.name,
+                            name(*op)
+                        ),
+                        t.shape_span,
+                    )
+                    .with_primary("not known here")
+                    .with_help(why),
+                );
+            }
+        }
+    }
+}
+
 fn check_output(o: &Output, errors: &mut Vec<Diagnostic>) {
     let v = &o.variable;
     let defuzz_label = |d: Diagnostic| match o.defuzzifier_span {
@@ -104,7 +174,7 @@ fn check_output(o: &Output, errors: &mut Vec<Diagnostic>) {
             )
             .with_primary("a singleton")
             .with_help("use `defuzzify = weighted_average` for singleton outputs"),
-            (Shape::Constant { .. } | Shape::Linear { .. } | Shape::Singleton { .. }, true) | (_, false) => continue,
+            (Shape::Constant { .. } | Shape::Linear { .. } | Shape::Singleton { .. } | Shape::Function(_), true) | (_, false) => continue,
             // Tsukamoto: a monotonic term's value is where its membership equals its weight.
             (shape, true) if shape.is_monotonic() => continue,
             (_, true) => Diagnostic::new(
@@ -506,7 +576,10 @@ fn shape_error(shape: &Shape, t: &Term) -> Option<Diagnostic> {
                 );
             }
         }
-        Shape::Singleton { .. } | Shape::Constant { .. } | Shape::Linear { .. } => {}
+        Shape::Singleton { .. }
+        | Shape::Constant { .. }
+        | Shape::Linear { .. }
+        | Shape::Function(_) => {}
     }
     None
 }

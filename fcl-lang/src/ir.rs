@@ -376,6 +376,10 @@ pub enum Shape {
         /// Right end (membership 0).
         end: f64,
     },
+    /// `function("...")`: a formula (fuzzylite's `Function`). On an input or an area-defuzzified
+    /// output, a membership function of `x`; on a weighted output, a value computed from the
+    /// inputs and the outputs declared before it.
+    Function(Box<crate::formula::Formula<crate::formula::Operand>>),
     /// `singleton(x)`: 1 at exactly `x`, 0 elsewhere; a Sugeno output value `x`.
     Singleton {
         /// The one point of the set.
@@ -435,6 +439,7 @@ impl Shape {
             Shape::Spike { .. } => "spike",
             Shape::Arc { .. } => "arc",
             Shape::SemiEllipse { .. } => "semiellipse",
+            Shape::Function(_) => "function",
             Shape::Singleton { .. } => "singleton",
             Shape::Constant { .. } => "constant",
             Shape::Linear { .. } => "linear",

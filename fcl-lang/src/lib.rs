@@ -27,6 +27,7 @@ pub mod engine;
 mod excerpt;
 pub mod format;
 pub mod formats;
+pub mod formula;
 pub mod ir;
 pub mod limits;
 pub mod lint;

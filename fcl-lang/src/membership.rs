@@ -184,6 +184,8 @@ impl Shape {
             Shape::Spike { center, width } => (-(10.0 * (x - center) / width).abs()).exp(),
             Shape::Arc { start, end } => arc(x, start, end),
             Shape::SemiEllipse { start, end } => semi_ellipse(x, start, end),
+            // A formula on an input or an area-defuzzified output reads only `x` (checked).
+            Shape::Function(ref f) => f.eval(x, &[], &[]),
             Shape::Singleton { x: at } => f64::from(u8::from(x == at)),
             Shape::Constant { .. } | Shape::Linear { .. } => 0.0,
         }
@@ -284,7 +286,8 @@ impl Shape {
                 vec![s, 0.5 * (s + e), e]
             }
             Shape::Singleton { x } => vec![x],
-            Shape::Constant { .. } | Shape::Linear { .. } => Vec::new(),
+            // A formula's kinks are unknown: integration adapts to them.
+            Shape::Constant { .. } | Shape::Linear { .. } | Shape::Function(_) => Vec::new(),
         }
     }
 }

@@ -281,6 +281,10 @@ fn arg(pair: Pair<'_, Rule>) -> Arg {
             let y = coords.next().expect("grammar requires y");
             Arg::Point(x, y, span)
         }
+        Rule::text => {
+            let quoted = pair.as_str();
+            Arg::Text(quoted[1..quoted.len() - 1].to_string(), span)
+        }
         _ => {
             let mut terms: Vec<SumTerm> = Vec::new();
             let mut negate = false;
@@ -573,6 +577,7 @@ fn describe(rule: Rule) -> &'static str {
         Rule::term => "a term such as `cold = triangle(0, 10, 20)`",
         Rule::shape => "a term shape such as `triangle(a, b, c)`",
         Rule::point => "a point `(x, y)`",
+        Rule::text => "a quoted formula such as `\"sin(x) / x\"`",
         Rule::bounds => "`in [lo, hi]`",
         Rule::reference | Rule::negative => "a tunable number's name",
         Rule::coordinate => "a number",

@@ -62,6 +62,7 @@ impl Shape {
                 vec![center, width]
             }
             Shape::Arc { start, end } | Shape::SemiEllipse { start, end } => vec![start, end],
+            Shape::Function(_) => Vec::new(),
             Shape::Singleton { x } => vec![x],
             Shape::Constant { value } => vec![value],
             Shape::Linear {

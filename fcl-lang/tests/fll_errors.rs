@@ -115,7 +115,7 @@ fn semicolons_separate_statements() {
 /// A construct refused in every rule that uses it is one error, the other places as labels.
 #[test]
 fn a_construct_refused_in_several_rules_is_one_error() {
-    let text = "Engine: any
+    let text = "Engine: negated
 InputVariable: x
   range: 0 1
   term: lo Ramp 1 0
@@ -136,11 +136,11 @@ RuleBlock: r
   conjunction: Minimum
   implication: Minimum
   rule: if x is lo then y is hi
-  rule: if x is any then z is hi
-  rule: if x is lo or x is any then z is lo
-  rule: if x is hi and x is any then z is hi
+  rule: if x is hi then z is not hi
+  rule: if x is lo or x is hi then z is not lo
+  rule: if x is hi and x is lo then y is lo and z is not hi
 ";
-    let errors = fll::read(&SourceFile::new("any.fll", text)).expect_err("refused");
+    let errors = fll::read(&SourceFile::new("negated.fll", text)).expect_err("refused");
     assert_eq!(errors.len(), 1, "{errors:#?}");
     assert!(
         errors[0].message.contains("(3 places)"),

@@ -112,6 +112,9 @@ fn shipped() -> Vec<(String, Controller)> {
         .collect();
     paths.push(root.join("tests/fz/coverage.fz"));
     paths.push(root.join("tests/fz/sampled_grids.fz"));
+    // fuzzylite's term classes, pyfuzzylite 8's arcs, formulas, and held outputs.
+    paths.push(root.join("tests/fz/fll_shapes.fz"));
+    paths.push(root.join("tests/fz/hold.fz"));
     paths.sort();
     let mut out = Vec::new();
     for p in paths {

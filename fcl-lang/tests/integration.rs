@@ -29,6 +29,7 @@ mod fis_fixtures;
 mod fll_errors;
 mod fll_roundtrip;
 mod fmt;
+mod formulas;
 mod fuzz_readers;
 mod fuzzylite_fixtures;
 mod hardening;

@@ -290,6 +290,7 @@ lanes!(valley: "fz/coverage.fz" :: valley, wide only);
 lanes!(valley_f32: "fz/coverage.fz" :: valley, f32, wide only);
 lanes!(fll_shapes: "fz/fll_shapes.fz" :: fll_shapes, wide only);
 lanes!(circles: "fz/fll_shapes.fz" :: circles, wide only);
+lanes!(formulas: "fz/fll_shapes.fz" :: formulas, wide only);
 lanes!(chained: "fz/coverage.fz" :: chained, wide only);
 lanes!(tsukamoto_ramps: "fz/coverage.fz" :: tsukamoto_ramps, wide only);
 lanes!(tsukamoto_curved: "fz/coverage.fz" :: tsukamoto_curved, wide only);

@@ -5,6 +5,7 @@ use quote::{format_ident, quote};
 
 use super::shapes::{membership, Value};
 use super::{CodegenError, Float};
+use crate::formula::Operand;
 use crate::ir::{
     Aggregation, Consequent, Controller, Expr, Hedge, Implication, InputId, Operators, Output,
     OutputId, SNorm, Shape, Site, TNorm, TermId,
@@ -44,6 +45,11 @@ pub(super) struct Emitter {
     /// Per output with `default = hold(v)`, by name: the slot of the value it takes where no
     /// rule fires (its last value, read from `__last`, else `v`).
     held: Vec<(String, Slot)>,
+    /// Per input, its clamped value with NaN kept (what a formula term reads), where the
+    /// controller has formula terms.
+    formula_inputs: Vec<Slot>,
+    /// The outputs computed so far, in order (what a formula term of a later one reads).
+    computed: Vec<Slot>,
 }
 
 /// The local array of each output's last value that is not NaN, which the statements of a
@@ -69,6 +75,8 @@ impl Emitter {
             constants: Vec::new(),
             params: Vec::new(),
             held: Vec::new(),
+            formula_inputs: Vec::new(),
+            computed: Vec::new(),
         }
     }
 
@@ -250,6 +258,11 @@ impl Emitter {
             self.held.push((o.variable.name.clone(), slot));
         }
         // Inputs: NaN flag, clamped value, memberships (0 for NaN).
+        let has_formulas = c
+            .outputs
+            .iter()
+            .flat_map(|o| &o.variable.terms)
+            .any(|t| matches!(t.shape, Shape::Function(_)));
         let mut memberships: Vec<Vec<Slot>> = Vec::new();
         let mut linear_inputs: Vec<Slot> = Vec::new();
         for (index, (v, field)) in c.inputs.iter().zip(fields).enumerate() {
@@ -265,6 +278,12 @@ impl Emitter {
             // `max` maps NaN to `lo`; the flag masks it.
             let x = self.bind(quote!(#raw.at_least(#lo).at_most(#hi)));
             linear_inputs.push(self.bind(quote!(#x * #ok)));
+            if has_formulas {
+                let nan = quote!(#ty::NAN);
+                let half = self.lit(0.5);
+                let kept = self.bind(quote!(select(#ok > #half, #x, #nan)));
+                self.formula_inputs.push(kept);
+            }
             let mut terms = Vec::new();
             for (k, t) in v.terms.iter().enumerate() {
                 let p = self.shape_values(&t.shape, |slot| Site::Input {
@@ -348,6 +367,7 @@ impl Emitter {
             } else {
                 super::mamdani::generate(self, c, o, &conclusions)?
             };
+            self.computed.push(value);
             outputs.push(quote!(#value));
         }
         Ok(Body {
@@ -691,11 +711,33 @@ impl Emitter {
                     let z = self.tsukamoto(shape, &p, &w, o.variable.range);
                     quote!(select(#w > #zero, #z, #zero))
                 }
+                Shape::Function(f) => {
+                    let nan = self.lit(f64::NAN);
+                    let (inputs, computed) = (&self.formula_inputs, &self.computed);
+                    super::shapes::formula(self, f, &|op| match op {
+                        Operand::Input(i) => {
+                            let slot = inputs[i.index()];
+                            quote!(#slot)
+                        }
+                        Operand::Output(k) => {
+                            let slot = computed[k.index()];
+                            quote!(#slot)
+                        }
+                        // Refused by `check`: a weighted output's formula does not read `x`.
+                        Operand::X => nan.clone(),
+                    })
+                }
                 _ => quote!(#zero),
             };
             let value = self.bind(value);
             weight_sum = self.bind(quote!(#weight_sum + #w));
-            weighted = self.bind(quote!(#weighted + #w * #value));
+            // A formula's value may be NaN: a term that did not fire adds nothing (`engine`).
+            weighted = match term.shape {
+                Shape::Function(_) => {
+                    self.bind(quote!(#weighted + select(#w > #zero, #w * #value, #zero)))
+                }
+                _ => self.bind(quote!(#weighted + #w * #value)),
+            };
         }
         let (lo, hi, default) = (
             self.lit(o.variable.range.lo),
@@ -707,10 +749,20 @@ impl Emitter {
             _ => quote!(#weighted / #weight_sum),
         };
         let result = self.bind(result);
+        // A NaN value (a formula's) takes the default, as in the engine.
+        let fired = match o
+            .variable
+            .terms
+            .iter()
+            .any(|t| matches!(t.shape, Shape::Function(_)))
+        {
+            true => quote!((#weight_sum > #zero) & (#result == #result)),
+            false => quote!(#weight_sum > #zero),
+        };
         if !o.clamp {
-            return self.bind(quote!(select(#weight_sum > #zero, #result, #default)));
+            return self.bind(quote!(select(#fired, #result, #default)));
         }
-        self.bind(quote!(select(#weight_sum > #zero, #result.at_least(#lo).at_most(#hi), #default)))
+        self.bind(quote!(select(#fired, #result.at_least(#lo).at_most(#hi), #default)))
     }
 }
 

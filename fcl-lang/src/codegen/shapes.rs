@@ -323,7 +323,80 @@ pub(super) fn membership(
                 select((left <= #x) & (#x <= right), #root / r, #zero)
             })
         }
+        Shape::Function(f) => formula(e, f, &|_| x.clone()),
         Shape::Constant { .. } | Shape::Linear { .. } => quote!(#zero),
+    }
+}
+
+/// A formula as an expression (as `formula::Formula::eval` computes it), each operand's tokens
+/// given by `operand`.
+pub(super) fn formula(
+    e: &Emitter,
+    f: &crate::formula::Formula<crate::formula::Operand>,
+    operand: &dyn Fn(crate::formula::Operand) -> TokenStream,
+) -> TokenStream {
+    use crate::formula::{BinaryOp, Formula, Func, UnaryOp};
+    let (zero, one) = (e.lit(0.0), e.lit(1.0));
+    let truth = |t: TokenStream| quote!(select(#t, #one, #zero));
+    match f {
+        Formula::Number(n) => e.lit(*n),
+        Formula::Operand(o) => operand(*o),
+        Formula::Unary(op, a) => {
+            let a = formula(e, a, operand);
+            match op {
+                UnaryOp::Neg => quote!((-(#a))),
+                UnaryOp::Not => truth(quote!((#a) == #zero)),
+            }
+        }
+        Formula::Binary(op, a, b) => {
+            let (a, b) = (formula(e, a, operand), formula(e, b, operand));
+            match op {
+                BinaryOp::Pow => quote!((#a).powf(#b)),
+                BinaryOp::Mul => quote!((#a) * (#b)),
+                BinaryOp::Div => quote!((#a) / (#b)),
+                // Python's remainder: `fmod` moved onto the divisor's side.
+                BinaryOp::Rem => quote!({
+                    let (a, b) = (#a, #b);
+                    let r = a % b;
+                    select((r != #zero) & ((r < #zero) != (b < #zero)), r + b, r)
+                }),
+                BinaryOp::Add => quote!((#a) + (#b)),
+                BinaryOp::Sub => quote!((#a) - (#b)),
+                BinaryOp::And => truth(quote!(((#a) != #zero) & ((#b) != #zero))),
+                BinaryOp::Or => truth(quote!(((#a) != #zero) | ((#b) != #zero))),
+            }
+        }
+        Formula::Call(func, args) => {
+            let args: Vec<TokenStream> = args.iter().map(|a| formula(e, a, operand)).collect();
+            let a = args.first().cloned().unwrap_or_default();
+            let b = args.get(1).cloned().unwrap_or_default();
+            match func {
+                Func::Gt => truth(quote!((#a) > (#b))),
+                Func::Ge => truth(quote!((#a) >= (#b))),
+                Func::Eq => truth(quote!((#a) == (#b))),
+                Func::Neq => truth(quote!((#a) != (#b))),
+                Func::Le => truth(quote!((#a) <= (#b))),
+                Func::Lt => truth(quote!((#a) < (#b))),
+                Func::Min => quote!((#a).min(#b)),
+                Func::Max => quote!((#a).max(#b)),
+                Func::Pow => quote!((#a).powf(#b)),
+                Func::Atan2 => quote!((#a).atan2(#b)),
+                Func::Fmod => quote!((#a) % (#b)),
+                Func::Abs | Func::Fabs => quote!((#a).abs()),
+                one_argument => {
+                    let method = proc_macro2::Ident::new(
+                        match one_argument {
+                            Func::Log => "ln",
+                            Func::Log1p => "ln_1p",
+                            Func::Round => "round_ties_even",
+                            other => other.name(),
+                        },
+                        proc_macro2::Span::call_site(),
+                    );
+                    quote!((#a).#method())
+                }
+            }
+        }
     }
 }
 

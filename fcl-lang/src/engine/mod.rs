@@ -267,21 +267,23 @@ impl<'c> Engine<'c> {
                 }
             }
         }
-        let outputs = c
+        // In order: a formula term reads the outputs computed before its own.
+        let mut outputs = Vec::with_capacity(c.outputs.len());
+        for (((k, o), acts), terms) in c
             .outputs
             .iter()
             .enumerate()
             .zip(&activations)
             .zip(&term_activations)
-            .map(|(((k, o), acts), terms)| {
-                // Where no rule reaches it: the last value it had when it holds one.
-                let fallback = match held.map(|h| h[k]) {
-                    Some(last) if o.hold && !last.is_nan() => last,
-                    _ => o.default,
-                };
-                self.output(k, o, acts, terms, &clamped).unwrap_or(fallback)
-            })
-            .collect();
+        {
+            // Where no rule reaches it: the last value it had when it holds one.
+            let fallback = match held.map(|h| h[k]) {
+                Some(last) if o.hold && !last.is_nan() => last,
+                _ => o.default,
+            };
+            let value = self.output(k, o, acts, terms, &clamped, &outputs);
+            outputs.push(value.unwrap_or(fallback));
+        }
         Ok(Evaluation {
             outputs,
             rule_strengths,
@@ -296,13 +298,14 @@ impl<'c> Engine<'c> {
         activations: &[Activation<'_>],
         term_weights: &[f64],
         inputs: &[f64],
+        outputs: &[f64],
     ) -> Option<f64> {
         if activations.is_empty() {
             return None;
         }
         let range = o.variable.range;
         let value = if o.defuzzifier.is_weighted() {
-            weighted(o, term_weights, inputs)
+            weighted(o, term_weights, inputs, outputs)
         } else {
             let ops = o.operators(self.controller.operators);
             let piecewise_linear = o
@@ -397,8 +400,9 @@ fn cuts(range: Range, activations: &[Activation<'_>]) -> Vec<f64> {
     cuts
 }
 
-/// The value of a Sugeno term for the given (clamped) inputs; NaN inputs contribute 0.
-pub fn sugeno_value(shape: &Shape, inputs: &[f64]) -> f64 {
+/// The value of a Sugeno term for the given (clamped) inputs and the outputs computed so far;
+/// NaN inputs contribute 0 to a `linear` term (a formula reads them as NaN).
+pub fn sugeno_value(shape: &Shape, inputs: &[f64], outputs: &[f64]) -> f64 {
     match shape {
         Shape::Constant { value } => *value,
         Shape::Singleton { x } => *x,
@@ -410,11 +414,12 @@ pub fn sugeno_value(shape: &Shape, inputs: &[f64]) -> f64 {
             .zip(inputs)
             .filter(|(_, x)| !x.is_nan())
             .fold(*constant, |acc, (c, x)| c * x + acc),
+        Shape::Function(f) => f.eval(f64::NAN, inputs, outputs),
         _ => 0.0,
     }
 }
 
-fn weighted(o: &Output, term_weights: &[f64], inputs: &[f64]) -> Option<f64> {
+fn weighted(o: &Output, term_weights: &[f64], inputs: &[f64], outputs: &[f64]) -> Option<f64> {
     let mut weight_sum = 0.0;
     let mut weighted_sum = 0.0;
     let range = o.variable.range;
@@ -424,7 +429,10 @@ fn weighted(o: &Output, term_weights: &[f64], inputs: &[f64]) -> Option<f64> {
         let value = match term.shape.tsukamoto(w.min(1.0), range.lo, range.hi) {
             Some(_) if w <= 0.0 => continue,
             Some(z) => z,
-            None => sugeno_value(&term.shape, inputs),
+            // A formula's value may be NaN or infinite: a term that did not fire adds nothing,
+            // as in fuzzylite (whose output holds only the terms that fired).
+            None if w <= 0.0 && matches!(term.shape, Shape::Function(_)) => continue,
+            None => sugeno_value(&term.shape, inputs, outputs),
         };
         weight_sum += w;
         weighted_sum += w * value;

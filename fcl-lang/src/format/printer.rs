@@ -505,6 +505,7 @@ impl<'t> Printer<'t> {
             .map(|a| match a {
                 Arg::Point(x, y, _) => format!("({}, {})", self.param(x), self.param(y)),
                 Arg::Sum(terms, _) => self.sum(terms),
+                Arg::Text(text, _) => format!("\"{text}\""),
             })
             .collect();
         format!("{}({})", t.shape.text, args.join(", "))

@@ -14,7 +14,6 @@ pub fn write(controller: &Controller) -> String {
     let mut out = String::new();
     doc(&mut out, "", &controller.doc);
     let _ = writeln!(out, "controller {} {{", controller.name);
-    let inputs: Vec<&str> = controller.inputs.iter().map(|v| v.name.as_str()).collect();
     let tunable = |wanted: Site| tuned_at(controller, wanted);
     for (i, v) in controller.inputs.iter().enumerate() {
         let variable_id = InputId(i as u32);
@@ -25,7 +24,7 @@ pub fn write(controller: &Controller) -> String {
                 slot,
             })
         };
-        variable(&mut out, "input", v, &inputs, &[], &bounds);
+        variable(&mut out, "input", v, controller, &[], &bounds);
     }
     for (i, o) in controller.outputs.iter().enumerate() {
         let mut settings = vec![format!("defuzzify = {}", defuzzifier(o.defuzzifier)), {
@@ -57,7 +56,14 @@ pub fn write(controller: &Controller) -> String {
                 slot,
             })
         };
-        variable(&mut out, "output", &o.variable, &inputs, &settings, &bounds);
+        variable(
+            &mut out,
+            "output",
+            &o.variable,
+            controller,
+            &settings,
+            &bounds,
+        );
     }
     let ops = controller.operators;
     let _ = writeln!(
@@ -168,7 +174,7 @@ fn variable(
     out: &mut String,
     kind: &str,
     v: &Variable,
-    inputs: &[&str],
+    controller: &Controller,
     settings: &[String],
     bounds: TermBounds<'_>,
 ) {
@@ -183,7 +189,9 @@ fn variable(
     );
     for (id, t) in v.terms.iter().enumerate() {
         doc(out, "        ", &t.doc);
-        let shape = shape_text_with(&t.shape, inputs, &|slot| bounds(TermId(id as u32), slot));
+        let shape = shape_text_with(&t.shape, controller, &|slot| {
+            bounds(TermId(id as u32), slot)
+        });
         let _ = writeln!(out, "        {} = {shape}", t.name);
     }
     for s in settings {
@@ -192,9 +200,22 @@ fn variable(
     out.push_str("    }\n");
 }
 
-/// A shape call as `.fz` text, such as `triangle(0, 0.5, 1)`.
-pub fn shape_text(shape: &Shape, input_names: &[&str]) -> String {
-    shape_text_with(shape, input_names, &|_| None)
+/// A shape call of a term of `controller` as `.fz` text, such as `triangle(0, 0.5, 1)`.
+pub fn shape_text(shape: &Shape, controller: &Controller) -> String {
+    shape_text_with(shape, controller, &|_| None)
+}
+
+/// A formula's text with the controller's names (`x` for a membership's argument).
+pub fn formula_text(
+    f: &crate::formula::Formula<crate::formula::Operand>,
+    controller: &Controller,
+) -> String {
+    use crate::formula::Operand;
+    f.text(&|op: &Operand| match *op {
+        Operand::X => "x".to_string(),
+        Operand::Input(i) => controller.inputs[i.index()].name.clone(),
+        Operand::Output(k) => controller.outputs[k.index()].variable.name.clone(),
+    })
 }
 
 /// How a parameter slot is written, if it is tunable.
@@ -202,7 +223,8 @@ type SlotBounds<'a> = &'a dyn Fn(usize) -> Option<Tuned>;
 
 /// [`shape_text`] with the tunable numbers written as declared (`in [lo, hi]`, `as NAME`) or
 /// by name.
-fn shape_text_with(shape: &Shape, input_names: &[&str], bounds: SlotBounds<'_>) -> String {
+fn shape_text_with(shape: &Shape, controller: &Controller, bounds: SlotBounds<'_>) -> String {
+    let input_names: Vec<&str> = controller.inputs.iter().map(|v| v.name.as_str()).collect();
     let param = |slot: usize, value: f64| match bounds(slot) {
         // A shape parameter has no operator before it: a `-` is the reference's own.
         Some(t @ Tuned::Reference { negated: true, .. }) => format!("-{}", t.text(-value)),
@@ -219,7 +241,8 @@ fn shape_text_with(shape: &Shape, input_names: &[&str], bounds: SlotBounds<'_>) 
         Shape::Linear {
             coefficients,
             constant,
-        } => linear(coefficients, *constant, input_names, bounds),
+        } => linear(coefficients, *constant, &input_names, bounds),
+        Shape::Function(f) => format!("\"{}\"", formula_text(f, controller)),
         other => other
             .parameters()
             .iter()

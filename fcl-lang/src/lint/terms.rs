@@ -53,7 +53,7 @@ fn is_position(shape: &Shape, slot: usize) -> bool {
         | Shape::Sigmoid { .. }
         | Shape::Cosine { .. }
         | Shape::Spike { .. } => slot == 0,
-        Shape::Linear { .. } => false,
+        Shape::Linear { .. } | Shape::Function(_) => false,
     }
 }
 

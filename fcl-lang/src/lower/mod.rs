@@ -118,6 +118,7 @@ pub(crate) const SHAPES: &[(&str, &str)] = &[
     ("singleton", "x"),
     ("constant", "value"),
     ("linear", "c1 * input1 + c2 * input2 + ... + c0"),
+    ("function", "\"formula\""),
 ];
 
 /// Resolved names of the controller being lowered.
@@ -579,6 +580,7 @@ impl Lowerer<'_> {
             ast::Arg::Sum(terms, _) => terms
                 .iter()
                 .any(|s| unresolved(s.coefficient, s.reference.is_some())),
+            ast::Arg::Text(..) => false,
         }) {
             return None;
         }
@@ -607,6 +609,7 @@ impl Lowerer<'_> {
         match keyword {
             "points" => return self.points(t),
             "linear" => return self.linear(t, scope),
+            "function" => return self.function(t, scope),
             _ => {}
         }
         let arity = params.split(", ").count();
@@ -725,6 +728,67 @@ impl Lowerer<'_> {
         })
     }
 
+    /// `function("...")`: the formula parsed, its names resolved to `x`, inputs and outputs
+    /// (which of them a term may read is `check`'s business).
+    fn function(&mut self, t: &ast::Term, scope: &Scope<'_>) -> Option<Shape> {
+        let [ast::Arg::Text(text, span)] = t.args.as_slice() else {
+            self.error(
+                Diagnostic::new(
+                    Code::ShapeArity,
+                    "`function` takes one quoted formula",
+                    t.call_span,
+                )
+                .with_primary("not one formula")
+                .with_help("write `function(\"sin(x) / x\")`: a membership function of `x`, or on a weighted output a value of the inputs"),
+            );
+            return None;
+        };
+        let parsed = match crate::formula::parse(text, span.start + 1) {
+            Ok(f) => f,
+            Err(e) => {
+                self.error(
+                    Diagnostic::new(Code::ShapeArgument, format!("bad formula: {}", e.message), e.span)
+                        .with_primary("here")
+                        .with_help("formulas use numbers, names, `pi`, `+ - * / % ^`, `and`, `or`, `!`, parentheses and functions such as `sin(x)`, `pow(a, b)`, `gt(a, b)`"),
+                );
+                return None;
+            }
+        };
+        let mut unknown = None;
+        let resolved = parsed.resolve(&mut |name: &crate::formula::Name| {
+            use crate::formula::Operand;
+            if name.text == "x" {
+                return Ok(Operand::X);
+            }
+            if let Some((id, _)) = scope.input(&name.text) {
+                return Ok(Operand::Input(id));
+            }
+            if let Some((id, _)) = scope.output(&name.text) {
+                return Ok(Operand::Output(id));
+            }
+            unknown = Some(name.clone());
+            Err(())
+        });
+        match (resolved, unknown) {
+            (Ok(f), _) => Some(Shape::Function(Box::new(f))),
+            (Err(()), Some(name)) => {
+                let mut d = Diagnostic::new(
+                    Code::UnknownVariable,
+                    format!("`{}` is not `x` or a variable of the controller", name.text),
+                    name.span,
+                )
+                .with_primary("unknown name in the formula");
+                d = match did_you_mean(&name.text, scope.all_names().chain(["x", "pi"])) {
+                    Some(close) => d.with_help(format!("did you mean `{close}`?")),
+                    None => d.with_help("a formula names `x` (a membership function's argument), inputs and outputs"),
+                };
+                self.error(d);
+                None
+            }
+            (Err(()), None) => None,
+        }
+    }
+
     fn plain_number(&mut self, arg: &ast::Arg, keyword: &str) -> Option<f64> {
         match arg {
             ast::Arg::Sum(terms, _) if terms.len() == 1 && terms[0].variable.is_none() => {
@@ -756,6 +820,18 @@ impl Lowerer<'_> {
                     )
                     .with_primary("a point")
                     .with_help("only `points(...)` takes `(x, y)` vertices"),
+                );
+                None
+            }
+            ast::Arg::Text(_, span) => {
+                self.error(
+                    Diagnostic::new(
+                        Code::ShapeArgument,
+                        format!("`{keyword}` takes numbers, not a formula"),
+                        *span,
+                    )
+                    .with_primary("a quoted formula")
+                    .with_help("only `function(\"...\")` takes a formula"),
                 );
                 None
             }

@@ -68,6 +68,8 @@ fn numbers_mut(
                                     ));
                                 }
                             }
+                            // A formula's numbers are not tunable.
+                            ast::Arg::Text(..) => {}
                         }
                     }
                 }
@@ -100,6 +102,7 @@ fn names_a_number(c: &ast::Controller) -> bool {
         ast::Item::Variable(v) => v.terms.iter().flat_map(|t| &t.args).any(|arg| match arg {
             ast::Arg::Point(x, y, _) => [x, y].iter().any(|n| named(&n.bounds, &n.reference)),
             ast::Arg::Sum(terms, _) => terms.iter().any(|s| named(&s.bounds, &s.reference)),
+            ast::Arg::Text(..) => false,
         }),
         ast::Item::Rule(r) => r
             .consequents

@@ -38,7 +38,12 @@ impl Builder {
         inputs: &[Variable],
         outputs: &[Output],
     ) -> (Operators, Vec<Rule>) {
-        let scope = Scope { inputs, outputs };
+        let failed = std::mem::take(&mut self.failed_terms);
+        let scope = Scope {
+            inputs,
+            outputs,
+            failed: &failed,
+        };
         let mut and: Merged<TNorm> = None;
         let mut or: Merged<SNorm> = None;
         let mut implication: Merged<Implication> = None;

@@ -15,7 +15,11 @@ impl Builder {
     /// (or a non-monotonic membership term) is refused: fuzzylite would take its membership at
     /// the activation, a number with no meaning in `.fz`.
     fn weighted_kind(&mut self, variable: &Variable, kind: &str, span: Span) {
-        let sugeno = variable.terms.iter().all(|t| t.shape.is_sugeno());
+        // A formula is a Takagi-Sugeno value, as fuzzylite infers `Function` terms.
+        let sugeno = variable
+            .terms
+            .iter()
+            .all(|t| t.shape.is_sugeno() || matches!(t.shape, Shape::Function(_)));
         let tsukamoto = variable.terms.iter().all(|t| t.shape.is_monotonic());
         let fits = match kind {
             "TakagiSugeno" => sugeno,
@@ -179,6 +183,25 @@ impl Builder {
                 && self.flag(*value) == Some(false)
         });
         out.hold = hold;
+        // An unclamped weighted output never reads its range (MATLAB's Sugeno systems often
+        // say `[0, 0]`, as pyfuzzylite 8's `juggler`): an empty one is widened by 1 each way,
+        // which changes nothing it computes, so that `.fz`'s `lo < hi` holds.
+        let range = &mut out.variable.range;
+        if out.defuzzifier.is_weighted()
+            && !out.clamp
+            && range.lo == range.hi
+            && range.lo.is_finite()
+        {
+            let (lo, hi) = (range.lo - 1.0, range.hi + 1.0);
+            self.note(range.span, format!(
+                "output `{name}`: its range [{0}, {0}] is empty, and fuzzylite never reads it (a weighted output with lock-range: false); read as [{1}, {2}]",
+                crate::display::number(range.lo),
+                crate::display::number(lo),
+                crate::display::number(hi)
+            ));
+            range.lo = lo;
+            range.hi = hi;
+        }
         (out, aggregation, aggregation_span)
     }
 

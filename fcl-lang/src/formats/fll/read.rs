@@ -82,10 +82,19 @@ pub(super) fn read(file: &SourceFile) -> Result<Import, Vec<Diagnostic>> {
             },
         }
     }
+    let declared = |kind: &str| -> Vec<String> {
+        sections
+            .iter()
+            .filter(|s| s.kind.text == kind)
+            .map(|s| crate::formats::fz_name(s.name.text))
+            .collect()
+    };
     let mut b = Builder {
         errors,
         notes: Vec::new(),
         seen: BTreeMap::new(),
+        names: (declared("InputVariable"), declared("OutputVariable")),
+        failed_terms: Vec::new(),
     };
     let name = match engine_name {
         Some(n) if !n.text.is_empty() => b.name(n).unwrap_or_default(),
@@ -234,6 +243,11 @@ pub(super) struct Builder {
     pub notes: Vec<Note>,
     /// Variable names seen, for duplicates.
     pub seen: BTreeMap<String, Span>,
+    /// Every input's and every output's name (as `.fz` names), in order: what a `Function`
+    /// term's formula may name.
+    pub names: (Vec<String>, Vec<String>),
+    /// Terms (variable, term) that could not be read: rules naming them get no second error.
+    pub failed_terms: Vec<(String, String)>,
 }
 
 pub(super) const TNORMS: &[(&str, TNorm)] = &[
@@ -398,7 +412,12 @@ impl Builder {
             let Some(term) = self.name(*term_name) else {
                 continue;
             };
-            let Some(shape) = terms::shape(*class, params, inputs, &mut self.errors) else {
+            let shape = match class.text {
+                "Function" => self.function(*value, params),
+                _ => terms::shape(*class, params, inputs, &mut self.errors),
+            };
+            let Some(shape) = shape else {
+                self.failed_terms.push((name.clone(), term));
                 continue;
             };
             terms.push(Term {
@@ -512,6 +531,64 @@ impl Builder {
                     crate::display::number(v.range.hi)
                 ));
             }
+        }
+    }
+
+    /// A `Function` term: the rest of the line after its class is the formula, whose names
+    /// are `x` and the engine's variables.
+    fn function(&mut self, line: Tok<'_>, params: &[Tok<'_>]) -> Option<Shape> {
+        use crate::formula::Operand;
+        let (Some(first), Some(last)) = (params.first(), params.last()) else {
+            self.error(
+                Diagnostic::new(Code::ShapeArity, "`Function` needs a formula", line.span)
+                    .with_primary("no formula")
+                    .with_help("write `term: NAME Function sin(x) / x`"),
+            );
+            return None;
+        };
+        let from = first.span.start - line.span.start;
+        let to = last.span.end - line.span.start;
+        let parsed = match crate::formula::parse(&line.text[from..to], first.span.start) {
+            Ok(f) => f,
+            Err(e) => {
+                self.error(
+                    Diagnostic::new(Code::ShapeArgument, format!("bad formula: {}", e.message), e.span)
+                        .with_primary("here")
+                        .with_help("fuzzylite's formulas use numbers, names, `+ - * / % ^`, `~`, `!`, `and`, `or`, parentheses and functions such as `sin(x)`, `pow(a, b)`"),
+                );
+                return None;
+            }
+        };
+        let (inputs, outputs) = &self.names;
+        let mut unknown = None;
+        let resolved = parsed.resolve(&mut |n: &crate::formula::Name| {
+            let name = crate::formats::fz_name(&n.text);
+            if n.text == "x" {
+                Ok(Operand::X)
+            } else if let Some(i) = inputs.iter().position(|v| *v == name) {
+                Ok(Operand::Input(InputId(i as u32)))
+            } else if let Some(k) = outputs.iter().position(|v| *v == name) {
+                Ok(Operand::Output(OutputId(k as u32)))
+            } else {
+                unknown = Some(n.clone());
+                Err(())
+            }
+        });
+        match (resolved, unknown) {
+            (Ok(f), _) => Some(Shape::Function(Box::new(f))),
+            (Err(()), Some(n)) => {
+                self.error(
+                    Diagnostic::new(
+                        Code::UnknownVariable,
+                        format!("`{}` is not `x` or a variable of the engine", n.text),
+                        n.span,
+                    )
+                    .with_primary("unknown name in the formula")
+                    .with_help("a formula names `x` (a membership function's argument) and the engine's input and output variables"),
+                );
+                None
+            }
+            (Err(()), None) => None,
         }
     }
 

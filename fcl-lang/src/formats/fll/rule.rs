@@ -18,6 +18,9 @@ pub(super) struct Scope<'s> {
     pub inputs: &'s [Variable],
     /// Output variables, by id.
     pub outputs: &'s [Output],
+    /// Terms (variable, term) that could not be read and have their error: a rule naming one
+    /// is left out without a second error.
+    pub failed: &'s [(String, String)],
 }
 
 /// A rule read from FLL.
@@ -407,6 +410,15 @@ impl<'t> Parser<'t, '_> {
     fn term(&mut self, v: &Variable, term: Tok<'_>) -> Option<TermId> {
         if let Some(id) = v.term(&fz_name(term.text)) {
             return Some(id);
+        }
+        let name = fz_name(term.text);
+        if self
+            .scope
+            .failed
+            .iter()
+            .any(|(var, t)| *var == v.name && *t == name)
+        {
+            return None;
         }
         let d = Diagnostic::new(
             Code::UnknownTerm,

@@ -34,7 +34,6 @@ const MAPPED: &[(&str, usize)] = &[
 
 /// fuzzylite's term classes that `.fz` has no shape for, with why.
 const UNSUPPORTED: &[(&str, &str)] = &[
-    ("Function", "`.fz` has no formula terms"),
     (
         "Activated",
         "an activated term is an engine state, not a term",
@@ -345,6 +344,7 @@ pub(super) fn class_of(shape: &Shape) -> Result<(&'static str, Vec<f64>), &'stat
         Shape::Concave { inflection, end } => ("Concave", vec![*inflection, *end]),
         Shape::Cosine { center, width } => ("Cosine", vec![*center, *width]),
         Shape::Spike { center, width } => ("Spike", vec![*center, *width]),
+        Shape::Function(_) => return Err("a formula is written with its text (`Function ...`)"),
         Shape::Arc { start, end } => ("Arc", vec![*start, *end]),
         Shape::SemiEllipse { start, end } => ("SemiEllipse", vec![*start, *end]),
         Shape::Singleton { .. } => return Err(

@@ -49,7 +49,7 @@ pub fn write_with(controller: &Controller, options: WriteOptions) -> Result<Stri
     let _ = writeln!(out, "Engine: {}", c.name);
     for v in &c.inputs {
         header(&mut out, "InputVariable", v, true);
-        terms(&mut out, v, false)?;
+        terms(&mut out, c, v, false)?;
     }
     for o in &c.outputs {
         let v = &o.variable;
@@ -71,7 +71,7 @@ pub fn write_with(controller: &Controller, options: WriteOptions) -> Result<Stri
         };
         let _ = writeln!(out, "  default: {default}");
         let _ = writeln!(out, "  lock-previous: {}", o.hold);
-        terms(&mut out, v, o.defuzzifier.is_weighted())?;
+        terms(&mut out, c, v, o.defuzzifier.is_weighted())?;
     }
     out.push_str("RuleBlock: rules\n  enabled: true\n");
     let _ = writeln!(out, "  conjunction: {}", tnorm(c.operators.and));
@@ -190,8 +190,19 @@ fn header(out: &mut String, kind: &str, v: &Variable, lock: bool) {
     let _ = writeln!(out, "  lock-range: {lock}");
 }
 
-fn terms(out: &mut String, v: &Variable, weighted: bool) -> Result<(), ExportError> {
+fn terms(
+    out: &mut String,
+    c: &Controller,
+    v: &Variable,
+    weighted: bool,
+) -> Result<(), ExportError> {
     for t in &v.terms {
+        if let Shape::Function(f) = &t.shape {
+            comments(out, "  ", &t.doc);
+            let text = crate::formats::fz::formula_text(f, c);
+            let _ = writeln!(out, "  term: {} Function {text}", t.name);
+            continue;
+        }
         // A weighted output's singleton is its value, which is what FLL's Constant means
         // (it reads back as `constant`, the same function).
         let as_written = match t.shape {

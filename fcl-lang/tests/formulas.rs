@@ -1,0 +1,255 @@
+//! Formula terms (`function("...")`, fuzzylite's `Function`) and the other fuzzylite and
+//! pyfuzzylite 8 constructs the FLL reader maps: `x is any`, `Binary`, an empty range on an
+//! unclamped weighted output.
+
+use fcl_lang::formats::{fll, fz};
+use fcl_lang::ir::Shape;
+use fcl_lang::{compile, Controller, Engine, SourceFile};
+
+fn one(text: &str) -> Controller {
+    let file = SourceFile::new("f.fz", text);
+    compile(&file)
+        .unwrap_or_else(|e| panic!("{}", fcl_lang::diag::render_all_plain(&e, &file)))
+        .remove(0)
+}
+
+fn errors(text: &str) -> String {
+    let file = SourceFile::new("f.fz", text);
+    let e = compile(&file).expect_err("must not compile");
+    fcl_lang::diag::render_all_plain(&e, &file)
+}
+
+const APPROXIMATION: &str = "controller approximation {
+    input u in [0, 10] {
+        near = triangle(0, 2, 4)
+        far  = function(\"min(1, max(0, (x - 3) / 4))\")
+    }
+    output estimate in [-1, 1] {
+        lo = constant(-0.5)
+        hi = constant(0.75)
+        defuzzify = weighted_average
+    }
+    output exact in [-1, 1] {
+        f = function(\"sin(u) / u\")
+        defuzzify = weighted_average
+        clamp = false
+    }
+    output error in [0, 2] {
+        d = function(\"fabs(estimate - exact)\")
+        defuzzify = weighted_average
+    }
+    aggregation = sum
+
+    rules {
+        if u is near then estimate is lo, exact is f, error is d
+        if u is far then estimate is hi, exact is f, error is d
+    }
+}
+";
+
+#[test]
+fn formulas_compute_memberships_and_values_from_inputs_and_earlier_outputs() {
+    let c = one(APPROXIMATION);
+    let engine = Engine::new(&c);
+    for u in [1.0_f64, 2.5, 3.5, 6.0, 9.0] {
+        let y = engine.eval(&[u]).unwrap();
+        let near = (1.0 - (u - 2.0).abs() / 2.0).max(0.0);
+        let far = ((u - 3.0) / 4.0).clamp(0.0, 1.0);
+        let estimate = (-0.5 * near + 0.75 * far) / (near + far);
+        assert!((y[0] - estimate).abs() < 1e-15, "{u}: {y:?}");
+        assert!((y[1] - u.sin() / u).abs() < 1e-15, "{u}: {y:?}");
+        assert!(
+            (y[2] - (estimate - u.sin() / u).abs()).abs() < 1e-15,
+            "{u}: {y:?}"
+        );
+    }
+    // At 0, sin(0) / 0 is NaN: the output takes its default, as where no rule fires.
+    let y = engine.eval(&[0.0]).unwrap();
+    assert_eq!(y[1], c.outputs[1].default, "{y:?}");
+}
+
+#[test]
+fn formulas_write_and_read_back_in_fz_and_fll() {
+    let c = one(APPROXIMATION);
+    let text = fz::write(&c);
+    assert!(text.contains(r#"f = function("sin(u) / u")"#), "{text}");
+    assert!(
+        text.contains(r#"far = function("min(1, max(0, (x - 3) / 4))")"#),
+        "{text}"
+    );
+    assert_eq!(fz::write(&one(&text)), text);
+    let written = fll::write(&c).expect("writes");
+    assert!(
+        written.contains("  term: d Function fabs(estimate - exact)\n"),
+        "{written}"
+    );
+    let again = fll::read(&SourceFile::new("a.fll", written)).expect("reads");
+    assert_eq!(fz::write(&again[0]), text);
+}
+
+#[test]
+fn a_formula_reads_only_what_it_may() {
+    // A membership function is a function of `x` alone.
+    let text = errors(&APPROXIMATION.replace("(x - 3) / 4", "(u - 3) / 4"));
+    assert!(
+        text.contains("error[FZE0106]: the membership function `far` reads `u`"),
+        "{text}"
+    );
+    // A weighted output's value reads inputs, not `x`.
+    let text = errors(&APPROXIMATION.replace("sin(u) / u", "sin(x) / x"));
+    assert!(
+        text.contains("the value `f` of `exact` reads `x`"),
+        "{text}"
+    );
+    // An output reads the outputs computed before it, not itself or later ones.
+    let text = errors(&APPROXIMATION.replace("sin(u) / u", "error + 1"));
+    assert!(
+        text.contains("the value `f` of `exact` reads `error`"),
+        "{text}"
+    );
+    assert!(
+        text.contains("read outputs declared before `exact`"),
+        "{text}"
+    );
+    // Unknown names and syntax errors point into the formula.
+    let text = errors(&APPROXIMATION.replace("sin(u) / u", "sin(uu) / u"));
+    assert!(
+        text.contains("error[FZE0104]: `uu` is not `x` or a variable"),
+        "{text}"
+    );
+    assert!(text.contains("did you mean `u`?"), "{text}");
+    let text = errors(&APPROXIMATION.replace("sin(u) / u", "sin(u / u"));
+    assert!(
+        text.contains("error[FZE0109]: bad formula: expected `,` or `)`"),
+        "{text}"
+    );
+    assert!(text.contains("f.fz:12:32"), "{text}");
+    let text = errors(&APPROXIMATION.replace("function(\"sin(u) / u\")", "function(1)"));
+    assert!(
+        text.contains("`function` takes one quoted formula"),
+        "{text}"
+    );
+    let text = errors(&APPROXIMATION.replace("triangle(0, 2, 4)", "triangle(\"0\", 2, 4)"));
+    assert!(
+        text.contains("`triangle` takes numbers, not a formula"),
+        "{text}"
+    );
+}
+
+const FUZZYLITE: &str = "Engine: approximation
+InputVariable: inputX
+  enabled: true
+  range: 0.000 10.000
+  lock-range: true
+  term: NEAR_1 Triangle 0.000 1.000 2.000
+  term: NEAR_2 Triangle 1.000 2.000 3.000
+  term: beyond Binary 5 inf
+OutputVariable: outputFx
+  enabled: true
+  range: -1.000 1.000
+  lock-range: false
+  aggregation: none
+  defuzzifier: WeightedAverage TakagiSugeno
+  default: nan
+  lock-previous: true
+  term: f1 Constant 0.840
+  term: f2 Constant 0.450
+OutputVariable: trueFx
+  enabled: true
+  range: -1.000 1.000
+  lock-range: false
+  aggregation: none
+  defuzzifier: WeightedAverage Automatic
+  default: nan
+  lock-previous: true
+  term: fx Function sin(inputX)/inputX
+OutputVariable: theta
+  enabled: true
+  range: 0.000 0.000
+  lock-range: false
+  aggregation: none
+  defuzzifier: WeightedAverage TakagiSugeno
+  default: nan
+  lock-previous: false
+  term: t Function fabs(outputFx-trueFx)
+RuleBlock:
+  enabled: true
+  conjunction: none
+  disjunction: none
+  implication: none
+  activation: General
+  rule: if inputX is NEAR_1 then outputFx is f1
+  rule: if inputX is NEAR_2 then outputFx is f2
+  rule: if inputX is any  then trueFx is fx and theta is t
+";
+
+#[test]
+fn fuzzylites_function_any_and_an_empty_unclamped_range_read() {
+    let import = fll::read_with_notes(&SourceFile::new("a.fll", FUZZYLITE))
+        .unwrap_or_else(|e| panic!("{e:?}"));
+    let c = &import.controllers[0];
+    // `x is any` names a term over the whole range, with a note on the one difference.
+    let any = c.inputs[0]
+        .terms
+        .iter()
+        .find(|t| t.name == "any")
+        .expect("any");
+    assert_eq!(
+        any.shape,
+        Shape::Rectangle {
+            start: 0.0,
+            end: 10.0
+        }
+    );
+    let messages: Vec<&str> = import.notes.iter().map(|n| n.message.as_str()).collect();
+    assert!(
+        messages
+            .iter()
+            .any(|m| m.contains("`inputX is any`") && m.contains("NaN")),
+        "{messages:?}"
+    );
+    // `range: 0 0` of an unclamped weighted output is widened, with a note.
+    assert_eq!(
+        (
+            c.outputs[2].variable.range.lo,
+            c.outputs[2].variable.range.hi
+        ),
+        (-1.0, 1.0)
+    );
+    assert!(
+        messages.iter().any(|m| m.contains("range [0, 0] is empty")),
+        "{messages:?}"
+    );
+    // `Binary 5 inf` is 1 from 5 to the range's end.
+    assert_eq!(
+        c.inputs[0].terms[2].shape,
+        Shape::Rectangle {
+            start: 5.0,
+            end: 10.0
+        }
+    );
+    let engine = Engine::new(c);
+    let y = engine.eval(&[1.5]).unwrap();
+    let want = (0.5 * 0.84 + 0.5 * 0.45) / 1.0;
+    assert!((y[0] - want).abs() < 1e-15, "{y:?}");
+    assert!((y[1] - 1.5f64.sin() / 1.5).abs() < 1e-15, "{y:?}");
+    assert!(
+        (y[2] - (want - 1.5f64.sin() / 1.5).abs()).abs() < 1e-15,
+        "{y:?}"
+    );
+}
+
+#[test]
+fn a_bad_fuzzylite_formula_is_one_error_at_its_place() {
+    let bad = FUZZYLITE.replace("sin(inputX)/inputX", "sin(inputX)/inputY");
+    let file = SourceFile::new("a.fll", bad);
+    let e = fll::read(&file).unwrap_err();
+    let text = fcl_lang::diag::render_all_plain(&e, &file);
+    assert!(
+        text.contains("`inputY` is not `x` or a variable of the engine"),
+        "{text}"
+    );
+    assert!(text.contains("a.fll:27:33"), "{text}");
+    // The rule naming the term that could not be read has no error of its own.
+    assert_eq!(e.len(), 1, "{text}");
+}
