@@ -471,7 +471,7 @@ fn corpus() -> &'static [(String, String)] {
 }
 
 /// `text` with a blank or comment put into some of the gaps between its tokens: a whitespace
-/// byte outside comments and doc lines is always between two tokens.
+/// byte outside comments, doc lines and quoted formulas is always between two tokens.
 fn sprinkle(text: &str, inserts: &[(usize, u8)]) -> String {
     let tree = parse::parse(&SourceFile::new("x.fz", text)).expect("parses");
     let units: Vec<fcl_lang::Span> = tree
@@ -480,6 +480,22 @@ fn sprinkle(text: &str, inserts: &[(usize, u8)]) -> String {
         .flat_map(|c| &c.items)
         .filter_map(|i| match i {
             fcl_lang::ast::Item::Variable(v) => v.unit.as_ref().map(|u| u.span),
+            _ => None,
+        })
+        .collect();
+    // A quoted formula's blanks are its own, not gaps between tokens.
+    let quoted: Vec<fcl_lang::Span> = tree
+        .controllers
+        .iter()
+        .flat_map(|c| &c.items)
+        .filter_map(|i| match i {
+            fcl_lang::ast::Item::Variable(v) => Some(v),
+            _ => None,
+        })
+        .flat_map(|v| &v.terms)
+        .flat_map(|t| &t.args)
+        .filter_map(|a| match a {
+            fcl_lang::ast::Arg::Text(_, span) => Some(*span),
             _ => None,
         })
         .collect();
@@ -493,7 +509,11 @@ fn sprinkle(text: &str, inserts: &[(usize, u8)]) -> String {
     };
     let gaps: Vec<usize> = text
         .char_indices()
-        .filter(|(i, c)| c.is_ascii_whitespace() && !inside(*i))
+        .filter(|(i, c)| {
+            c.is_ascii_whitespace()
+                && !inside(*i)
+                && !quoted.iter().any(|q| q.start <= *i && *i < q.end)
+        })
         .map(|(i, _)| i)
         .collect();
     if gaps.is_empty() {

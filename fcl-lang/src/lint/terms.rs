@@ -242,7 +242,9 @@ fn output_term(o: &Output, t: &Term) -> Option<Lint> {
     if matches!(t.shape, Shape::Constant { .. } | Shape::Singleton { .. }) {
         return value_outside(v, t);
     }
-    if t.shape.is_sugeno() {
+    // A weighted output's formula is a value, not a membership function.
+    let value = o.defuzzifier.is_weighted() && matches!(t.shape, Shape::Function(_));
+    if t.shape.is_sugeno() || value {
         return None;
     }
     if let Some(lint) = outside(v, t, "output") {

@@ -12,7 +12,8 @@
 //! | --- | --- | --- |
 //! | `Centroid N` (N defaults to 1000, pyfuzzylite 8's default; fuzzylite 6 takes 100 but always writes N) | `centroid`, `resolution = N` | fuzzylite samples at the same midpoints `lo + (i + 1/2)(hi - lo)/N` (its `Centroid::defuzzify`); measured agreement 1e-15 x range |
 //! | `SmallestOfMaximum N`, `LargestOfMaximum N` | `som`/`lom`, `resolution = N` | the same midpoints; ties within fuzzylite's `macheps` (1e-6) may pick another cell |
-//! | `Bisector N`, `MeanOfMaximum N` | `bisector`/`mom`, `resolution = N` | read with a [`Note`]: fuzzylite's bisector sweeps from both ends by turns, its mean of maxima averages the first plateau only; writing them is an [`ExportError`] |
+//! | `Bisector N` | `bisector`, `resolution = N` | read with a [`Note`]: fuzzylite's bisector sweeps from both ends by turns; writing it is an [`ExportError`] |
+//! | `MeanOfMaximum N` | `mom`, `resolution = N` | pyfuzzylite 8's: the mean of every sample at the height; fuzzylite 6 averages the first plateau only (a [`Note`]); written back as `MeanOfMaximum N` |
 //! | `WeightedAverage`/`WeightedSum` `TakagiSugeno` or `Automatic` | `weighted_average`/`weighted_sum` | fuzzylite adds every conclusion's activation whatever the output's aggregation: an output concluding a term twice gets its own `aggregation = sum` (with single conclusions every aggregation gives the same numbers) |
 //! | `Tsukamoto` (or `Automatic` on monotonic terms: `Ramp`, `Sigmoid`, `SShape`, `ZShape`, `Concave`) | a weighted output with those terms: each term's value is where its membership equals its weight | pyfuzzylite 8's inverses, to 2.2e-16 on fuzzylite's own `tsukamoto.fll`; fuzzylite 6 agrees on `Ramp` and `Sigmoid` but its `SShape`, `ZShape` and `Concave` inverses are not inverses (6 adds where 7 and 8 subtract); at weight 1 a sigmoid gives the range's end, as fuzzylite 6 does (pyfuzzylite 8: infinity). A Tsukamoto term concluded by several rules is an error: fuzzylite inverts each activation, we the aggregate |
 //! | a condition on an output (`if Power is LOW then ...`) | the same (chained rules) | the same: what the rules above have concluded so far, fuzzylite's rule order |
@@ -23,7 +24,11 @@
 //! | `lock-previous: true` | `default = hold(v)` | the same: where no rule fires, the last value that was not NaN (`v` before there is one) |
 //! | `enabled: false` | - | error |
 //! | rule `with W` | every conclusion of the rule `with W` | the same product `W x strength` |
-//! | hedges `not very somewhat extremely seldom` | the same hedges | the same functions; `any` (`x is any`, always 1) and `not` on a conclusion are errors |
+//! | hedges `not very somewhat extremely seldom` | the same hedges | the same functions; `not` on a conclusion is an error |
+//! | `x is any` | a term `any = rectangle(lo, hi)` added to `x` | the same for every number; 0 for a NaN input where fuzzylite gives 1 (a [`Note`]) |
+//! | `Function formula` | `function("formula")` | the same formula (pyfuzzylite 8's `%` and `round`); written back in fuzzylite's syntax |
+//! | `Binary start direction`, `Arc`, `SemiEllipse` (pyfuzzylite 8) | `rectangle` to the range's end, `arc`, `semiellipse` | the same on the range |
+//! | `range: 0 0` on a weighted output with `lock-range: false` | the range widened by 1 each way, with a [`Note`] | the same: such an output never reads its range |
 //! | statements separated by `;` | lines | the same (fuzzylite reads them when its importer's separator is `;`) |
 //! | `then y is very a and z is b` | `y is very a, z is very b` | fuzzylite hedges the rule's activation in place, so later conclusions carry earlier hedges: read so, with a [`Note`] |
 //! | a NaN input | membership 0 in every term | fuzzylite propagates NaN; not compared |
