@@ -121,6 +121,7 @@ fn against_engine(
         failures.len(),
         failures[..failures.len().min(5)].join("\n")
     );
+    println!("{}: outputs held {held} times in {STEPS} steps", c.name);
     assert!(
         held >= MIN_HELD,
         "{}: outputs held only {held} times",
