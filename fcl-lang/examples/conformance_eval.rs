@@ -5,6 +5,7 @@
 //! conformance_eval points FILE RANDOM SEED      # CSV of inputs: corners, centre, vertices, random
 //! conformance_eval compare FILE INPUTS PEER     # rows, max |diff| / range, NaN rows, clamped rows, worst
 //! conformance_eval exact FILE INPUTS PEER       # the same with every output integrated exactly
+//! conformance_eval dataset FILE FLD INPUTS RECORDED  # a fuzzylite dataset (.fld) as two CSVs
 //! ```
 //! FILE is `.fll` (read with `fcl_lang::formats::fll`) or `.fz`. Rows where the peer gives NaN
 //! (fuzzylite's `default: nan` when no rule fires) are counted apart and must get our default (NaN
@@ -206,6 +207,42 @@ fn compare(c: &Controller, inputs: &str, peer: &str) -> Result<String, String> {
     ))
 }
 
+/// A fuzzylite dataset (`.fld`: a header of variable names, inputs first, then rows of
+/// blank-separated numbers) written as a CSV of its inputs and a CSV of the outputs it records,
+/// with our names.
+fn dataset(c: &Controller, fld: &str, inputs: &str, recorded: &str) -> Result<(), String> {
+    let text = std::fs::read_to_string(fld).map_err(|e| format!("cannot read {fld}: {e}"))?;
+    let mut lines = text.lines().filter(|l| !l.trim().is_empty() && !l.starts_with('#'));
+    let header: Vec<&str> = lines
+        .next()
+        .ok_or(format!("{fld}: empty"))?
+        .split_whitespace()
+        .collect();
+    let n = c.inputs.len();
+    if header.len() < n {
+        return Err(format!("{fld}: {} columns, the engine has {n} inputs", header.len()));
+    }
+    let names: Vec<String> = c.inputs.iter().map(|v| v.name.clone()).collect();
+    let outputs: Vec<String> = header[n..]
+        .iter()
+        .map(|h| fcl_lang::formats::fz_name(h))
+        .collect();
+    let (mut ins, mut outs) = (vec![names.join(",")], vec![outputs.join(",")]);
+    for line in lines {
+        let cells: Vec<&str> = line.split_whitespace().collect();
+        if cells.len() != header.len() {
+            return Err(format!("{fld}: a row of {} cells under {} names", cells.len(), header.len()));
+        }
+        ins.push(cells[..n].join(","));
+        outs.push(cells[n..].join(","));
+    }
+    let write = |path: &str, rows: &[String]| {
+        std::fs::write(path, rows.join("\n") + "\n").map_err(|e| format!("cannot write {path}: {e}"))
+    };
+    write(inputs, &ins)?;
+    write(recorded, &outs)
+}
+
 /// One line to standard output; a reader that has gone away (`| head`) ends the output quietly.
 fn emit(out: &mut impl std::io::Write, line: &str) -> Result<(), String> {
     match writeln!(out, "{line}") {
@@ -240,8 +277,12 @@ fn run(args: &[String]) -> Result<(), String> {
             }
             emit(&mut std::io::stdout().lock(), &compare(&c, inputs, peer)?)
         }
+        [mode, file, fld, inputs, recorded] if mode == "dataset" => {
+            let c = load(file)?;
+            dataset(&c, fld, inputs, recorded)
+        }
         [mode, file] if mode == "check" => load(file).map(|_| ()),
-        _ => Err("usage: conformance_eval points FILE RANDOM SEED | compare|exact FILE INPUTS PEER | check FILE".into()),
+        _ => Err("usage: conformance_eval points FILE RANDOM SEED | compare|exact FILE INPUTS PEER | dataset FILE FLD INPUTS RECORDED | check FILE".into()),
     }
 }
 
