@@ -184,8 +184,13 @@ fn compare(c: &Controller, inputs: &str, peer: &str) -> Result<String, String> {
                 clamped += 1;
                 continue;
             }
-            let diff = (peer_row[k] - ours[o]).abs() / range.width();
-            if diff > worst || diff.is_nan() {
+            // The same infinity agrees; a NaN of ours against a number is the worst there is.
+            let diff = match peer_row[k] == ours[o] {
+                true => 0.0,
+                false => (peer_row[k] - ours[o]).abs() / range.width(),
+            };
+            let diff = if diff.is_nan() { f64::INFINITY } else { diff };
+            if diff > worst {
                 worst = diff;
                 worst_at = format!(
                     "row {} ({}) {}: peer {} ours {}",
@@ -212,7 +217,9 @@ fn compare(c: &Controller, inputs: &str, peer: &str) -> Result<String, String> {
 /// with our names.
 fn dataset(c: &Controller, fld: &str, inputs: &str, recorded: &str) -> Result<(), String> {
     let text = std::fs::read_to_string(fld).map_err(|e| format!("cannot read {fld}: {e}"))?;
-    let mut lines = text.lines().filter(|l| !l.trim().is_empty() && !l.starts_with('#'));
+    let mut lines = text
+        .lines()
+        .filter(|l| !l.trim().is_empty() && !l.starts_with('#'));
     let header: Vec<&str> = lines
         .next()
         .ok_or(format!("{fld}: empty"))?
@@ -220,7 +227,10 @@ fn dataset(c: &Controller, fld: &str, inputs: &str, recorded: &str) -> Result<()
         .collect();
     let n = c.inputs.len();
     if header.len() < n {
-        return Err(format!("{fld}: {} columns, the engine has {n} inputs", header.len()));
+        return Err(format!(
+            "{fld}: {} columns, the engine has {n} inputs",
+            header.len()
+        ));
     }
     let names: Vec<String> = c.inputs.iter().map(|v| v.name.clone()).collect();
     let outputs: Vec<String> = header[n..]
@@ -231,13 +241,18 @@ fn dataset(c: &Controller, fld: &str, inputs: &str, recorded: &str) -> Result<()
     for line in lines {
         let cells: Vec<&str> = line.split_whitespace().collect();
         if cells.len() != header.len() {
-            return Err(format!("{fld}: a row of {} cells under {} names", cells.len(), header.len()));
+            return Err(format!(
+                "{fld}: a row of {} cells under {} names",
+                cells.len(),
+                header.len()
+            ));
         }
         ins.push(cells[..n].join(","));
         outs.push(cells[n..].join(","));
     }
     let write = |path: &str, rows: &[String]| {
-        std::fs::write(path, rows.join("\n") + "\n").map_err(|e| format!("cannot write {path}: {e}"))
+        std::fs::write(path, rows.join("\n") + "\n")
+            .map_err(|e| format!("cannot write {path}: {e}"))
     };
     write(inputs, &ins)?;
     write(recorded, &outs)

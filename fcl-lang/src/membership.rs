@@ -41,24 +41,19 @@ impl Shape {
 
     /// Tsukamoto's value of a monotonic term at activation `w` in `(0, 1]`: the point where its
     /// membership is `w` (the inverse of [`Shape::membership`]; a sigmoid, which reaches 0 and
-    /// 1 only at infinity, gives the range's end there, as fuzzylite does). `None` for a shape
+    /// 1 only at infinity, gives an infinity there, as pyfuzzylite 8 does). `None` for a shape
     /// that is not monotonic.
-    pub fn tsukamoto(&self, w: f64, lo: f64, hi: f64) -> Option<f64> {
+    pub fn tsukamoto(&self, w: f64) -> Option<f64> {
         Some(match *self {
             Shape::Ramp { start, end } => start + w * (end - start),
             Shape::Sigmoid { inflection, slope } => {
+                // A sigmoid reaches 1 (and 0) only at infinity: pyfuzzylite 8's inverse there. A
+                // clamped output then takes its range's end, which fuzzylite 6 gives outright.
+                let side = if slope >= 0.0 { 1.0 } else { -1.0 };
                 if w >= 1.0 {
-                    if slope >= 0.0 {
-                        hi
-                    } else {
-                        lo
-                    }
+                    side * f64::INFINITY
                 } else if w <= 0.0 {
-                    if slope >= 0.0 {
-                        lo
-                    } else {
-                        hi
-                    }
+                    -side * f64::INFINITY
                 } else {
                     inflection - (1.0 / w - 1.0).ln() / slope
                 }
@@ -548,7 +543,7 @@ mod tests {
             assert!(shape.is_monotonic());
             for k in 1..100 {
                 let w = k as f64 / 100.0;
-                let x = shape.tsukamoto(w, 0.0, 1.0).unwrap();
+                let x = shape.tsukamoto(w).unwrap();
                 let back = shape.membership(x);
                 assert!(
                     (back - w).abs() < 1e-12,
@@ -560,14 +555,14 @@ mod tests {
             inflection: 0.5,
             slope: 10.0,
         };
-        assert_eq!(rising.tsukamoto(1.0, -2.0, 3.0), Some(3.0));
-        assert_eq!(rising.tsukamoto(0.0, -2.0, 3.0), Some(-2.0));
+        assert_eq!(rising.tsukamoto(1.0), Some(f64::INFINITY));
+        assert_eq!(rising.tsukamoto(0.0), Some(f64::NEG_INFINITY));
         let triangle = Shape::Triangle {
             a: 0.0,
             b: 0.5,
             c: 1.0,
         };
         assert!(!triangle.is_monotonic());
-        assert_eq!(triangle.tsukamoto(0.5, 0.0, 1.0), None);
+        assert_eq!(triangle.tsukamoto(0.5), None);
     }
 }

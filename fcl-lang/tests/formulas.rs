@@ -253,3 +253,35 @@ fn a_bad_fuzzylite_formula_is_one_error_at_its_place() {
     // The rule naming the term that could not be read has no error of its own.
     assert_eq!(e.len(), 1, "{text}");
 }
+
+/// A sigmoid reaches 1 only at infinity: a Tsukamoto sigmoid at full weight is infinite, as in
+/// pyfuzzylite 8, and a clamped output takes its range's end, as fuzzylite 6 gives outright.
+#[test]
+fn a_tsukamoto_sigmoid_at_full_weight_is_infinite_unless_clamped() {
+    let text = "controller t {
+    input x in [0, 1] { lo = ramp(1, 0)  hi = ramp(0, 1) }
+    output y in [0, 10] {
+        up = sigmoid(5, 2)
+        down = sigmoid(5, -2)
+        defuzzify = weighted_average
+        clamp = false
+    }
+    rules {
+        if x is hi then y is up
+        if x is lo then y is down
+    }
+}
+";
+    let unclamped = one(text);
+    let clamped = one(&text.replace("        clamp = false\n", ""));
+    let (free, kept) = (Engine::new(&unclamped), Engine::new(&clamped));
+    assert_eq!(free.eval(&[1.0]).unwrap()[0], f64::INFINITY);
+    assert_eq!(free.eval(&[0.0]).unwrap()[0], f64::NEG_INFINITY);
+    assert_eq!(kept.eval(&[1.0]).unwrap()[0], 10.0);
+    assert_eq!(kept.eval(&[0.0]).unwrap()[0], 0.0);
+    // Between, the inverse: where each sigmoid's membership equals its weight.
+    let y = free.eval(&[0.75]).unwrap()[0];
+    let up = 5.0 - (1.0_f64 / 0.75 - 1.0).ln() / 2.0;
+    let down = 5.0 - (1.0_f64 / 0.25 - 1.0).ln() / -2.0;
+    assert!((y - (0.75 * up + 0.25 * down)).abs() < 1e-12, "{y}");
+}

@@ -600,13 +600,7 @@ impl Emitter {
 
     /// Tsukamoto: where a monotonic term's membership equals its weight `w` (at most 1), as
     /// [`Shape::tsukamoto`] computes it; the caller masks the value where `w` is 0.
-    fn tsukamoto(
-        &mut self,
-        shape: &Shape,
-        p: &[Value],
-        w: &Slot,
-        range: crate::ir::Range,
-    ) -> TokenStream {
+    fn tsukamoto(&mut self, shape: &Shape, p: &[Value], w: &Slot) -> TokenStream {
         let one = self.lit(1.0);
         let half = self.lit(0.5);
         let w = self.bind(quote!(#w.at_most(#one)));
@@ -656,11 +650,12 @@ impl Emitter {
                 }
             }
             Shape::Sigmoid { .. } => {
-                // The slope's sign is fixed by the bounds (they exclude 0).
+                // The slope's sign is fixed by the bounds (they exclude 0). At 1 (and 0) the
+                // inverse is infinite (`Shape::tsukamoto`).
                 let (at_one, at_zero) = if p[1].nominal() >= 0.0 {
-                    (range.hi, range.lo)
+                    (f64::INFINITY, f64::NEG_INFINITY)
                 } else {
-                    (range.lo, range.hi)
+                    (f64::NEG_INFINITY, f64::INFINITY)
                 };
                 let (c, a) = (self.value(&p[0]), self.value(&p[1]));
                 let (at_one, at_zero) = (self.lit(at_one), self.lit(at_zero));
@@ -708,7 +703,7 @@ impl Emitter {
                     acc
                 }
                 shape if shape.is_monotonic() => {
-                    let z = self.tsukamoto(shape, &p, &w, o.variable.range);
+                    let z = self.tsukamoto(shape, &p, &w);
                     quote!(select(#w > #zero, #z, #zero))
                 }
                 Shape::Function(f) => {
@@ -749,13 +744,14 @@ impl Emitter {
             _ => quote!(#weighted / #weight_sum),
         };
         let result = self.bind(result);
-        // A NaN value (a formula's) takes the default, as in the engine.
-        let fired = match o
+        // A NaN value (a formula's, or opposite infinities of sigmoids at weight 1) takes the
+        // default, as in the engine.
+        let may_be_nan = o
             .variable
             .terms
             .iter()
-            .any(|t| matches!(t.shape, Shape::Function(_)))
-        {
+            .any(|t| matches!(t.shape, Shape::Function(_) | Shape::Sigmoid { .. }));
+        let fired = match may_be_nan {
             true => quote!((#weight_sum > #zero) & (#result == #result)),
             false => quote!(#weight_sum > #zero),
         };

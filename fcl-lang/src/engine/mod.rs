@@ -422,11 +422,10 @@ pub fn sugeno_value(shape: &Shape, inputs: &[f64], outputs: &[f64]) -> f64 {
 fn weighted(o: &Output, term_weights: &[f64], inputs: &[f64], outputs: &[f64]) -> Option<f64> {
     let mut weight_sum = 0.0;
     let mut weighted_sum = 0.0;
-    let range = o.variable.range;
     for (term, &w) in o.variable.terms.iter().zip(term_weights) {
         // Tsukamoto: a monotonic term's value is where its membership equals its weight (at
         // most 1, which an aggregation by sum may exceed); one that did not fire has none.
-        let value = match term.shape.tsukamoto(w.min(1.0), range.lo, range.hi) {
+        let value = match term.shape.tsukamoto(w.min(1.0)) {
             Some(_) if w <= 0.0 => continue,
             Some(z) => z,
             // A formula's value may be NaN or infinite: a term that did not fire adds nothing,
