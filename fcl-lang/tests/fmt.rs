@@ -611,3 +611,42 @@ fn sprinkling_reaches_the_shipped_rules() {
         "10 of 30 are blanks"
     );
 }
+
+/// What the `.fz` writer writes (`fuzzc convert --to fz`, a tuner's output) is already in the
+/// formatter's layout: for every shipped and fixture controller, and every imported FLL and
+/// FCL fixture.
+#[test]
+fn written_fz_is_in_fmt_layout() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut controllers: Vec<fcl_lang::Controller> = corpus()
+        .iter()
+        .flat_map(|(name, text)| compile(&SourceFile::new(name.as_str(), text.as_str())).unwrap())
+        .collect();
+    for (dir, ext) in [("tests/fll", "fll"), ("tests/fcl", "fcl")] {
+        for entry in std::fs::read_dir(root.join(dir)).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == ext) {
+                let file = SourceFile::new(
+                    path.display().to_string(),
+                    std::fs::read_to_string(&path).unwrap(),
+                );
+                let read = match ext {
+                    "fll" => fcl_lang::formats::fll::read(&file),
+                    _ => fcl_lang::formats::fcl::read(&file),
+                };
+                controllers.extend(read.unwrap_or_default());
+            }
+        }
+    }
+    assert!(
+        controllers.len() >= 40,
+        "only {} controllers",
+        controllers.len()
+    );
+    for c in &controllers {
+        let written = fcl_lang::formats::fz::write(c);
+        let again = fcl_lang::format::format(&SourceFile::new("w.fz", written.as_str()))
+            .unwrap_or_else(|d| panic!("{}: {d:?}\n{written}", c.name));
+        assert_eq!(again, written, "{} is not in fmt layout", c.name);
+    }
+}

@@ -72,9 +72,11 @@ fn formulas_compute_memberships_and_values_from_inputs_and_earlier_outputs() {
 fn formulas_write_and_read_back_in_fz_and_fll() {
     let c = one(APPROXIMATION);
     let text = fz::write(&c);
-    assert!(text.contains(r#"f = function("sin(u) / u")"#), "{text}");
+    // Blanks aside: the writer aligns a block's `=` (the formatter's layout).
+    let flat = text.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(flat.contains(r#"f = function("sin(u) / u")"#), "{text}");
     assert!(
-        text.contains(r#"far = function("min(1, max(0, (x - 3) / 4))")"#),
+        flat.contains(r#"far = function("min(1, max(0, (x - 3) / 4))")"#),
         "{text}"
     );
     assert_eq!(fz::write(&one(&text)), text);

@@ -361,9 +361,11 @@ fn a_named_number_is_one_tunable_at_every_place_that_names_it() {
 
     // The `.fz` writer writes the declarations and the names; the formatter keeps them.
     let written = fcl_lang::formats::fz::write(&c);
-    assert!(written.contains("hi = singleton(-push)"), "{written}");
+    // Blanks aside: the writer aligns a block's `=` (the formatter's layout).
+    let flat = written.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(flat.contains("hi = singleton(-push)"), "{written}");
     assert!(
-        written.contains("line = linear(2 in [1, 3] as gain * e - gain)"),
+        flat.contains("line = linear(2 in [1, 3] as gain * e - gain)"),
         "{written}"
     );
     assert!(

@@ -9,8 +9,16 @@ use std::fmt::Write as _;
 
 use crate::ir::*;
 
-/// The `.fz` text of one controller.
+/// The `.fz` text of one controller, in `fuzzc fmt`'s layout.
 pub fn write(controller: &Controller) -> String {
+    let text = unformatted(controller);
+    // The text is the writer's own and parses; were it not to, it is still the controller.
+    crate::format::format(&crate::span::SourceFile::new("written.fz", text.as_str()))
+        .unwrap_or(text)
+}
+
+/// The `.fz` text of one controller, one item a line, before the formatter aligns it.
+fn unformatted(controller: &Controller) -> String {
     let mut out = String::new();
     doc(&mut out, "", &controller.doc);
     let _ = writeln!(out, "controller {} {{", controller.name);
