@@ -19,7 +19,7 @@ fn dimmer(rules: &str) -> String {
             input x in [0, 1] {{ dark = triangle(0, 0, 1)  bright = triangle(0, 1, 1) }}
             output power in [0, 1] {{ low = triangle(0, 0, 1)  high = triangle(0, 1, 1)  default = 0.5 }}
             output inverse in [0, 1] {{
-                defuzzify = weighted_average
+                defuzzify = weighted_average  clamp = false
                 low = constant(0.1)  high = constant(0.9)  default = 0.5
             }}
             aggregation = sum

@@ -588,3 +588,33 @@ fn every_norm_as_implication_and_aggregation_matches_samples() {
         }
     }
 }
+
+/// Two plateaus of maxima: `mom` is the mean of the set at the height, each plateau weighted by
+/// its width (what dense sampling gives), in the engine exactly and sampled.
+#[test]
+fn mean_of_maximum_weighs_each_plateau_by_its_width() {
+    let text = "controller two {
+    input x in [0, 1] { a = ramp(1, 0)  b = ramp(0, 1) }
+    output y in [0, 10] {
+        narrow = trapezoid(0, 1, 2, 3)
+        wide = trapezoid(4, 5, 9, 10)
+        defuzzify = mom
+    }
+    rules {
+        if x is a then y is narrow
+        if x is b then y is wide
+    }
+}
+";
+    let c = &controllers("two.fz", text)[0];
+    // At 0.5 both fire at 0.5: the plateaus are [0.5, 2.5] (width 2) and [4.5, 9.5] (width 5).
+    let y = Engine::new(c).eval(&[0.5]).unwrap()[0];
+    let want = (2.0 * 1.5 + 5.0 * 7.0) / 7.0;
+    assert!((y - want).abs() < 1e-12, "exact: {y} against {want}");
+    let sampled = controllers(
+        "two.fz",
+        &text.replace("defuzzify = mom", "defuzzify = mom  resolution = 10000"),
+    );
+    let y = Engine::new(&sampled[0]).eval(&[0.5]).unwrap()[0];
+    assert!((y - want).abs() < 1e-3, "sampled: {y} against {want}");
+}

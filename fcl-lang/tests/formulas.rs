@@ -287,3 +287,102 @@ fn a_tsukamoto_sigmoid_at_full_weight_is_infinite_unless_clamped() {
     let down = 5.0 - (1.0_f64 / 0.25 - 1.0).ln() / -2.0;
     assert!((y - (0.75 * up + 0.25 * down)).abs() < 1e-12, "{y}");
 }
+
+/// What fuzzylite's FCL exporter writes: conclusions joined with `and` (hedged, which fuzzylite
+/// carries on), `ACT : EPROD` and `ACCU : ESUM`, its class names (`SigmoidDifference`,
+/// `Function`), `x is any`, `ACT` in one rule block only, and `LOCK : RANGE` on a COGS output.
+#[test]
+fn fuzzylites_fcl_exports_read() {
+    let text = "FUNCTION_BLOCK exported
+VAR_INPUT
+  u: REAL;
+END_VAR
+VAR_OUTPUT
+  m: REAL;
+  s: REAL;
+  t: REAL;
+END_VAR
+FUZZIFY u
+  RANGE := (0.000 .. 10.000);
+  TERM low := SigmoidDifference 1.000 2.000 2.000 5.000;
+  TERM high := Ramp 4.000 9.000;
+END_FUZZIFY
+DEFUZZIFY m
+  RANGE := (0.000 .. 1.000);
+  TERM a := Triangle 0.000 0.250 0.500;
+  TERM b := Triangle 0.500 0.750 1.000;
+  METHOD : COG;
+  ACCU : ESUM;
+  DEFAULT := nan;
+END_DEFUZZIFY
+DEFUZZIFY s
+  RANGE := (-1.000 .. 1.000);
+  TERM f := Function sin(u)/u;
+  METHOD : COGS;
+  DEFAULT := 0.000;
+END_DEFUZZIFY
+DEFUZZIFY t
+  RANGE := (0.000 .. 1.000);
+  TERM lo := 0.200;
+  TERM hi := 2.000;
+  METHOD : COGS;
+  LOCK : RANGE;
+  DEFAULT := 0.000;
+END_DEFUZZIFY
+RULEBLOCK mamdani
+  ACT : EPROD;
+  RULE 1 : if u is low then m is very a and t is lo
+  RULE 2 : if u is high then m is b and t is hi
+END_RULEBLOCK
+RULEBLOCK sugeno
+  RULE 1 : if u is any then s is f
+END_RULEBLOCK
+END_FUNCTION_BLOCK
+";
+    let file = SourceFile::new("exported.fcl", text);
+    let import = fcl_lang::formats::fcl::read_with_notes(&file)
+        .unwrap_or_else(|e| panic!("{}", fcl_lang::diag::render_all_plain(&e, &file)));
+    let c = &import.controllers[0];
+    use fcl_lang::ir::{Aggregation, Hedge, Implication};
+    assert_eq!(c.operators.implication, Implication::Einstein);
+    assert_eq!(c.operators.aggregation, Aggregation::EinsteinSum);
+    assert!(matches!(c.inputs[0].terms[0].shape, Shape::DSigmoid { .. }));
+    assert!(c.inputs[0].terms.iter().any(|t| t.name == "any"));
+    // `very a and t is lo`: fuzzylite hedges the activation in place, so `t` is `very` too.
+    assert_eq!(c.rules[0].consequents[0].hedges, vec![Hedge::Very]);
+    assert_eq!(c.rules[0].consequents[1].hedges, vec![Hedge::Very]);
+    let messages: Vec<&str> = import.notes.iter().map(|n| n.message.as_str()).collect();
+    assert!(
+        messages
+            .iter()
+            .any(|m| m.contains("hedges a rule's activation in place")),
+        "{messages:?}"
+    );
+    // COGS: unclamped unless `LOCK : RANGE`, as fuzzylite reads it.
+    assert!(!c.outputs[1].clamp && c.outputs[2].clamp);
+    let y = Engine::new(c).eval(&[9.0]).unwrap();
+    assert!((y[1] - 9f64.sin() / 9.0).abs() < 1e-15, "{y:?}");
+    assert_eq!(y[2], 1.0, "`hi` at 2 is clamped to the range: {y:?}");
+    // Written back in fuzzylite's dialect, it computes the same.
+    let written =
+        fcl_lang::formats::fcl::write_dialect(c, fcl_lang::formats::fcl::Dialect::Fuzzylite)
+            .expect("writes");
+    assert!(written.contains("Function sin(u) / u;"), "{written}");
+    assert!(written.contains("LOCK : RANGE;"), "{written}");
+    let again =
+        fcl_lang::formats::fcl::read(&SourceFile::new("again.fcl", written)).expect("reads");
+    // The hedged rule comes back as one rule per conclusion (fuzzylite would carry the hedge
+    // on otherwise): the same function.
+    assert_eq!(again[0].rules.len(), c.rules.len() + 1);
+    let (first, back) = (Engine::new(c), Engine::new(&again[0]));
+    for k in 0..=40 {
+        let u = k as f64 / 4.0;
+        let (a, b) = (first.eval(&[u]).unwrap(), back.eval(&[u]).unwrap());
+        for (x, y) in a.iter().zip(&b) {
+            assert!(
+                x == y || (x.is_nan() && y.is_nan()),
+                "at {u}: {a:?} against {b:?}"
+            );
+        }
+    }
+}

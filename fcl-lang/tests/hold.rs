@@ -148,8 +148,13 @@ fn fcl_no_change_is_hold_in_each_dialect() {
         "{}",
         error.to_string()
     );
+    // IEC's COGS is not clamped (only fuzzylite's `LOCK : RANGE` says so).
     let zero = one(&HELD
         .replace("        resolution = 200\n", "")
+        .replace(
+            "defuzzify = weighted_average\n",
+            "defuzzify = weighted_average\n        clamp = false\n",
+        )
         .replace("hold(nan)", "hold(0)")
         .replace("hold(0.25)", "hold(0)"));
     let text = fcl::write_dialect(&zero, Dialect::Iec).expect("writes");

@@ -219,6 +219,7 @@ differential!(valley_f32: "fz/coverage.fz" :: valley, f32);
 differential!(fll_shapes: "fz/fll_shapes.fz" :: fll_shapes);
 differential!(circles: "fz/fll_shapes.fz" :: circles);
 differential!(formulas: "fz/fll_shapes.fz" :: formulas);
+differential!(mom_plateaus: "fz/fll_shapes.fz" :: mom_plateaus);
 differential!(chained: "fz/coverage.fz" :: chained);
 differential!(tsukamoto_ramps: "fz/coverage.fz" :: tsukamoto_ramps);
 differential!(tsukamoto_ramps_f32: "fz/coverage.fz" :: tsukamoto_ramps, f32);

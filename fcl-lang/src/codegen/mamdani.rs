@@ -665,7 +665,18 @@ fn maxima(e: &mut Emitter, pieces: &[Piece], d: Defuzzifier, default: &TokenStre
     let value = match d {
         Defuzzifier::SmallestOfMaximum => quote!(#smallest),
         Defuzzifier::LargestOfMaximum => quote!(#largest),
-        _ => quote!((#smallest + #largest) * #half),
+        // As `engine::exact::mean_of_maximum`: the pieces flat at the height, by width.
+        _ => {
+            let (mut width, mut moment) = (e.bind(quote!(#zero)), e.bind(quote!(#zero)));
+            for piece in pieces {
+                let (u, v, mu_u, mu_v) = (piece.u, piece.v, piece.mu_u, piece.mu_v);
+                let flat = quote!((#mu_u >= #threshold) & (#mu_v >= #threshold));
+                let w = e.bind(quote!(select(#flat, #v - #u, #zero)));
+                width = e.bind(quote!(#width + #w));
+                moment = e.bind(quote!(#moment + #w * (#u + #v) * #half));
+            }
+            quote!(select(#width > #zero, #moment / #width, (#smallest + #largest) * #half))
+        }
     };
     let value = e.bind(value);
     quote!(select(#height > #zero, #value, #default))

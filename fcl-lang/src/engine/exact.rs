@@ -76,7 +76,7 @@ pub fn defuzzify(
         Defuzzifier::Bisector => bisector(&pieces),
         Defuzzifier::SmallestOfMaximum => maximum(&pieces).map(|m| m.0),
         Defuzzifier::LargestOfMaximum => maximum(&pieces).map(|m| m.1),
-        Defuzzifier::MeanOfMaximum => maximum(&pieces).map(|(s, l)| 0.5 * (s + l)),
+        Defuzzifier::MeanOfMaximum => mean_of_maximum(&pieces),
         Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum => None,
     }
 }
@@ -431,6 +431,33 @@ fn solve_partial_area(piece: &Piece, target: f64) -> f64 {
 /// Every piece takes its maximum at an end: linear pieces trivially, `probsum` pieces because
 /// a product of non-negative linear factors is log-concave. Values within 4 ulps (relative) of
 /// the height count as the height, which absorbs rounding in sums of linear pieces.
+/// The mean of the set where the aggregate is at its height: over the pieces flat at the
+/// height, weighted by their widths, as the sampled `mom` (every sample at the height) tends
+/// to; the midpoint of the smallest and largest maximum where the height is reached at points
+/// only.
+pub fn mean_of_maximum(pieces: &[Piece]) -> Option<f64> {
+    let (smallest, largest) = maximum(pieces)?;
+    let height = pieces
+        .iter()
+        .map(|p| p.at(0.0).max(p.at(p.width())))
+        .fold(0.0, f64::max);
+    let at_height = |v: f64| v >= height * (1.0 - 4.0 * f64::EPSILON);
+    let (mut width, mut moment) = (0.0, 0.0);
+    for p in pieces {
+        let flat =
+            at_height(p.at(0.0)) && at_height(p.at(p.width())) && at_height(p.at(0.5 * p.width()));
+        if flat {
+            width += p.width();
+            moment += p.width() * (p.a + p.b) * 0.5;
+        }
+    }
+    Some(match width > 0.0 {
+        true => moment / width,
+        false => 0.5 * (smallest + largest),
+    })
+}
+
+/// The smallest and largest points where the aggregate is at its height (within 4 ulps).
 pub fn maximum(pieces: &[Piece]) -> Option<(f64, f64)> {
     let ends = |p: &Piece| (p.at(0.0), p.at(p.width()));
     let height = pieces

@@ -10,13 +10,10 @@ use crate::diag::{Code, Diagnostic};
 use crate::span::Span;
 
 /// Builds one `.fz` controller per function block, with the errors found on the way.
-pub(crate) fn build(
-    blocks: &[FunctionBlock],
-    fallback_name: &str,
-    options: &ReadOptions,
-) -> (ast::File, Vec<Diagnostic>, Vec<Failed>) {
+pub(crate) fn build(blocks: &[FunctionBlock], fallback_name: &str, options: &ReadOptions) -> Built {
     let mut errors = Vec::new();
     let mut failed = Vec::new();
+    let mut notes = Vec::new();
     let controllers = blocks
         .iter()
         .map(|fb| {
@@ -24,12 +21,21 @@ pub(crate) fn build(
                 errors: &mut errors,
                 options,
                 failed: &mut failed,
+                notes: &mut notes,
             }
             .controller(fb, fallback_name)
         })
         .collect();
-    (ast::File { controllers }, errors, failed)
+    (ast::File { controllers }, errors, failed, notes)
 }
+
+/// The syntax tree, its errors, the terms that could not be read, and the notes.
+pub(crate) type Built = (
+    ast::File,
+    Vec<Diagnostic>,
+    Vec<Failed>,
+    Vec<crate::formats::Note>,
+);
 
 /// A variable, and one of its terms (`None`: all of them), already reported as unreadable.
 pub(crate) type Failed = (String, Option<String>);
@@ -40,6 +46,8 @@ pub(super) struct Builder<'e> {
     /// Terms (or, with `None`, all terms of variables) already reported as unreadable, whose
     /// uses in rules must not be reported again.
     pub(super) failed: &'e mut Vec<Failed>,
+    /// Where a construct is read with one tool's meaning, said once each.
+    pub(super) notes: &'e mut Vec<crate::formats::Note>,
 }
 
 /// One variable as gathered from its declaration and its (DE)FUZZIFY block.
@@ -90,6 +98,20 @@ fn placeholder(v: &Var<'_>) -> ast::Variable {
     }
 }
 
+/// The inputs a condition names with fuzzylite's `any` hedge (`x IS any`, no term).
+fn any_propositions<'e>(e: &'e ast::Expr, out: &mut Vec<&'e Name>) {
+    match e {
+        ast::Expr::Is { variable, term, .. } if term.text.eq_ignore_ascii_case("any") => {
+            out.push(variable)
+        }
+        ast::Expr::Is { .. } => {}
+        ast::Expr::And(items, _) | ast::Expr::Or(items, _) => {
+            items.iter().for_each(|i| any_propositions(i, out))
+        }
+        ast::Expr::Not(inner, _) => any_propositions(inner, out),
+    }
+}
+
 pub(super) fn unsupported(what: String, span: Span, label: &str, help: &str) -> Diagnostic {
     Diagnostic::new(Code::ImportUnsupported, what, span)
         .with_primary(label)
@@ -97,6 +119,59 @@ pub(super) fn unsupported(what: String, span: Span, label: &str, help: &str) -> 
 }
 
 impl Builder<'_> {
+    /// fuzzylite's `x IS any` (1 whatever `x` is) names a term `any` added to `x`, 1 over its
+    /// range, where `x` has no term of that name; with a note (NaN has no membership in it).
+    fn any_terms(&mut self, items: &mut [ast::Item]) {
+        let mut named: Vec<Name> = Vec::new();
+        for item in items.iter() {
+            if let ast::Item::Rule(r) = item {
+                let mut found = Vec::new();
+                any_propositions(&r.antecedent, &mut found);
+                named.extend(found.into_iter().cloned());
+            }
+        }
+        for name_at in named {
+            let Some(v) = items.iter_mut().find_map(|i| match i {
+                ast::Item::Variable(v)
+                    if v.kind == ast::VarKind::Input && v.name.text == name_at.text =>
+                {
+                    Some(v)
+                }
+                _ => None,
+            }) else {
+                continue;
+            };
+            if v.terms
+                .iter()
+                .any(|t| t.name.text.eq_ignore_ascii_case("any"))
+            {
+                continue;
+            }
+            let span = name_at.span;
+            let (lo, hi) = (v.lo.value, v.hi.value);
+            v.terms.push(ast::Term {
+                doc: vec!["fuzzylite's `any` hedge: 1 over the whole range.".into()],
+                name: name("any", span),
+                shape: name("rectangle", span),
+                args: vec![
+                    super::shapes::number_arg(Number::plain(lo, span)),
+                    super::shapes::number_arg(Number::plain(hi, span)),
+                ],
+                call_span: span,
+            });
+            self.notes.push(crate::formats::Note {
+                span,
+                message: format!(
+                    "`{0} IS any` (fuzzylite's `any` hedge) reads as a term `any = rectangle({1}, {2})` added to `{0}`: 1 for every number, 0 where `{0}` is NaN (fuzzylite: 1)",
+                    v.name.text,
+                    crate::display::number(lo),
+                    crate::display::number(hi)
+                ),
+                format: "fcl",
+            });
+        }
+    }
+
     fn controller(&mut self, fb: &FunctionBlock, fallback_name: &str) -> ast::Controller {
         for option in &fb.options {
             self.errors.push(unsupported(
@@ -128,6 +203,7 @@ impl Builder<'_> {
         for rb in &fb.rule_blocks {
             items.extend(rb.rules.iter().cloned().map(ast::Item::Rule));
         }
+        self.any_terms(&mut items);
         let name = match &fb.name {
             Some(n) => n.clone(),
             None => name(fallback_name, fb.keyword),
@@ -244,6 +320,7 @@ impl Builder<'_> {
         let mut default_seen = false;
         let mut default: Option<(DefaultValue, Span)> = None;
         let mut lock_previous = false;
+        let mut lock_range = false;
         let mut accu: Option<(String, Span)> = None;
         for s in &block.settings {
             let key = s.key.text.to_ascii_uppercase();
@@ -278,6 +355,9 @@ impl Builder<'_> {
                     lock_previous |= s.values.iter().any(
                         |x| matches!(x, Value::Word(n) if n.text.eq_ignore_ascii_case("PREVIOUS")),
                     );
+                    lock_range |= s.values.iter().any(
+                        |x| matches!(x, Value::Word(n) if n.text.eq_ignore_ascii_case("RANGE")),
+                    );
                 }
                 _ => self.errors.push(unsupported(
                     format!("`{}` is not supported here", s.key.text),
@@ -307,6 +387,15 @@ impl Builder<'_> {
                 (None, true) if !shared_accu => Some(("SUM".to_string(), block.name.span)),
                 (None, _) => None,
             };
+            // A weighted output's value may leave its range: fuzzylite keeps it in only with
+            // `LOCK : RANGE`, and jFuzzyLogic's COGS is the weighted average as it is.
+            if weighted && !lock_range {
+                settings.push(ast::Setting {
+                    key: name("clamp", block.name.span),
+                    value: ast::SettingValue::Name(name("false", block.name.span)),
+                    span: block.name.span,
+                });
+            }
             if let Some((value, span)) = own {
                 if let Some(aggregation) = self.accu_name(&name(&value, span)) {
                     settings.push(ast::Setting {

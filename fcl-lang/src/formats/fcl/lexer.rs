@@ -17,6 +17,8 @@ pub(crate) enum Kind {
     Number(f64),
     /// `:=`, `:`, `;`, `,`, `(`, `)`, `..`, `|`, `-`, `+`, `*`.
     Punct(&'static str),
+    /// The formula of fuzzylite's `TERM name := Function formula;`, as written up to the `;`.
+    Formula(String),
     /// End of the text.
     End,
 }
@@ -49,6 +51,7 @@ impl Token {
             Kind::Word(w) => format!("`{w}`"),
             Kind::Number(_) => "a number".to_string(),
             Kind::Punct(p) => format!("`{p}`"),
+            Kind::Formula(_) => "a formula".to_string(),
             Kind::End => "the end of the file".to_string(),
         }
     }
@@ -146,12 +149,32 @@ pub(crate) fn lex(text: &str) -> Result<Vec<Token>, Diagnostic> {
             .with_primary("not part of FCL")
             .with_help("FCL has names, numbers, `:=`, `:`, `;`, `,`, `(`, `)` and `..`"));
         };
+        // fuzzylite's `TERM name := Function sin(x) / x;`: the formula has characters of its
+        // own (`/`, `^`), so it is one token, the text up to the `;` (or the line's end).
+        let formula = matches!(&kind, Kind::Word(w) if w == "Function")
+            && tokens.last().is_some_and(|t| t.is_punct(":="));
         tokens.push(Token {
             kind,
             span: Span::new(start, i),
             doc: std::mem::take(&mut doc),
             unit: None,
         });
+        if formula {
+            let rest = &text[i..];
+            let end = i + rest.find([';', '\n', '\r']).unwrap_or(rest.len());
+            let body = &text[i..end];
+            let from = i + (body.len() - body.trim_start().len());
+            let to = i + body.trim_end().len();
+            if from < to {
+                tokens.push(Token {
+                    kind: Kind::Formula(text[from..to].to_string()),
+                    span: Span::new(from, to),
+                    doc: Vec::new(),
+                    unit: None,
+                });
+            }
+            i = end;
+        }
     }
     tokens.push(Token {
         kind: Kind::End,

@@ -17,8 +17,11 @@
 //! | `OR` MAX, ASUM/PROBOR, BSUM, DMAX/DSUM, NIPMAX/NMAX, EINSTEIN/ESUM, HSUM | `or` max, probsum, bounded_sum, drastic_sum, nilpotent_max, einstein_sum, hamacher_sum |
 //! | only `AND` or only `OR` written | the other is its De Morgan partner (jFuzzyLogic's pairs; HAMACHER goes with EINSTEIN) |
 //! | neither | MIN / MAX |
-//! | `ACT` MIN, PROD (missing: MIN) | `implication` min, prod |
-//! | `ACCU` MAX, SUM, BSUM, PROBOR/ASUM (missing: SUM, as jFuzzyLogic) | `aggregation` max, sum, bounded_sum, probsum |
+//! | `ACT` MIN, PROD, fuzzylite's BDIF/DPROD/EPROD/HPROD/NMIN (missing: the one another block writes, else MIN) | `implication` min, prod, lukasiewicz, drastic, einstein, hamacher, nilpotent |
+//! | `ACCU` MAX, SUM, BSUM, PROBOR/ASUM, fuzzylite's DSUM/ESUM/HSUM/NMAX (missing: SUM, as jFuzzyLogic) | `aggregation` max, sum, bounded_sum, probsum, drastic_sum, einstein_sum, hamacher_sum, nilpotent_max |
+//! | a COGS/COGSS output with / without `LOCK : RANGE` | `clamp = true` / `clamp = false` (fuzzylite and jFuzzyLogic leave a weighted value where the rules put it) |
+//! | conclusions joined with `and`, hedged (fuzzylite) | as with `,`; hedges carried on to the later conclusions as fuzzylite applies them, with a note |
+//! | `TERM t := Function formula;`, `x IS any`, `SigmoidDifference`, `SigmoidProduct` (fuzzylite) | `function("formula")`; a term `any` over the range (with a note); `dsigmoid`, `psigmoid` |
 //! | `ACCU : NSUM` | error: IEC's global normalisation and jFuzzyLogic's pointwise BSUM differ |
 //! | `METHOD` COG, COA/BIS, LM/SOM, RM/LOM, MM/MOM, COGS, COGSS (missing: COG) | `defuzzify` centroid, bisector, som, lom, mom, weighted_average, weighted_sum |
 //! | `DEFAULT := v` | `default = v`; `nan` is `default = nan` (or [`ReadOptions::nan_default`]); missing: error |
@@ -106,8 +109,10 @@ fn read_with_notes_and(
     options: &ReadOptions,
 ) -> Result<crate::formats::Import, Vec<Diagnostic>> {
     let tokens = lexer::lex(&file.text).map_err(|d| vec![d])?;
-    let (blocks, mut errors) = parser::parse(&tokens, options.mixed_and_or).map_err(|d| vec![d])?;
-    let (syntax, build_errors, failed) = build::build(&blocks, &fallback_name(&file.name), options);
+    let (blocks, mut errors, parse_notes) =
+        parser::parse(&tokens, options.mixed_and_or).map_err(|d| vec![d])?;
+    let (syntax, build_errors, failed, build_notes) =
+        build::build(&blocks, &fallback_name(&file.name), options);
     errors.extend(build_errors);
     let (controllers, lower_errors) = crate::lower::lower(&syntax);
     // A rule naming a term already reported as unreadable is not reported again.
@@ -123,7 +128,8 @@ fn read_with_notes_and(
     errors.extend(crate::check::check(&controllers));
     if errors.is_empty() {
         let mut controllers = controllers;
-        let mut notes = Vec::new();
+        let mut notes = parse_notes;
+        notes.extend(build_notes);
         for c in &mut controllers {
             notes.extend(crate::formats::rename_for_fz(c, "fcl"));
         }

@@ -60,10 +60,17 @@ impl Builder<'_> {
                 (None, Some(o)) => ((dual(o.0), o.1), o),
                 (None, None) => (("min", span), ("max", span)),
             };
-            let act = act.unwrap_or(("min", span));
-            for (key, (value, at)) in [("and", and), ("or", or), ("implication", act)] {
+            for (key, (value, at)) in [("and", and), ("or", or)] {
                 self.agree(&mut chosen, key, value, at);
             }
+            // A block without ACT takes the one written elsewhere: fuzzylite's hybrid files
+            // write it only in the block of their Mamdani outputs.
+            if let Some((value, at)) = act {
+                self.agree(&mut chosen, "implication", value, at);
+            }
+        }
+        if let (false, Some(first)) = (chosen.contains_key("implication"), fb.rule_blocks.first()) {
+            chosen.insert("implication", ("min".into(), first.keyword));
         }
         // The controller's aggregation: the rule blocks' ACCU (which must agree); else the
         // first Mamdani output's, then any output's (each output keeps its own, above); else
@@ -197,7 +204,8 @@ const SNORMS: &[(&str, &str)] = &[
     ("ESUM", "einstein_sum"),
     ("HSUM", "hamacher_sum"),
 ];
-const ACTS: &[(&str, &str)] = &[("MIN", "min"), ("PROD", "prod")];
+/// ACT: any t-norm (fuzzylite writes `EPROD`, `HPROD`, ... for its other implications).
+const ACTS: &[(&str, &str)] = TNORMS;
 const ACCUS: &[(&str, &str)] = &[
     ("MAX", "max"),
     ("SUM", "sum"),
@@ -205,6 +213,14 @@ const ACCUS: &[(&str, &str)] = &[
     ("PROBOR", "probsum"),
     ("ASUM", "probsum"),
     ("UNBOUNDEDSUM", "sum"), // fuzzylite writes class names it has no FCL word for
+    // fuzzylite's other s-norms as accumulations.
+    ("DMAX", "drastic_sum"),
+    ("DSUM", "drastic_sum"),
+    ("NIPMAX", "nilpotent_max"),
+    ("NMAX", "nilpotent_max"),
+    ("EINSTEIN", "einstein_sum"),
+    ("ESUM", "einstein_sum"),
+    ("HSUM", "hamacher_sum"),
 ];
 
 /// The partner an AND or OR implies when only one is written.

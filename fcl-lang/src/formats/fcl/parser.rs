@@ -103,6 +103,8 @@ pub(crate) enum ShapeDecl {
     Number(Number),
     /// `NAME arg arg ...`: a dialect's shape function.
     Call { function: Name, args: Vec<ShapeArg> },
+    /// fuzzylite's `Function formula`: the formula and where it is.
+    Formula(String, Span),
 }
 
 /// An argument of a shape function.
@@ -124,16 +126,14 @@ pub(crate) struct RuleBlock {
 /// Parses every function block of a file. Fatal: the first syntax error. Non-fatal (returned
 /// beside the tree): conditions mixing `AND` and `OR` without parentheses when `mixed` rejects
 /// them.
-pub(crate) fn parse(
-    tokens: &[Token],
-    mixed: MixedAndOr,
-) -> Result<(Vec<FunctionBlock>, Vec<Diagnostic>), Diagnostic> {
+pub(crate) fn parse(tokens: &[Token], mixed: MixedAndOr) -> Result<Parsed, Diagnostic> {
     let mut p = Parser {
         tokens,
         pos: 0,
         mixed,
         errors: Vec::new(),
         nesting: crate::limits::Nesting::default(),
+        notes: Vec::new(),
     };
     let mut blocks = Vec::new();
     while !matches!(p.peek().kind, Kind::End) {
@@ -148,8 +148,15 @@ pub(crate) fn parse(
         .with_primary("expected `FUNCTION_BLOCK`")
         .with_help("an FCL file holds `FUNCTION_BLOCK name ... END_FUNCTION_BLOCK`"));
     }
-    Ok((blocks, p.errors))
+    Ok((blocks, p.errors, p.notes))
 }
+
+/// The function blocks, the errors found while reading on, and the notes.
+pub(crate) type Parsed = (
+    Vec<FunctionBlock>,
+    Vec<Diagnostic>,
+    Vec<crate::formats::Note>,
+);
 
 pub(super) struct Parser<'t> {
     tokens: &'t [Token],
@@ -158,6 +165,8 @@ pub(super) struct Parser<'t> {
     pub(super) errors: Vec<Diagnostic>,
     /// Open groups of the condition being read (`(`, `NOT`), against the shared limit.
     pub(super) nesting: crate::limits::Nesting,
+    /// Where the reading follows one tool's meaning of a construct others lack, said once each.
+    pub(super) notes: Vec<crate::formats::Note>,
 }
 
 /// Words that end or start an item, so never the optional name of a block.
@@ -479,6 +488,13 @@ impl<'t> Parser<'t> {
             ShapeDecl::Points(points)
         } else if self.starts_number() {
             ShapeDecl::Number(self.number(help)?)
+        } else if let (true, Kind::Formula(text)) =
+            (self.peek().is_word("Function"), &self.peek_at(1).kind)
+        {
+            let text = text.clone();
+            self.bump();
+            let span = self.bump().span;
+            ShapeDecl::Formula(text, span)
         } else {
             let function = self.name("a membership function", help)?;
             let mut args = Vec::new();

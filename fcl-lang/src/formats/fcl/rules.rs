@@ -35,22 +35,42 @@ impl Parser<'_> {
         self.keyword("THEN", help)?;
         let mut consequents = Vec::new();
         let mut rule_weight: Option<Number> = None;
+        // fuzzylite (whose exporter writes hedged conclusions) hedges one activation in place:
+        // a conclusion gets its own hedges on top of every earlier conclusion's.
+        let mut carried: Vec<(HedgeWord, Span)> = Vec::new();
         loop {
             let variable = self.name("an output variable", help)?;
             self.keyword("IS", help)?;
-            if let Some((word, _)) = self.hedge_ahead() {
-                let t = self.peek();
-                return Err(Diagnostic::new(
-                    Code::ImportUnsupported,
-                    format!("hedge `{word}` in a conclusion"),
-                    t.span,
-                )
-                .with_primary("hedged conclusion")
-                .with_help("conclusions name a plain output term; hedges belong in conditions"));
+            let mut own = Vec::new();
+            while let Some((word, hedge)) = self.hedge_ahead() {
+                let t = self.bump();
+                match hedge {
+                    Some(h) if h != HedgeWord::Not => own.push((h, t.span)),
+                    _ => {
+                        return Err(Diagnostic::new(
+                            Code::ImportUnsupported,
+                            format!("hedge `{word}` in a conclusion"),
+                            t.span,
+                        )
+                        .with_primary("hedged conclusion")
+                        .with_help("conclusions take `VERY`, `SOMEWHAT`, `EXTREMELY` and `SELDOM` (on the activation, as fuzzylite applies them)"));
+                    }
+                }
             }
             let term = self.name("an output term", help)?;
+            const CARRIED: &str = "fuzzylite hedges a rule's activation in place";
+            if !carried.is_empty() && !self.notes.iter().any(|n| n.message.starts_with(CARRIED)) {
+                self.notes.push(crate::formats::Note {
+                    span: variable.span.join(term.span),
+                    message: format!("{CARRIED}: this conclusion (and any like it in the file) also gets the hedges of the ones before it, and is read so"),
+                    format: "fcl",
+                });
+            }
+            let mut hedges = own;
+            hedges.extend(carried.iter().copied());
+            carried = hedges.clone();
             let mut c = ast::Consequent {
-                hedges: Vec::new(),
+                hedges,
                 span: variable.span.join(term.span),
                 variable,
                 term,
@@ -62,7 +82,14 @@ impl Parser<'_> {
             } else {
                 None
             };
-            let more = self.eat_punct(",");
+            // fuzzylite's FCL joins conclusions with `and`, IEC 61131-7 with `,`.
+            let more = self.eat_punct(",") || {
+                let and = self.peek().is_word("AND");
+                if and {
+                    self.bump();
+                }
+                and
+            };
             match (weight, more) {
                 (Some(w), true) => {
                     c.span = c.span.join(w.span);

@@ -5,8 +5,9 @@ use super::build::{name, unsupported, Builder};
 use super::parser::{ShapeArg, ShapeDecl, TermDecl};
 use crate::ast::{self, Name, Number};
 use crate::diag::{Code, Diagnostic};
+use crate::span::Span;
 
-fn number_arg(n: Number) -> ast::Arg {
+pub(super) fn number_arg(n: Number) -> ast::Arg {
     ast::Arg::Sum(
         vec![ast::SumTerm {
             coefficient: n.value,
@@ -47,6 +48,16 @@ impl Builder<'_> {
                 Some((n.value, n.value)),
             ),
             ShapeDecl::Call { function, args } => self.call(t, function, args, inputs)?,
+            // The argument's span reaches one byte past the formula on each side, as a quoted
+            // `.fz` formula's does, so that its diagnostics point into the file.
+            ShapeDecl::Formula(text, span) => (
+                "function",
+                vec![ast::Arg::Text(
+                    text.clone(),
+                    Span::new(span.start.saturating_sub(1), span.end + 1),
+                )],
+                None,
+            ),
         };
         Some((
             ast::Term {
@@ -132,6 +143,19 @@ impl Builder<'_> {
                 "left rising falling right",
                 &[0, 1, 2, 3],
             ),
+            // fuzzylite 6 writes its class names.
+            (
+                "SIGMOIDDIFFERENCE",
+                "dsigmoid",
+                "left rising falling right",
+                &[0, 1, 2, 3],
+            ),
+            (
+                "SIGMOIDPRODUCT",
+                "psigmoid",
+                "left rising falling right",
+                &[0, 1, 2, 3],
+            ),
             ("SSHAPE", "s", "start end", &[0, 1]),
             ("ZSHAPE", "z", "start end", &[0, 1]),
             (
@@ -207,7 +231,7 @@ impl Builder<'_> {
                 "SINGLETONS" | "FUNCTION" | "BINARY" | "DISCRETE" => {
                     "this shape has no `.fz` equivalent; approximate it with a point list `(x, y) ...`"
                 }
-                _ => "IEC shapes are point lists `(x, y) ...` and singletons; jFuzzyLogic adds TRIAN, TRAPE, GAUSS, GAUSS2, GBELL, SIGM, DSIGM; fuzzylite writes Triangle, Trapezoid, Rectangle, Ramp, Gaussian, GaussianProduct, Bell, Sigmoid, DSigmoid, PSigmoid, SShape, ZShape, PiShape, Constant, Linear",
+                _ => "IEC shapes are point lists `(x, y) ...` and singletons; jFuzzyLogic adds TRIAN, TRAPE, GAUSS, GAUSS2, GBELL, SIGM, DSIGM; fuzzylite writes Triangle, Trapezoid, Rectangle, Ramp, Gaussian, GaussianProduct, Bell, Sigmoid, SigmoidDifference, SigmoidProduct, SShape, ZShape, PiShape, Constant, Linear, Function",
             };
             self.errors.push(unsupported(
                 format!("membership function `{}` is not supported", function.text),

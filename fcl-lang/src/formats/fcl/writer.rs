@@ -176,6 +176,14 @@ impl Writer<'_> {
 
     fn terms(&self, out: &mut String, v: &Variable) -> Result<(), ExportError> {
         for t in &v.terms {
+            // fuzzylite's `x IS any` is what the reader made this term of: the rules say it.
+            let any = Shape::Rectangle {
+                start: v.range.lo,
+                end: v.range.hi,
+            };
+            if self.dialect == Dialect::Fuzzylite && t.name == "any" && t.shape == any {
+                continue;
+            }
             doc(out, "    ", &t.doc);
             let shape = self.shape(&t.shape, v, t)?;
             let _ = writeln!(
@@ -228,6 +236,17 @@ impl Writer<'_> {
             }
         };
         let _ = writeln!(out, "    METHOD : {method};");
+        // A weighted output without `LOCK : RANGE` is read unclamped (fuzzylite, jFuzzyLogic).
+        if o.defuzzifier.is_weighted() && o.clamp {
+            if self.dialect != Dialect::Fuzzylite {
+                return Err(self.err(
+                    "a weighted output clamped to its range".to_string(),
+                    format!("output `{}`", v.name),
+                    "IEC 61131-7 and jFuzzyLogic leave a COGS value where the rules put it: set `clamp = false` on the output, or write fuzzylite's FCL (`--dialect fuzzylite`: `LOCK : RANGE`)",
+                ));
+            }
+            out.push_str("    LOCK : RANGE;\n");
+        }
         let aggregation = o.operators(self.c.operators).aggregation;
         if self.dialect == Dialect::Fuzzylite {
             let _ = writeln!(out, "    ACCU : {};", self.accu(aggregation)?);
@@ -271,6 +290,10 @@ impl Writer<'_> {
             (Aggregation::ProbSum, Dialect::JFuzzyLogic) => "PROBOR",
             (Aggregation::ProbSum, Dialect::Fuzzylite) => "ASUM",
             (Aggregation::Sum, Dialect::Fuzzylite) => "UnboundedSum",
+            (Aggregation::DrasticSum, Dialect::Fuzzylite) => "DSUM",
+            (Aggregation::EinsteinSum, Dialect::Fuzzylite) => "ESUM",
+            (Aggregation::HamacherSum, Dialect::Fuzzylite) => "HSUM",
+            (Aggregation::NilpotentMax, Dialect::Fuzzylite) => "NMAX",
             (a, _) => {
                 return Err(self.err(
                     format!("aggregation `{}`", fz::aggregation(a)),
@@ -311,14 +334,20 @@ impl Writer<'_> {
         } else {
             let _ = writeln!(out, "    OR : {or};");
         }
-        let act = match ops.implication {
-            Implication::Min => "MIN",
-            Implication::Prod => "PROD",
-            other => {
+        let act = match (ops.implication, self.dialect) {
+            (Implication::Min, _) => "MIN",
+            (Implication::Prod, _) => "PROD",
+            // fuzzylite's FCL names its other implications as its AND operators.
+            (Implication::Lukasiewicz, Dialect::Fuzzylite) => "BDIF",
+            (Implication::Drastic, Dialect::Fuzzylite) => "DPROD",
+            (Implication::Einstein, Dialect::Fuzzylite) => "EPROD",
+            (Implication::Hamacher, Dialect::Fuzzylite) => "HPROD",
+            (Implication::Nilpotent, Dialect::Fuzzylite) => "NMIN",
+            (other, _) => {
                 return Err(self.err(
                     format!("`implication = {}`", fz::implication(other)),
                     "the rule block",
-                    "IEC 61131-7 and jFuzzyLogic activate with MIN or PROD only",
+                    "IEC 61131-7 and jFuzzyLogic activate with MIN or PROD only; fuzzylite's FCL (`--dialect fuzzylite`) has every t-norm",
                 ))
             }
         };
@@ -336,8 +365,17 @@ impl Writer<'_> {
         for r in &self.c.rules {
             doc(out, "    ", &r.doc);
             for group in crate::formats::conclusion_groups(r) {
-                number += 1;
-                let _ = writeln!(out, "    RULE {number} : {}", self.rule(r, &group, number)?);
+                // fuzzylite hedges one activation in place: a hedged conclusion before another
+                // would pass its hedges on, so then each conclusion gets a rule of its own.
+                let carries = group.iter().rev().skip(1).any(|q| !q.hedges.is_empty());
+                let parts: Vec<Vec<&Consequent>> = match carries {
+                    true => group.iter().map(|q| vec![*q]).collect(),
+                    false => vec![group],
+                };
+                for part in parts {
+                    number += 1;
+                    let _ = writeln!(out, "    RULE {number} : {}", self.rule(r, &part, number)?);
+                }
             }
         }
         out.push_str("END_RULEBLOCK\n\n");
@@ -372,11 +410,11 @@ impl Writer<'_> {
                 "give the rule a conclusion",
             ));
         }
-        if conclusions.iter().any(|q| !q.hedges.is_empty()) {
+        if self.dialect != Dialect::Fuzzylite && conclusions.iter().any(|q| !q.hedges.is_empty()) {
             return Err(self.err(
                 "a hedged conclusion",
                 format!("rule {number}"),
-                "FCL conclusions take no hedges; FLL and .fis (sugeno) can say it",
+                "IEC 61131-7 and jFuzzyLogic conclusions take no hedges; fuzzylite's FCL (`--dialect fuzzylite`), FLL and .fis (sugeno) can say it",
             ));
         }
         let shared = weights.iter().all(|w| *w == weights[0]);
@@ -390,9 +428,27 @@ impl Writer<'_> {
         }
         for (i, q) in conclusions.iter().enumerate() {
             let o = &self.c.outputs[q.output.index()].variable;
+            let mut hedges = String::new();
+            for h in &q.hedges {
+                let word = match h {
+                    Hedge::Very => "very",
+                    Hedge::Somewhat => "somewhat",
+                    Hedge::Extremely => "extremely",
+                    Hedge::Seldom => "seldom",
+                    Hedge::Not | Hedge::Power(_) => {
+                        return Err(self.err(
+                            format!("the hedge `{}` on a conclusion", fz::hedge_word(*h)),
+                            format!("rule {number}"),
+                            "fuzzylite's FCL conclusions take `very`, `somewhat`, `extremely` and `seldom`",
+                        ))
+                    }
+                };
+                hedges.push_str(word);
+                hedges.push(' ');
+            }
             let _ = write!(
                 s,
-                "{} {} {}",
+                "{} {} {hedges}{}",
                 o.name,
                 self.kw("IS"),
                 o.terms[q.term.index()].name
@@ -530,13 +586,14 @@ impl Writer<'_> {
             Shape::Gauss2 { mean1, sigma1, mean2, sigma2 } if fl => nums("GaussianProduct", &[mean1, sigma1, mean2, sigma2]),
             Shape::Bell { center, width, slope } if fl => nums("Bell", &[center, width, slope]),
             Shape::Sigmoid { inflection, slope } if fl => nums("Sigmoid", &[inflection, slope]),
-            Shape::DSigmoid { left, rising, falling, right } if fl => nums("DSigmoid", &[left, rising, falling, right]),
-            Shape::PSigmoid { left, rising, falling, right } if fl => nums("PSigmoid", &[left, rising, falling, right]),
+            Shape::DSigmoid { left, rising, falling, right } if fl => nums("SigmoidDifference", &[left, rising, falling, right]),
+            Shape::PSigmoid { left, rising, falling, right } if fl => nums("SigmoidProduct", &[left, rising, falling, right]),
             Shape::S { start, end } if fl => nums("SShape", &[start, end]),
             Shape::Z { start, end } if fl => nums("ZShape", &[start, end]),
             Shape::Pi { a, b, c, d } if fl => nums("PiShape", &[a, b, c, d]),
             Shape::Cosine { center, width } if fl => nums("Cosine", &[center, width]),
             Shape::Spike { center, width } if fl => nums("Spike", &[center, width]),
+            Shape::Function(ref f) if fl => format!("Function {}", fz::formula_text(f, self.c)),
             Shape::Concave { inflection, end } if fl => nums("Concave", &[inflection, end]),
             Shape::Constant { value } => nums("Constant", &[value]),
             Shape::Linear { ref coefficients, constant } if fl => {
