@@ -6,6 +6,7 @@
 //! conformance_eval compare FILE INPUTS PEER     # rows, max |diff| / range, NaN rows, clamped rows, worst
 //! conformance_eval exact FILE INPUTS PEER       # the same with every output integrated exactly
 //! conformance_eval dataset FILE FLD INPUTS RECORDED  # a fuzzylite dataset (.fld) as two CSVs
+//! conformance_eval twins FILE TWIN INPUTS      # rows, max |FILE - TWIN| / range, both exact
 //! ```
 //! FILE is `.fll` (read with `fcl_lang::formats::fll`) or `.fz`. Rows where the peer gives NaN
 //! (fuzzylite's `default: nan` when no rule fires) are counted apart and must get our default (NaN
@@ -23,6 +24,8 @@ fn load(path: &str) -> Result<Controller, String> {
     let file = SourceFile::new(path, text);
     let controllers = if path.ends_with(".fll") {
         fll::read(&file)
+    } else if path.ends_with(".fcl") {
+        fcl_lang::formats::fcl::read(&file)
     } else {
         compile(&file)
     };
@@ -212,6 +215,33 @@ fn compare(c: &Controller, inputs: &str, peer: &str) -> Result<String, String> {
     ))
 }
 
+/// Two imports of one controller (fuzzylite's FCL and FLL of an example) on the same inputs,
+/// each output integrated exactly: the rows and the largest difference over the output range.
+fn twins(mut a: Controller, mut b: Controller, inputs: &str) -> Result<String, String> {
+    for o in a.outputs.iter_mut().chain(b.outputs.iter_mut()) {
+        o.resolution = None;
+    }
+    let (_, rows) = read_csv(inputs)?;
+    let (ea, eb) = (Engine::new(&a), Engine::new(&b));
+    let (mut ma, mut mb) = (
+        fcl_lang::engine::Memory::new(&a),
+        fcl_lang::engine::Memory::new(&b),
+    );
+    let mut worst = 0.0f64;
+    for row in &rows {
+        let ya = ea.step(&mut ma, row).map_err(|e| e.to_string())?;
+        let yb = eb.step(&mut mb, row).map_err(|e| e.to_string())?;
+        for (o, (x, y)) in a.outputs.iter().zip(ya.iter().zip(&yb)) {
+            if x == y || (x.is_nan() && y.is_nan()) {
+                continue;
+            }
+            let d = (x - y).abs() / o.variable.range.width();
+            worst = worst.max(if d.is_nan() { f64::INFINITY } else { d });
+        }
+    }
+    Ok(format!("{}\t{worst:.2e}", rows.len()))
+}
+
 /// A fuzzylite dataset (`.fld`: a header of variable names, inputs first, then rows of
 /// blank-separated numbers) written as a CSV of its inputs and a CSV of the outputs it records,
 /// with our names.
@@ -295,6 +325,10 @@ fn run(args: &[String]) -> Result<(), String> {
         [mode, file, fld, inputs, recorded] if mode == "dataset" => {
             let c = load(file)?;
             dataset(&c, fld, inputs, recorded)
+        }
+        [mode, file, twin, inputs] if mode == "twins" => {
+            let (a, b) = (load(file)?, load(twin)?);
+            emit(&mut std::io::stdout().lock(), &twins(a, b, inputs)?)
         }
         [mode, file] if mode == "check" => load(file).map(|_| ()),
         _ => Err("usage: conformance_eval points FILE RANDOM SEED | compare|exact FILE INPUTS PEER | dataset FILE FLD INPUTS RECORDED | check FILE".into()),
