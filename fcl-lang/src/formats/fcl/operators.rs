@@ -106,7 +106,8 @@ impl Builder<'_> {
 
     /// The `.fz` aggregation an FCL `ACCU` names, or an error naming the ones there are.
     pub(super) fn accu_name(&mut self, n: &Name) -> Option<&'static str> {
-        self.lookup(n, ACCUS, "ACCU")
+        let accus: Vec<(&str, &'static str)> = ACCU_SUMS.iter().chain(SNORMS).copied().collect();
+        self.lookup(n, &accus, "ACCU")
     }
 
     /// Records an operator; reports one that differs from the first choice.
@@ -206,21 +207,10 @@ const SNORMS: &[(&str, &str)] = &[
 ];
 /// ACT: any t-norm (fuzzylite writes `EPROD`, `HPROD`, ... for its other implications).
 const ACTS: &[(&str, &str)] = TNORMS;
-const ACCUS: &[(&str, &str)] = &[
-    ("MAX", "max"),
+/// ACCU: SUM, which is no s-norm, and every OR operator.
+const ACCU_SUMS: &[(&str, &str)] = &[
     ("SUM", "sum"),
-    ("BSUM", "bounded_sum"),
-    ("PROBOR", "probsum"),
-    ("ASUM", "probsum"),
     ("UNBOUNDEDSUM", "sum"), // fuzzylite writes class names it has no FCL word for
-    // fuzzylite's other s-norms as accumulations.
-    ("DMAX", "drastic_sum"),
-    ("DSUM", "drastic_sum"),
-    ("NIPMAX", "nilpotent_max"),
-    ("NMAX", "nilpotent_max"),
-    ("EINSTEIN", "einstein_sum"),
-    ("ESUM", "einstein_sum"),
-    ("HSUM", "hamacher_sum"),
 ];
 
 /// The partner an AND or OR implies when only one is written.
