@@ -18,18 +18,40 @@ use grammar::{FzParser, Rule};
 /// How deeply groups may nest inside a condition: the limit all readers share.
 pub use crate::limits::MAX_NESTING;
 
+mod pieces;
+mod relocate;
+
 /// Parses a whole file, or returns the first syntax error.
+///
+/// A long file's rule blocks are cut into runs of rules parsed apart, on every core
+/// (`pieces`); whatever that path cannot parse is parsed again whole, so the answer and every
+/// error are the same as a parse in one piece.
 pub fn parse(file: &SourceFile) -> Result<File, Diagnostic> {
+    if file.text.len() >= pieces::MIN_FILE_BYTES {
+        if let Some(parsed) = pieces::parse(&file.text, pieces::PIECE_BYTES) {
+            return Ok(parsed);
+        }
+    }
+    parse_whole(file)
+}
+
+/// [`parse`] in one piece.
+fn parse_whole(file: &SourceFile) -> Result<File, Diagnostic> {
     let mut pairs = FzParser::parse(Rule::file, &file.text).map_err(|e| syntax_error(file, &e))?;
     let root = pairs.next().expect("the file rule always yields one pair");
-    check_nesting(file, &root)?;
+    check_nesting(&file.text, &root)?;
+    file_from(&file.text, root)
+}
+
+/// The syntax tree of a parsed `file` pair.
+fn file_from(text: &str, root: Pair<'_, Rule>) -> Result<File, Diagnostic> {
     let controllers = root
         .into_inner()
         .filter(|p| p.as_rule() == Rule::controller)
         .map(controller)
         .collect::<Vec<_>>();
     if controllers.is_empty() {
-        let end = file.text.len();
+        let end = text.len();
         return Err(Diagnostic::new(
             Code::Syntax,
             "no controller in this file",
@@ -42,7 +64,7 @@ pub fn parse(file: &SourceFile) -> Result<File, Diagnostic> {
 }
 
 /// Rejects conditions nested deeper than [`MAX_NESTING`], without recursing.
-fn check_nesting(file: &SourceFile, root: &Pair<'_, Rule>) -> Result<(), Diagnostic> {
+fn check_nesting(text: &str, root: &Pair<'_, Rule>) -> Result<(), Diagnostic> {
     // The whole condition is one `expr`; each group inside it opens another.
     let mut depth = 0usize;
     for token in root.clone().tokens() {
@@ -53,7 +75,7 @@ fn check_nesting(file: &SourceFile, root: &Pair<'_, Rule>) -> Result<(), Diagnos
             } => {
                 depth += 1;
                 if depth > MAX_NESTING + 1 {
-                    let open = file.text[..pos.pos()].rfind('(').unwrap_or(pos.pos());
+                    let open = text[..pos.pos()].rfind('(').unwrap_or(pos.pos());
                     return Err(crate::limits::too_deep(
                         Span::new(open, open + 1),
                         depth - 1,
@@ -612,6 +634,7 @@ fn describe(rule: Rule) -> &'static str {
         Rule::kw_or => "`or`",
         Rule::kw_with => "`with`",
         Rule::file
+        | Rule::rule_run
         | Rule::WHITESPACE
         | Rule::COMMENT
         | Rule::doc_text

@@ -44,15 +44,20 @@ pub(crate) enum Coverage {
 pub(crate) fn lint(c: &Controller, a: &Analysis) -> (Vec<Lint>, Vec<Coverage>) {
     let mut found = Vec::new();
     let mut coverage = Vec::with_capacity(c.outputs.len());
+    // Rules whose conditions are written alike fire alike: each search sees one of them.
+    let shapes = super::rules::condition_shapes(c);
+    let mut seen = vec![false; shapes.iter().max().map_or(0, |&m| m + 1)];
     for (o, output) in c.outputs.iter().enumerate() {
+        seen.fill(false);
         let rules: Vec<usize> = c
             .rules
             .iter()
             .enumerate()
-            .filter(|(_, r)| {
+            .filter(|&(i, r)| {
                 r.consequents
                     .iter()
                     .any(|q| q.output.index() == o && q.weight > 0.0)
+                    && !std::mem::replace(&mut seen[shapes[i]], true)
             })
             .map(|(i, _)| i)
             .collect();
@@ -117,8 +122,12 @@ pub(crate) fn lint(c: &Controller, a: &Analysis) -> (Vec<Lint>, Vec<Coverage>) {
             );
         }
     }
+    // Per condition shape: (always 1, can fire), found for its first rule.
+    let mut decided: Vec<Option<(bool, bool)>> = vec![None; seen.len()];
     for (i, rule) in c.rules.iter().enumerate() {
-        if always_one(c, a, i) {
+        let (one, fires) =
+            *decided[shapes[i]].get_or_insert_with(|| (always_one(c, a, i), can_fire(c, a, i)));
+        if one {
             found.push(
                 Lint::new(
                     LintCode::AlwaysFires,
@@ -136,7 +145,7 @@ pub(crate) fn lint(c: &Controller, a: &Analysis) -> (Vec<Lint>, Vec<Coverage>) {
                 ),
             );
         }
-        if !can_fire(c, a, i) {
+        if !fires {
             found.push(
                 Lint::new(
                     LintCode::NeverFires,

@@ -131,6 +131,21 @@ impl Classes {
     }
 }
 
+/// Per rule, a number for its condition as written (spans left out): rules with the same
+/// number have the same condition, so they fire alike everywhere.
+pub(crate) fn condition_shapes(c: &Controller) -> Vec<usize> {
+    let mut shapes: HashMap<Vec<u64>, usize> = HashMap::new();
+    let mut words = Vec::new();
+    c.rules
+        .iter()
+        .map(|rule| {
+            words.clear();
+            shape(&rule.antecedent, &mut words);
+            intern(&mut shapes, &words).0
+        })
+        .collect()
+}
+
 /// The number of `words` in `seen` (a new one if not there, copied only then) and whether it
 /// is new.
 fn intern(seen: &mut HashMap<Vec<u64>, usize>, words: &[u64]) -> (usize, bool) {
