@@ -330,6 +330,47 @@ fn a_rule_repeated_many_times_is_one_duplicate_lint_listing_every_copy_and_evalu
 }
 
 #[test]
+fn lint_controller_gives_every_copy_of_a_rule_its_own_lint() {
+    let text = "controller c {\n input x in [0, 1] { a = ramp(0, 1) }\n \
+                output y in [0, 1] { b = triangle(0, 0.5, 1) c = ramp(0, 1) }\n rules {\n\
+                if x is a then y is b\n\
+                if x is a then y is b\n\
+                if x is a then y is c\n\
+                if x is a then y is b\n\
+                if x is a then y is c\n }\n}\n";
+    let file = SourceFile::new("copies.fz", text);
+    let syntax = fcl_lang::parse::parse(&file).unwrap();
+    let (controllers, errors) = fcl_lang::lower::lower(&syntax);
+    assert!(errors.is_empty());
+    let found: Vec<(String, usize)> =
+        fcl_lang::lint::lint_controller(&controllers[0], &syntax.controllers[0])
+            .into_iter()
+            .filter(|l| l.message.starts_with("rule "))
+            .map(|l| (l.message, file.line_col(l.span.start).0))
+            .collect();
+    let first = "rule 1 (`if x is a then y is b`)";
+    let expected = [
+        (
+            format!("rule 2 repeats the conclusion `y is b` of {first}"),
+            6,
+        ),
+        (
+            format!("rule 4 repeats the conclusion `y is b` of {first}"),
+            8,
+        ),
+        (
+            format!("rule 3 concludes `y is c` where {first} concludes `y is b`"),
+            7,
+        ),
+        (
+            format!("rule 5 concludes `y is c` where {first} concludes `y is b`"),
+            9,
+        ),
+    ];
+    assert_eq!(found, expected);
+}
+
+#[test]
 fn an_allow_or_deny_on_one_copy_of_a_rule_applies_to_that_copy_only() {
     let text = "controller c {\n input x in [0, 1] { a = ramp(0, 1) }\n \
                 output y in [0, 1] { b = triangle(0, 0.5, 1) }\n rules {\n\
@@ -358,6 +399,12 @@ fn an_allow_or_deny_on_one_copy_of_a_rule_applies_to_that_copy_only() {
         found,
         vec![(6, "warning", vec![9, 12]), (11, "error", vec![])],
         "{report:?}"
+    );
+    // Each names its own rule: the copies are folded where they are found and unfolded here.
+    let denied = report.lints.iter().find(|l| l.severity.as_str() == "error");
+    assert!(
+        denied.is_some_and(|l| l.message.starts_with("rule 5 repeats the conclusion")),
+        "{denied:?}"
     );
     // Machine formats list the other places too: JSON in `also`, SARIF as related locations.
     let reports = [report];

@@ -42,15 +42,30 @@ pub(crate) fn apply(
     let mut directives = parse(file, syntax, &mut own);
     let mut out = Vec::with_capacity(found.len());
     for mut lint in found {
-        match verdict(&mut directives, &lint) {
-            Some(Kind::Allow) => continue,
-            Some(Kind::Deny) => lint.severity = Severity::Error,
-            None => match options.level(lint.code) {
-                Some(level) => lint.severity = level,
-                None => continue,
-            },
+        let main = outcome(&mut directives, lint.code, lint.span, options);
+        // Folded copies of the finding stay folded where their verdict is the first place's;
+        // the others become lints of their own, one per severity, with their copies.
+        let copies = std::mem::take(&mut lint.copies);
+        let mut apart: Vec<Lint> = Vec::new();
+        for copy in copies {
+            let Some(severity) = outcome(&mut directives, lint.code, copy.0, options) else {
+                continue;
+            };
+            if main == Some(severity) {
+                lint.copies.push(copy);
+            } else if let Some(other) = apart.iter_mut().find(|l| l.severity == severity) {
+                other.copies.push(copy);
+            } else {
+                let mut other = lint.copy_at(copy);
+                other.severity = severity;
+                apart.push(other);
+            }
         }
-        out.push(lint);
+        if let Some(severity) = main {
+            lint.severity = severity;
+            out.push(lint);
+        }
+        out.extend(apart);
     }
     for d in &directives {
         if d.kind != Kind::Allow {
@@ -98,15 +113,29 @@ pub(crate) fn apply(
     out
 }
 
-fn verdict(directives: &mut [Directive], lint: &Lint) -> Option<Kind> {
+/// The severity a finding of `code` at `span` is reported at, or `None` where it is allowed.
+fn outcome(
+    directives: &mut [Directive],
+    code: LintCode,
+    span: Span,
+    options: &Options,
+) -> Option<Severity> {
+    match verdict(directives, code, span) {
+        Some(Kind::Allow) => None,
+        Some(Kind::Deny) => Some(Severity::Error),
+        None => options.level(code),
+    }
+}
+
+fn verdict(directives: &mut [Directive], code: LintCode, span: Span) -> Option<Kind> {
     // The innermost directive wins: scopes are nested items, so the latest start is innermost.
     let mut best: Option<(usize, usize)> = None;
     for (i, d) in directives.iter().enumerate() {
         let Some(scope) = d.scope else { continue };
-        if !(scope.start <= lint.span.start && lint.span.end <= scope.end) {
+        if !(scope.start <= span.start && span.end <= scope.end) {
             continue;
         }
-        if let Some(k) = d.codes.iter().position(|c| *c == lint.code) {
+        if let Some(k) = d.codes.iter().position(|c| *c == code) {
             if best.is_none_or(|(b, _)| directives[b].scope.is_some_and(|s| s.start <= scope.start))
             {
                 best = Some((i, k));

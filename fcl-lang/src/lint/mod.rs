@@ -71,6 +71,10 @@ pub struct Lint {
     pub region: Vec<RegionPart>,
     /// Lints with equal keys are one finding at several places, merged into `also`.
     pub(crate) same_finding: Option<(Span, usize)>,
+    /// Further places of exactly this finding, folded in where it was found (a rule pasted
+    /// 10^5 times makes one lint, not 10^5): each place's span and the rule its message names
+    /// (messages of folded lints start `rule N `). [`Lint::copy_at`] makes one its own lint.
+    pub(crate) copies: Vec<(Span, usize)>,
 }
 
 impl Lint {
@@ -90,6 +94,48 @@ impl Lint {
             witness: Vec::new(),
             region: Vec::new(),
             same_finding: None,
+            copies: Vec::new(),
+        }
+    }
+
+    /// The lint of one of [`Lint::copies`]: this one at `span`, its message naming `rule`.
+    pub(crate) fn copy_at(&self, (span, rule): (Span, usize)) -> Lint {
+        // Field by field (no `..`), so that a new field is not forgotten, and without the copies.
+        let Lint {
+            code,
+            severity,
+            message,
+            span: _,
+            primary_label,
+            labels,
+            help,
+            controller,
+            also,
+            note,
+            witness,
+            region,
+            same_finding,
+            copies: _,
+        } = self;
+        let tail = message
+            .split_once(' ')
+            .and_then(|(_, rest)| rest.split_once(' '))
+            .map_or("", |(_, tail)| tail);
+        Lint {
+            code: *code,
+            severity: *severity,
+            message: format!("rule {} {tail}", rule + 1),
+            span,
+            primary_label: primary_label.clone(),
+            labels: labels.clone(),
+            help: help.clone(),
+            controller: controller.clone(),
+            also: also.clone(),
+            note: note.clone(),
+            witness: witness.clone(),
+            region: region.clone(),
+            same_finding: *same_finding,
+            copies: Vec::new(),
         }
     }
 
@@ -389,7 +435,7 @@ pub fn check_source(file: &SourceFile, options: &Options) -> FileReport {
     }
     let mut found = Vec::new();
     for (controller, ast) in controllers.iter().zip(&syntax.controllers) {
-        found.extend(lint_controller_with(controller, ast, options));
+        found.extend(lint_folded(controller, ast, options));
     }
     let lints = repeats::merge(file, allow::apply(file, &syntax, found, options));
     report(file, Vec::new(), lints)
@@ -414,7 +460,7 @@ pub fn check_controller(file: &SourceFile, name: &str, options: &Options) -> Opt
         .iter()
         .zip(&syntax.controllers)
         .find(|(c, _)| c.name == name)?;
-    let found = lint_controller_with(controller, ast, options);
+    let found = lint_folded(controller, ast, options);
     let lints = repeats::merge(file, allow::apply(file, &syntax, found, options));
     Some(
         lints
@@ -436,7 +482,7 @@ fn lint_imported(controller: &Controller, options: &Options) -> Vec<Lint> {
         items: Vec::new(),
         span: controller.name_span,
     };
-    lint_controller_with(controller, &syntax, options)
+    lint_folded(controller, &syntax, options)
         .into_iter()
         .filter_map(|mut lint| {
             lint.severity = options.level(lint.code)?;
@@ -464,6 +510,18 @@ pub fn lint_controller_with(
     syntax: &ast::Controller,
     options: &Options,
 ) -> Vec<Lint> {
+    let mut out = Vec::new();
+    for mut lint in lint_folded(controller, syntax, options) {
+        let copies = std::mem::take(&mut lint.copies);
+        let template = lint.clone();
+        out.push(lint);
+        out.extend(copies.into_iter().map(|c| template.copy_at(c)));
+    }
+    out
+}
+
+/// [`lint_controller_with`] with copies of one finding folded into its first lint.
+fn lint_folded(controller: &Controller, syntax: &ast::Controller, options: &Options) -> Vec<Lint> {
     let mut found = Vec::new();
     // Chained rules: the input-space lints see them flattened, or not at all (`chain`).
     let flat = controller

@@ -15,21 +15,30 @@ const LINES_NAMED: usize = 5;
 pub(crate) fn merge(file: &SourceFile, lints: Vec<Lint>) -> Vec<Lint> {
     let mut out: Vec<Lint> = Vec::with_capacity(lints.len());
     let mut first: HashMap<(super::LintCode, Severity, Span, usize), usize> = HashMap::new();
-    for lint in lints {
+    for mut lint in lints {
+        let copies = std::mem::take(&mut lint.copies);
         let Some((span, n)) = lint.same_finding else {
+            lint.also.extend(copies.iter().map(|c| c.0));
             out.push(lint);
             continue;
         };
-        match first.entry((lint.code, lint.severity, span, n)) {
-            std::collections::hash_map::Entry::Occupied(e) => out[*e.get()].also.push(lint.span),
+        let at = match first.entry((lint.code, lint.severity, span, n)) {
+            std::collections::hash_map::Entry::Occupied(e) => {
+                out[*e.get()].also.push(lint.span);
+                *e.get()
+            }
             std::collections::hash_map::Entry::Vacant(e) => {
                 e.insert(out.len());
                 out.push(lint);
+                out.len() - 1
             }
-        }
+        };
+        out[at].also.extend(copies.iter().map(|c| c.0));
     }
     for lint in &mut out {
         if !lint.also.is_empty() {
+            // In the order of the file, as if every copy had been a lint of its own.
+            lint.also.sort_by_key(|s| s.start);
             lint.note = Some(note(file, &lint.also));
         }
     }

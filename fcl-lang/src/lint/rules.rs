@@ -227,6 +227,9 @@ fn same_condition(c: &Controller, classes: &Classes) -> Vec<Lint> {
     let mut first: HashMap<usize, HashMap<OutputId, (usize, usize)>> = HashMap::new();
     // The text of each rule that was copied, written once however many copies it has.
     let mut described: HashMap<usize, String> = HashMap::new();
+    // Per (first rule, its conclusion, this conclusion's term, same condition or equivalent):
+    // the lint already made, whose later places differ only in span and rule number.
+    let mut made: HashMap<(usize, usize, usize, bool), usize> = HashMap::new();
     for (j, rule) in c.rules.iter().enumerate() {
         let earlier = first.entry(classes.key_of(j)).or_default();
         for q in &rule.consequents {
@@ -235,7 +238,14 @@ fn same_condition(c: &Controller, classes: &Classes) -> Vec<Lint> {
                 continue;
             };
             let p = &c.rules[i].consequents[k];
-            let condition = if classes.condition[i] == classes.condition[j] {
+            let same = classes.condition[i] == classes.condition[j];
+            if let Some(&at) = made.get(&(i, k, q.term.index(), same)) {
+                let lint: &mut Lint = &mut found[at];
+                lint.copies.push((q.span, j));
+                continue;
+            }
+            made.insert((i, k, q.term.index(), same), found.len());
+            let condition = if same {
                 "same condition"
             } else {
                 "an equivalent condition"
