@@ -48,7 +48,7 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let n: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(100_000);
     let seed: u64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(1);
-    // An optional third argument (`fz`, `fcl` or `fll`) runs that reader alone.
+    // An optional third argument (`fz`, `fcl`, `fll` or `fis`) runs that reader alone.
     let only = args.next();
     // Panics are counted, not printed one by one.
     std::panic::set_hook(Box::new(|_| {}));
@@ -111,7 +111,7 @@ fn main() {
         println!(
             "{:<4} inputs {n}  accepted {accepted}  panics {panics}  hangs(>30s) {hangs}  \
              non-finite outputs {non_finite}  unreadable .fz writes {unreadable}  \
-             unreadable FCL/FLL writes {unreadable_imports}  slowest {:.3} s  \
+             unreadable FCL/FLL/FIS writes {unreadable_imports}  slowest {:.3} s  \
              resident {} MB  time {:.1} s",
             reader.extension(),
             slowest.as_secs_f64(),

@@ -67,6 +67,11 @@ proptest! {
     }
 
     #[test]
+    fn fis_mutations(seed in any::<u64>(), edits in 1usize..6) {
+        check_mutations(Reader::Fis, seed, edits);
+    }
+
+    #[test]
     fn fz_soup(seed in any::<u64>()) {
         check_soup(Reader::Fz, seed);
     }
@@ -79,6 +84,11 @@ proptest! {
     #[test]
     fn fll_soup(seed in any::<u64>()) {
         check_soup(Reader::Fll, seed);
+    }
+
+    #[test]
+    fn fis_soup(seed in any::<u64>()) {
+        check_soup(Reader::Fis, seed);
     }
 
     #[test]
@@ -107,6 +117,7 @@ fn the_corpus_of_past_crashes_reads_without_panic() {
             Some("fz") => Reader::Fz,
             Some("fcl") => Reader::Fcl,
             Some("fll") => Reader::Fll,
+            Some("fis") => Reader::Fis,
             _ => continue,
         };
         let bytes = std::fs::read(&path).expect("readable");

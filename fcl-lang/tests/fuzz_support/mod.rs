@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use fcl_lang::formats::{fcl, fll, fz};
+use fcl_lang::formats::{fcl, fis, fll, fz};
 use fcl_lang::{compile, Controller, Engine, SourceFile};
 
 /// Which reader an input goes to.
@@ -17,11 +17,13 @@ pub enum Reader {
     Fcl,
     /// FLL: `formats::fll::read`.
     Fll,
+    /// MATLAB's and Octave's `.fis`: `formats::fis::read`.
+    Fis,
 }
 
 impl Reader {
     /// Every reader.
-    pub const ALL: [Reader; 3] = [Reader::Fz, Reader::Fcl, Reader::Fll];
+    pub const ALL: [Reader; 4] = [Reader::Fz, Reader::Fcl, Reader::Fll, Reader::Fis];
 
     /// The file extension.
     pub fn extension(self) -> &'static str {
@@ -29,6 +31,7 @@ impl Reader {
             Reader::Fz => "fz",
             Reader::Fcl => "fcl",
             Reader::Fll => "fll",
+            Reader::Fis => "fis",
         }
     }
 }
@@ -52,8 +55,8 @@ fn files_in(dir: &Path, extension: &str, out: &mut Vec<String>) {
     }
 }
 
-/// The seed texts of a reader: the repository's real files, and for FCL and FLL also what our
-/// own writers make of every `.fz` seed.
+/// The seed texts of a reader: the repository's real files, and for FCL, FLL and `.fis` also
+/// what our own writers make of every `.fz` seed.
 pub fn seeds(reader: Reader) -> Vec<String> {
     let root = manifest();
     let mut fz_seeds = Vec::new();
@@ -93,6 +96,10 @@ pub fn seeds(reader: Reader) -> Vec<String> {
                     out.push(text);
                 }
             }
+        }
+        Reader::Fis => {
+            files_in(&root.join("tests/fis"), "fis", &mut out);
+            out.extend(controllers.iter().filter_map(|c| fis::write(c).ok()));
         }
     }
     out
@@ -229,6 +236,36 @@ pub const TOKENS: &[&str] = &[
     "Linear",
     "Constant",
     "Discrete",
+    "[System]",
+    "[Input1]",
+    "[Input2]",
+    "[Output1]",
+    "[Rules]",
+    "Name=",
+    "Type='mamdani'",
+    "Type='sugeno'",
+    "NumInputs=",
+    "NumOutputs=",
+    "NumRules=",
+    "NumMFs=",
+    "AndMethod='min'",
+    "OrMethod='max'",
+    "ImpMethod='prod'",
+    "AggMethod='sum'",
+    "DefuzzMethod='centroid'",
+    "DefuzzMethod='wtaver'",
+    "Range=[0 1]",
+    "MF1='a':'trimf',[0 0.5 1]",
+    "'gaussmf'",
+    "'gbellmf'",
+    "'constant'",
+    "'linear'",
+    "[1e308 -1e308 0]",
+    "1 1, 1 (1) : 1",
+    "-1 0, 2 (0.5) : 2",
+    "'",
+    "%",
+    "=",
 ];
 
 /// A small deterministic random source (xorshift64*), so that failures reproduce from a seed.
@@ -358,7 +395,8 @@ pub struct Outcome {
     pub non_finite: usize,
     /// `.fz` written by `formats::fz` that does not compile again.
     pub unreadable_writes: usize,
-    /// FCL or FLL written by our writers (which said they could) that our readers refuse.
+    /// FCL, FLL or `.fis` written by our writers (which said they could) that our readers
+    /// refuse.
     pub unreadable_imports: usize,
 }
 
@@ -375,6 +413,7 @@ pub fn exercise(reader: Reader, text: &str, rng: &mut Rng) -> Outcome {
         }
         Reader::Fcl => fcl::read(&file),
         Reader::Fll => fll::read(&file),
+        Reader::Fis => fis::read(&file),
     };
     let mut outcome = Outcome::default();
     let controllers = match result {
@@ -427,6 +466,11 @@ pub fn exercise(reader: Reader, text: &str, rng: &mut Rng) -> Outcome {
         }
         if let Ok(text) = fll::write(c) {
             if fll::read(&SourceFile::new("back.fll", text)).is_err() {
+                outcome.unreadable_imports += 1;
+            }
+        }
+        if let Ok(text) = fis::write(c) {
+            if fis::read(&SourceFile::new("back.fis", text)).is_err() {
                 outcome.unreadable_imports += 1;
             }
         }
