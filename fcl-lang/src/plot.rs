@@ -296,6 +296,13 @@ pub fn surface_svg(controller: &Controller, surface: &Surface) -> Result<String,
     } else {
         format!(", at {}", fixed.join(", "))
     };
+    // An output whose default is NaN has cells with no value: grey, and the caption says so.
+    let no_value = surface.values.iter().flatten().any(|z| z.is_nan());
+    let fixed = if no_value {
+        format!("{fixed} (grey: no value)")
+    } else {
+        fixed
+    };
     let output = &controller.outputs[surface.output.index()].variable;
     let (zlo, zhi) = (output.range.lo, output.range.hi);
     let cell = |centres: &[f64], lo: f64, hi: f64| (hi - lo) / centres.len().max(1) as f64;
@@ -341,7 +348,12 @@ pub fn surface_svg(controller: &Controller, surface: &Surface) -> Result<String,
             .zip(&surface.values)
             .flat_map(|(yc, row)| {
                 surface.xs.iter().zip(row).map(move |(xc, z)| {
-                    let color = ViridisRGB.get_color_normalized(*z, zlo, zhi);
+                    // Unclamped outputs may leave the range: their cells take the end's colour.
+                    let color = if z.is_nan() {
+                        RGBColor(200, 200, 200)
+                    } else {
+                        ViridisRGB.get_color_normalized(z.clamp(zlo, zhi), zlo, zhi)
+                    };
                     Rectangle::new(
                         [
                             (xc - dx / 2.0, yc - dy / 2.0),

@@ -199,3 +199,126 @@ fn a_range_whose_width_overflows_is_refused_by_check_and_plot() {
         assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
     }
 }
+
+#[test]
+fn plot_refuses_more_steps_than_a_surface_can_take_in_one_line() {
+    // 1000 steps were 10^6 evaluations per surface (past 30 s on a sampled controller) and a
+    // 100 MB SVG.
+    let out = std_fuzzc(&["plot", "rules/pd.fz", "-o", "/tmp", "--steps", "1000"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(64));
+    let first = text(&out.stderr)
+        .lines()
+        .next()
+        .unwrap_or_default()
+        .to_string();
+    assert!(first.contains("1000 is not in 2..=300"), "{first}");
+    // A negative number is a value refused for what it is, not an unknown flag.
+    let out = std_fuzzc(&["check", "rules/pd.fz", "--weak-below", "-0.5"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(64));
+    let first = text(&out.stderr)
+        .lines()
+        .next()
+        .unwrap_or_default()
+        .to_string();
+    assert!(
+        first.contains("`-0.5` is not a degree from 0 to 1"),
+        "{first}"
+    );
+}
+
+/// A flag value: usually an ordinary one, otherwise an extreme or a word.
+fn flag_value(rng: &mut crate::fuzz_support::Rng, usual: &[&str]) -> String {
+    const SPECIAL: &[&str] = &[
+        "0", "-0", "1e308", "-1e308", "5e-324", "nan", "inf", "-inf", "abc", "", "-1", "1e999",
+    ];
+    if rng.below(3) > 0 {
+        usual[rng.below(usual.len())].to_string()
+    } else {
+        SPECIAL[rng.below(SPECIAL.len())].to_string()
+    }
+}
+
+/// The command-line fuzzing that stays (`scripts/fuzz-fuzzc` runs 10^5 cases): generated
+/// flags on shipped controllers through the binary; no panic, a known exit code, a usage
+/// refusal that starts with one `error:` line, and finite outputs from finite controllers.
+#[test]
+fn generated_command_lines_end_in_a_known_way() {
+    let mut rng = crate::fuzz_support::Rng::new(18);
+    let dir = std::env::temp_dir().join(format!("fuzzc-cli-fuzz-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out_dir = dir.to_string_lossy().into_owned();
+    let files = ["rules/pd.fz", "rules/tipper.fz", "rules/paper.fz"];
+    let mut codes = std::collections::BTreeMap::new();
+    for case in 0..48 {
+        let file = files[rng.below(files.len())];
+        let mut args: Vec<String> = match case % 6 {
+            0 => vec!["check".into(), file.into(), "--weak-below".into()],
+            1 => vec![
+                "plot".into(),
+                file.into(),
+                "-o".into(),
+                out_dir.clone(),
+                "--steps".into(),
+            ],
+            2 => vec![
+                "convert".into(),
+                file.into(),
+                "-o".into(),
+                "-".into(),
+                "--to".into(),
+                "fll".into(),
+                "--resolution".into(),
+            ],
+            3 => vec![
+                "eval".into(),
+                "rules/tipper.fz".into(),
+                "-i".into(),
+                "food=5".into(),
+                "-i".into(),
+            ],
+            4 => vec![
+                "eval".into(),
+                "rules/pd.fz".into(),
+                "-i".into(),
+                "error=0".into(),
+                "-i".into(),
+            ],
+            _ => vec!["explain".into()],
+        };
+        let value = match case % 6 {
+            0 => flag_value(&mut rng, &["0.1", "0.5", "1"]),
+            1 => flag_value(&mut rng, &["2", "8", "300", "301"]),
+            2 => flag_value(&mut rng, &["2", "200", "100000"]),
+            3 => format!("service={}", flag_value(&mut rng, &["0", "5", "10", "11"])),
+            4 => format!("rate={}", flag_value(&mut rng, &["0", "0.5", "-2"])),
+            _ => flag_value(&mut rng, &["FZW0101", "FZE0304", "FZW9999"]),
+        };
+        args.push(value);
+        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = std_fuzzc(&refs).output().unwrap();
+        let (stdout, stderr) = (text(&out.stdout), text(&out.stderr));
+        let code = out.status.code();
+        assert!(
+            matches!(code, Some(0 | 1 | 2 | 64)) && !stderr.contains("panicked"),
+            "{args:?}: {code:?} {stderr}"
+        );
+        *codes.entry(code).or_insert(0) += 1;
+        if code == Some(64) {
+            assert!(stderr.starts_with("error: "), "{args:?}: {stderr}");
+        }
+        if code == Some(0) && args[0] == "eval" {
+            let value = stdout.split(" = ").nth(1).unwrap_or_default().trim();
+            assert!(
+                value.parse::<f64>().is_ok_and(f64::is_finite),
+                "{args:?}: {stdout}"
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    // Not vacuous: both accepted and refused command lines.
+    assert!(codes[&Some(0)] >= 10 && codes[&Some(64)] >= 5, "{codes:?}");
+}

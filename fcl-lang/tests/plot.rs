@@ -155,3 +155,30 @@ fn three_input_surfaces_are_slices_with_the_other_inputs_fixed() {
     let all = fcl_lang::plot::plots_sliced(&c, 4, Some(((0, 1), &middles))).unwrap();
     assert!(all.iter().any(|p| p.file_name == "c-y-surface.svg"));
 }
+
+#[test]
+fn surfaces_with_no_value_or_values_past_the_range_are_drawn_not_a_panic() {
+    // A NaN default (no rule fires where `x` is between its terms) and unclamped weighted
+    // outputs far outside their range: grey cells and the end colours, and the caption says so.
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/fz/sampled_grids.fz"
+    ))
+    .unwrap();
+    let controllers = compile(&SourceFile::new("sampled_grids.fz", text)).unwrap();
+    let c = controllers
+        .iter()
+        .find(|c| c.name == "unclamped_nan_default")
+        .expect("the controller");
+    for output in 0..c.outputs.len() as u32 {
+        let s = surface(c, OutputId(output), 12).unwrap();
+        assert!(s.values.iter().flatten().any(|z| z.is_nan()));
+        let svg = surface_svg(c, &s).unwrap();
+        roxmltree::Document::parse(&svg).expect("well-formed XML");
+        assert!(svg.contains("#C8C8C8"), "no grey cell");
+        assert!(svg.contains("(grey: no value)"));
+        assert!(!svg.contains("NaN"), "NaN written into the SVG");
+    }
+    let out_of_range = surface(c, OutputId(1), 12).unwrap();
+    assert!(out_of_range.values.iter().flatten().any(|z| z.abs() > 1.0));
+}

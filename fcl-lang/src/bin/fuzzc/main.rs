@@ -47,17 +47,22 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    // Numeric flags take negative values (`--weak-below -1` is refused for its value, not read
+    // as an unknown flag `-1`).
     /// Report every language error and lint in the files (exit 0 clean, 1 denied lints, 2 errors).
+    #[command(allow_negative_numbers = true)]
     Check(check::Args),
     /// Print the long description of a code (FZE0105, FZW0101, ...) with an example.
     Explain(explain::Args),
     // The help of the subcommands below is on their `Args` (about, long_about, after_help).
     Eval(eval::Args),
     Fmt(fmt::Args),
+    #[command(allow_negative_numbers = true)]
     Plot(plot::Args),
     Expand(expand::Args),
     /// Convert between .fz, FCL and FLL (by extension or --from/--to); what the target cannot
     /// express is an error.
+    #[command(allow_negative_numbers = true)]
     Convert(convert::Args),
 }
 

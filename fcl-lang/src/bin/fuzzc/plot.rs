@@ -42,9 +42,12 @@ pub struct Args {
     /// The directory to write the SVG files into (created if missing).
     #[arg(long = "out-dir", short = 'o', value_name = "DIR", default_value = ".")]
     out_dir: PathBuf,
-    /// Grid cells per input of a control surface (each is one evaluation); a one-input
-    /// response is sampled at 10 x STEPS + 1 points.
-    #[arg(long, default_value_t = 60, value_parser = clap::value_parser!(u32).range(2..=1000))]
+    /// Grid cells per input of a control surface (each is one evaluation; at most 300, 90,000
+    /// cells and an SVG of about 10 MB); a one-input response is sampled at 10 x STEPS + 1
+    /// points.
+    // 1000 made 10^6 evaluations per surface and a 100 MB SVG: past a minute for a sampled
+    // controller.
+    #[arg(long, default_value_t = 60, value_parser = clap::value_parser!(u32).range(2..=300))]
     steps: u32,
     /// For 3+ inputs: the two inputs of the surface, `A,B` [default: the first two].
     #[arg(long, value_name = "A,B", value_parser = parse_axes)]
