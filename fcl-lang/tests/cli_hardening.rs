@@ -322,3 +322,27 @@ fn generated_command_lines_end_in_a_known_way() {
     // Not vacuous: both accepted and refused command lines.
     assert!(codes[&Some(0)] >= 10 && codes[&Some(64)] >= 5, "{codes:?}");
 }
+
+#[test]
+fn convert_refuses_an_unknown_controller_before_any_import_note() {
+    // The import's notes (a renamed variable here) came first, then the usage error.
+    let out = std_fuzzc(&[
+        "convert",
+        "fcl-lang/tests/fis/power_hedges.fis",
+        "-o",
+        "-",
+        "--to",
+        "fll",
+        "-c",
+        "nope",
+    ])
+    .output()
+    .unwrap();
+    assert_eq!(out.status.code(), Some(64));
+    let stderr = text(&out.stderr);
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.starts_with("error: ") && stderr.contains("`nope`"),
+        "{stderr}"
+    );
+}

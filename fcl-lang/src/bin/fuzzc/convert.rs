@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use fcl_lang::formats::{fcl, fis, fll, fz};
+use fcl_lang::formats::{fcl, fis, fll, fz, Note};
 use fcl_lang::{compile, Controller, SourceFile, Span};
 
 use crate::common::{read, report, select, stderr_stream, EXIT_ERRORS, EXIT_USAGE};
@@ -111,7 +111,20 @@ fn convert(args: &Args) -> Result<(), ExitCode> {
         format_of(target, args.to, "to")?
     };
     let file = read(&args.input)?;
-    let controllers = import(&file, from)?;
+    let (controllers, notes) = import(&file, from)?;
+    // A --controller the file does not have is a usage error, said alone: the notes on what
+    // the import read come after it is known which controller is converted.
+    if args.controller.is_some() {
+        select(&args.input, &controllers, args.controller.as_deref())?;
+    }
+    let mut stderr = stderr_stream();
+    for note in &notes {
+        crate::out::check(
+            crate::out::Stream::Err,
+            note.rendered().emit(&file, &mut stderr),
+        );
+    }
+    crate::common::flush_stderr(&mut stderr);
     let text = match to {
         Format::Fz => fz::write_all(&controllers),
         Format::Fll => {
@@ -174,25 +187,16 @@ fn convert(args: &Args) -> Result<(), ExitCode> {
     Ok(())
 }
 
-fn import(file: &SourceFile, from: Format) -> Result<Vec<Controller>, ExitCode> {
+/// The file's controllers and, for an imported format, the notes on how it was read.
+fn import(file: &SourceFile, from: Format) -> Result<(Vec<Controller>, Vec<Note>), ExitCode> {
     let result = match from {
-        Format::Fz => compile(file),
+        Format::Fz => compile(file).map(|controllers| (controllers, Vec::new())),
         Format::Fll | Format::Fis | Format::Fcl => match from {
             Format::Fll => fll::read_with_notes(file),
             Format::Fcl => fcl::read_with_notes(file),
             _ => fis::read_with_notes(file),
         }
-        .map(|import| {
-            let mut stderr = stderr_stream();
-            for note in &import.notes {
-                crate::out::check(
-                    crate::out::Stream::Err,
-                    note.rendered().emit(file, &mut stderr),
-                );
-            }
-            crate::common::flush_stderr(&mut stderr);
-            import.controllers
-        }),
+        .map(|import| (import.controllers, import.notes)),
     };
     result.map_err(|diagnostics| {
         report(file, &diagnostics);
