@@ -444,3 +444,40 @@ fn keyword_names_are_renamed_with_a_note() {
         Engine::new(c).eval(&[0.25])
     );
 }
+
+#[test]
+fn a_rule_concluding_one_output_twice_reads_as_rules_with_its_condition() {
+    // As jFuzzyLogic's own tests write it (`tests/junit3.fcl`): `THEN valve IS a, valve IS b`.
+    let text = "FUNCTION_BLOCK twice\nVAR_INPUT x : REAL; END_VAR\nVAR_OUTPUT y : REAL; END_VAR\n\
+                FUZZIFY x RANGE := (0 .. 1); TERM lo := (0, 1) (1, 0); TERM hi := (0, 0) (1, 1); END_FUZZIFY\n\
+                DEFUZZIFY y RANGE := (0 .. 10); TERM a := TRIAN 0 2 4; TERM b := TRIAN 5 7 9; TERM c := TRIAN 6 8 10;\n\
+                METHOD : COG; DEFAULT := 0; END_DEFUZZIFY\n\
+                RULEBLOCK r AND : MIN; ACT : MIN; ACCU : MAX;\n\
+                RULE 1 : IF x IS lo THEN y IS a, y IS b WITH 0.8;\n\
+                RULE 2 : IF x IS hi THEN y IS c;\n\
+                END_RULEBLOCK\nEND_FUNCTION_BLOCK\n";
+    let import = fcl::read_with_notes(&SourceFile::new("twice.fcl", text)).expect("reads");
+    assert!(
+        import
+            .notes
+            .iter()
+            .any(|n| n.message.contains("concludes `y` more than once")),
+        "{:?}",
+        import.notes
+    );
+    let imported = &import.controllers[0];
+    assert_eq!(imported.rules.len(), 3);
+    let split = compile(&SourceFile::new(
+        "split.fz",
+        "controller twice {\n input x in [0, 1] { lo = points((0, 1), (1, 0)) hi = points((0, 0), (1, 1)) }\n \
+         output y in [0, 10] { a = triangle(0, 2, 4) b = triangle(5, 7, 9) c = triangle(6, 8, 10) }\n \
+         rules {\n  if x is lo then y is a with 0.8\n  if x is lo then y is b with 0.8\n  \
+         if x is hi then y is c\n }\n}\n",
+    ))
+    .expect("compiles");
+    let (a, b) = (Engine::new(imported), Engine::new(&split[0]));
+    for i in 0..=20 {
+        let x = [f64::from(i) / 20.0];
+        assert_eq!(a.eval(&x).unwrap(), b.eval(&x).unwrap(), "x = {}", x[0]);
+    }
+}

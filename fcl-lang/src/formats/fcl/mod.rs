@@ -21,6 +21,7 @@
 //! | `ACCU` MAX, SUM, BSUM, PROBOR/ASUM, fuzzylite's DSUM/ESUM/HSUM/NMAX (missing: SUM, as jFuzzyLogic) | `aggregation` max, sum, bounded_sum, probsum, drastic_sum, einstein_sum, hamacher_sum, nilpotent_max |
 //! | a COGS/COGSS output with / without `LOCK : RANGE` | `clamp = true` / `clamp = false` (fuzzylite and jFuzzyLogic leave a weighted value where the rules put it) |
 //! | conclusions joined with `and`, hedged (fuzzylite) | as with `,`; hedges carried on to the later conclusions as fuzzylite applies them, with a note |
+//! | a rule concluding one output twice (`THEN y IS a, y IS b`, jFuzzyLogic's tests) | one rule per conclusion group with the same condition (the same result), with a note |
 //! | `TERM t := Function formula;`, `x IS any`, `SigmoidDifference`, `SigmoidProduct` (fuzzylite) | `function("formula")`; a term `any` over the range (with a note); `dsigmoid`, `psigmoid` |
 //! | `ACCU : NSUM` | error: IEC's global normalisation and jFuzzyLogic's pointwise BSUM differ |
 //! | `METHOD` COG, COA/BIS, LM/SOM, RM/LOM, MM/MOM, COGS, COGSS (missing: COG) | `defuzzify` centroid, bisector, som, lom, mom, weighted_average, weighted_sum |

@@ -544,7 +544,8 @@ impl<'t> Parser<'t> {
                 self.bump();
                 return Ok(block);
             } else if t.is_word("RULE") {
-                block.rules.push(self.rule()?);
+                let rule = self.rule()?;
+                block.rules.extend(self.split_repeated_outputs(rule));
             } else if matches!(t.kind, Kind::Word(_))
                 && (self.peek_at(1).is_punct(":") || self.peek_at(1).is_punct(":="))
             {

@@ -119,6 +119,44 @@ impl Parser<'_> {
         })
     }
 
+    /// A rule concluding one output twice (`THEN valve IS a, valve IS b`, as jFuzzyLogic's
+    /// tests write) as rules with the same condition, one per group of conclusions that name
+    /// each output once, with a note: each conclusion is activated and accumulated on its own
+    /// either way. Any other rule as it is.
+    pub(super) fn split_repeated_outputs(&mut self, rule: ast::Rule) -> Vec<ast::Rule> {
+        let mut groups: Vec<Vec<ast::Consequent>> = Vec::new();
+        for c in &rule.consequents {
+            let free = groups
+                .iter()
+                .position(|g| g.iter().all(|d| d.variable.text != c.variable.text));
+            match free {
+                Some(g) => groups[g].push(c.clone()),
+                None => groups.push(vec![c.clone()]),
+            }
+        }
+        if groups.len() == 1 {
+            return vec![rule];
+        }
+        let repeated = groups[1][0].variable.text.clone();
+        self.notes.push(crate::formats::Note {
+            span: rule.span,
+            message: format!(
+                "this rule concludes `{repeated}` more than once: read as {} rules with its condition, one per conclusion (the same result: each conclusion is activated and accumulated on its own)",
+                groups.len()
+            ),
+            format: "fcl",
+        });
+        groups
+            .into_iter()
+            .map(|consequents| ast::Rule {
+                doc: rule.doc.clone(),
+                antecedent: rule.antecedent.clone(),
+                consequents,
+                span: rule.span,
+            })
+            .collect()
+    }
+
     /// The hedge at the cursor, if the word there is a hedge followed by another word.
     fn hedge_ahead(&self) -> Option<(&'static str, Option<HedgeWord>)> {
         let t = self.peek();
