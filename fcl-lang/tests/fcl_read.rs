@@ -481,3 +481,60 @@ fn a_rule_concluding_one_output_twice_reads_as_rules_with_its_condition() {
         assert_eq!(a.eval(&x).unwrap(), b.eval(&x).unwrap(), "x = {}", x[0]);
     }
 }
+
+#[test]
+fn jfuzzylogic_function_terms_are_weighted_sugeno_terms() {
+    // jFuzzyLogic's `FUNCTION` terms (a singleton at the expression's value) under COGF or
+    // COGS: the weighted average of the values, as its `DefuzzifierCenterOfGravityFunctions`.
+    let fcl = |terms: &str, method: &str| {
+        format!(
+            "FUNCTION_BLOCK f\nVAR_INPUT a : REAL; b : REAL; END_VAR\nVAR_OUTPUT y : REAL; END_VAR\n\
+             FUZZIFY a TERM lo := GAUSS 0 1; TERM hi := GAUSS 5 1; END_FUZZIFY\n\
+             FUZZIFY b TERM lo := GAUSS 0 1; TERM hi := GAUSS 5 1; END_FUZZIFY\n\
+             DEFUZZIFY y\n{terms}\nMETHOD : {method}; DEFAULT := 0; END_DEFUZZIFY\n\
+             RULEBLOCK r AND : MIN; ACCU : MAX;\n\
+             RULE 1 : IF a IS lo THEN y IS p;\nRULE 2 : IF a IS hi AND b IS lo THEN y IS q;\n\
+             END_RULEBLOCK\nEND_FUNCTION_BLOCK\n"
+        )
+    };
+    let terms =
+        "TERM p := FUNCTION (a * 0.8);\nTERM q := FUNCTION (a * 0.6) + 1.2 + SIN(b) * 2 ^ 3;";
+    for method in ["COGF", "COGS"] {
+        let import =
+            fcl::read_with_notes(&SourceFile::new("f.fcl", fcl(terms, method))).expect("reads");
+        assert!(
+            import.notes.iter().any(|n| n.message.contains("no RANGE")),
+            "{:?}",
+            import.notes
+        );
+        let engine = Engine::new(&import.controllers[0]);
+        let g = |x: f64, c: f64| (-(x - c) * (x - c) / 2.0).exp();
+        for (a, b) in [(0.5, 0.2), (3.0, 1.0), (4.5, -0.5)] {
+            let (w1, w2) = (g(a, 0.0), g(a, 5.0).min(g(b, 0.0)));
+            let (f1, f2) = (a * 0.8, a * 0.6 + 1.2 + b.sin() * 8.0);
+            let want = (w1 * f1 + w2 * f2) / (w1 + w2);
+            let got = engine.eval(&[a, b]).unwrap()[0];
+            assert!(
+                (got - want).abs() < 1e-12,
+                "{method} at ({a}, {b}): {got} against {want}"
+            );
+        }
+    }
+    // Where jFuzzyLogic's grammar and ours differ: refused, at the place.
+    for (term, what, at_text) in [
+        ("TERM p := FUNCTION LOG(a);", "`LOG`", "LOG"),
+        ("TERM p := FUNCTION LN(a);", "`LN`", "LN"),
+        ("TERM p := FUNCTION a % 2;", "`%`", "% 2"),
+        ("TERM p := FUNCTION a ^ 2 ^ 3;", "`a ^ b ^ c`", "^ 3"),
+    ] {
+        let text = fcl(&format!("{term}\nTERM q := FUNCTION a;"), "COGF");
+        let errors = fcl::read(&SourceFile::new("f.fcl", text.as_str())).unwrap_err();
+        assert!(
+            errors.iter().any(|e| e.message.contains(what)),
+            "{term}: {:?}",
+            errors.iter().map(|e| &e.message).collect::<Vec<_>>()
+        );
+        let at = errors[0].span.start;
+        assert!(text[at..].starts_with(at_text), "{term}: at {at}");
+    }
+}

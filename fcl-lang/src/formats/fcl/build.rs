@@ -377,11 +377,7 @@ impl Builder<'_> {
             // controller's). A COGS output without one, and no ACCU in a rule block, sums its
             // activations, as fuzzylite and jFuzzyLogic both do, whatever the other outputs
             // accumulate with.
-            let weighted = settings.iter().any(|s: &ast::Setting| {
-                s.key.text == "defuzzify"
-                    && matches!(&s.value, ast::SettingValue::Name(n)
-                        if n.text == "weighted_average" || n.text == "weighted_sum")
-            });
+            let weighted = weighted_output(&settings);
             let own = match (&accu, weighted) {
                 (Some((value, span)), _) => Some((value.clone(), *span)),
                 (None, true) if !shared_accu => Some(("SUM".to_string(), block.name.span)),
@@ -429,14 +425,19 @@ impl Builder<'_> {
         }
         // A range that cannot be known is reported; [0, 1] stands in so that the rest is checked.
         let all_read = terms.len() == block.terms.len();
-        let range = self.range(v, block, universe, all_read).unwrap_or_else(|| {
-            let span = block.name.span;
-            RangeDecl {
-                lo: Number::plain(0.0, span),
-                hi: Number::plain(1.0, span),
-                span,
-            }
-        });
+        // A weighted output that is not clamped never reads its range (jFuzzyLogic's FUNCTION
+        // terms have no extent to take one from).
+        let unread = v.output && weighted_output(&settings) && !lock_range;
+        let range = self
+            .range(v, block, universe, all_read, unread)
+            .unwrap_or_else(|| {
+                let span = block.name.span;
+                RangeDecl {
+                    lo: Number::plain(0.0, span),
+                    hi: Number::plain(1.0, span),
+                    span,
+                }
+            });
         if let Some((d, span)) = default {
             // `DEFAULT := NC` alone starts from the default `.fz` gives an output: 0 where the
             // range allows.
@@ -481,6 +482,7 @@ impl Builder<'_> {
         block: &VarBlock,
         universe: Option<(f64, f64)>,
         all_read: bool,
+        unread: bool,
     ) -> Option<RangeDecl> {
         let mut written: Vec<RangeDecl> = v.decl_range.iter().cloned().collect();
         written.extend(block.ranges.iter().cloned());
@@ -513,6 +515,26 @@ impl Builder<'_> {
             }
             // Terms that could not be read were reported; their extent is unknown.
             _ if !all_read => None,
+            // Its constant terms' extent (or 0) widened by 1 each way, as for FLL's `range: 0 0`.
+            _ if unread => {
+                let (lo, hi) = universe.map_or((-1.0, 1.0), |(lo, hi)| (lo - 1.0, hi + 1.0));
+                let span = block.name.span;
+                self.notes.push(crate::formats::Note {
+                    span,
+                    message: format!(
+                        "`{}` has no RANGE and its terms span no interval: read as [{}, {}], which its value never reads (a weighted output without `LOCK : RANGE` is not clamped)",
+                        v.name.text,
+                        crate::display::number(lo),
+                        crate::display::number(hi)
+                    ),
+                    format: "fcl",
+                });
+                Some(RangeDecl {
+                    lo: Number::plain(lo, span),
+                    hi: Number::plain(hi, span),
+                    span,
+                })
+            }
             _ => {
                 self.errors.push(
                     Diagnostic::new(
@@ -547,18 +569,15 @@ impl Builder<'_> {
             "LM" | "SOM" => "som",
             "RM" | "LOM" => "lom",
             "MM" | "MOM" => "mom",
-            "COGS" => "weighted_average",
+            // jFuzzyLogic's COGF: the same sum over its FUNCTION terms' values (singletons).
+            "COGS" | "COGF" => "weighted_average",
             "COGSS" => "weighted_sum",
-            other => {
+            _ => {
                 self.errors.push(unsupported(
                     format!("defuzzification method `{}` is not supported", n.text),
                     n.span,
                     "unsupported method",
-                    if other == "COGF" {
-                        "COGF (jFuzzyLogic's centre of gravity of FUNCTION terms) has no equivalent"
-                    } else {
-                        "the methods are COG, COA, LM, RM, MM, COGS and COGSS"
-                    },
+                    "the methods are COG, COA, LM, RM, MM, COGS, COGSS and COGF",
                 ));
                 return None;
             }
@@ -611,4 +630,13 @@ struct DefaultValue {
     hold: bool,
     /// Where the value is written.
     span: Span,
+}
+
+/// Whether an output's settings make it weighted (`weighted_average` or `weighted_sum`).
+fn weighted_output(settings: &[ast::Setting]) -> bool {
+    settings.iter().any(|s| {
+        s.key.text == "defuzzify"
+            && matches!(&s.value, ast::SettingValue::Name(n)
+                if n.text == "weighted_average" || n.text == "weighted_sum")
+    })
 }

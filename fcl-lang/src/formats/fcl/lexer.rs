@@ -149,10 +149,12 @@ pub(crate) fn lex(text: &str) -> Result<Vec<Token>, Diagnostic> {
             .with_primary("not part of FCL")
             .with_help("FCL has names, numbers, `:=`, `:`, `;`, `,`, `(`, `)` and `..`"));
         };
-        // fuzzylite's `TERM name := Function sin(x) / x;`: the formula has characters of its
-        // own (`/`, `^`), so it is one token, the text up to the `;` (or the line's end).
-        let formula = matches!(&kind, Kind::Word(w) if w == "Function")
+        // fuzzylite's `TERM name := Function sin(x) / x;` and jFuzzyLogic's `TERM name :=
+        // FUNCTION (x * 0.5) + 1;`: the formula has characters of its own (`/`, `^`), so it is
+        // one token, the text up to the `;` (or the line's end).
+        let formula = matches!(&kind, Kind::Word(w) if w.eq_ignore_ascii_case("Function"))
             && tokens.last().is_some_and(|t| t.is_punct(":="));
+        let jfuzzylogic = matches!(&kind, Kind::Word(w) if w != "Function");
         tokens.push(Token {
             kind,
             span: Span::new(start, i),
@@ -166,8 +168,13 @@ pub(crate) fn lex(text: &str) -> Result<Vec<Token>, Diagnostic> {
             let from = i + (body.len() - body.trim_start().len());
             let to = i + body.trim_end().len();
             if from < to {
+                let formula = if jfuzzylogic {
+                    jfuzzylogic_formula(&text[from..to], from)?
+                } else {
+                    text[from..to].to_string()
+                };
                 tokens.push(Token {
-                    kind: Kind::Formula(text[from..to].to_string()),
+                    kind: Kind::Formula(formula),
                     span: Span::new(from, to),
                     doc: Vec::new(),
                     unit: None,
@@ -210,6 +217,99 @@ fn number_end(bytes: &[u8], mut i: usize) -> usize {
         }
     }
     i
+}
+
+/// jFuzzyLogic's `FUNCTION` expression as a formula of ours, offset for offset (so that the
+/// formula's diagnostics point into the file): its functions `EXP`, `SIN`, `COS`, `TAN` and
+/// `ABS` in lower case, the rest as written, which means the same where jFuzzyLogic's grammar
+/// (`fcl/Fcl.g`: `+ -` below `* /` below `^ %`, each from the left) and ours agree. Where they
+/// do not, an error: `LN` and `LOG` (log10; ours are `log` and `log10`), `%` (jFuzzyLogic's
+/// binds tighter than `*` and keeps the dividend's sign) and `a ^ b ^ c` (grouped from the
+/// left there, from the right here).
+fn jfuzzylogic_formula(text: &str, at: usize) -> Result<String, Diagnostic> {
+    let refuse = |offset: usize, len: usize, what: &str, help: &str| {
+        Diagnostic::new(
+            Code::ImportUnsupported,
+            format!("jFuzzyLogic's {what} in a FUNCTION"),
+            Span::new(at + offset, at + offset + len),
+        )
+        .with_primary("not read")
+        .with_help(help.to_string())
+    };
+    let mut out = String::with_capacity(text.len());
+    let mut powers_in_a_row = 0;
+    let mut depth_of_power: Option<usize> = None;
+    let mut depth = 0usize;
+    let bytes = text.as_bytes();
+    let mut i = 0;
+    while i < bytes.len() {
+        let c = bytes[i];
+        if c.is_ascii_alphabetic() {
+            let end = text[i..]
+                .find(|ch: char| !(ch.is_ascii_alphanumeric() || ch == '_'))
+                .map_or(text.len(), |n| i + n);
+            let word = &text[i..end];
+            let call = text[end..].trim_start().starts_with('(');
+            match word.to_ascii_uppercase().as_str() {
+                "EXP" | "SIN" | "COS" | "TAN" | "ABS" if call => {
+                    out.push_str(&word.to_ascii_lowercase());
+                }
+                "LN" | "LOG" if call => {
+                    return Err(refuse(
+                        i,
+                        word.len(),
+                        &format!("`{word}`"),
+                        "write it as `log(...)` (natural) or `log10(...)` in the .fz file;                          jFuzzyLogic's LOG is log10, ours is the natural one",
+                    ));
+                }
+                _ => out.push_str(word),
+            }
+            i = end;
+            continue;
+        }
+        match c {
+            b'%' => {
+                return Err(refuse(
+                    i,
+                    1,
+                    "`%`",
+                    "jFuzzyLogic's `%` binds tighter than `*` and keeps the dividend's sign:                      write `fmod(a, b)` in the .fz file",
+                ))
+            }
+            b'(' => depth += 1,
+            b')' => {
+                depth = depth.saturating_sub(1);
+                if depth_of_power.is_some_and(|d| d > depth) {
+                    depth_of_power = None;
+                    powers_in_a_row = 0;
+                }
+            }
+            b'^' => {
+                if depth_of_power == Some(depth) {
+                    powers_in_a_row += 1;
+                } else {
+                    depth_of_power = Some(depth);
+                    powers_in_a_row = 1;
+                }
+                if powers_in_a_row > 1 {
+                    return Err(refuse(
+                        i,
+                        1,
+                        "`a ^ b ^ c`",
+                        "jFuzzyLogic groups it from the left, ours from the right: write                          `(a ^ b) ^ c`",
+                    ));
+                }
+            }
+            b'+' | b'-' | b'*' | b'/' if depth_of_power == Some(depth) => {
+                depth_of_power = None;
+                powers_in_a_row = 0;
+            }
+            _ => {}
+        }
+        out.push(c as char);
+        i += 1;
+    }
+    Ok(out)
 }
 
 #[cfg(test)]

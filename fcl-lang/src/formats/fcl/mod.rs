@@ -23,8 +23,9 @@
 //! | conclusions joined with `and`, hedged (fuzzylite) | as with `,`; hedges carried on to the later conclusions as fuzzylite applies them, with a note |
 //! | a rule concluding one output twice (`THEN y IS a, y IS b`, jFuzzyLogic's tests) | one rule per conclusion group with the same condition (the same result), with a note |
 //! | `TERM t := Function formula;`, `x IS any`, `SigmoidDifference`, `SigmoidProduct` (fuzzylite) | `function("formula")`; a term `any` over the range (with a note); `dsigmoid`, `psigmoid` |
+//! | `TERM t := FUNCTION expr;` under COGS or COGF (jFuzzyLogic) | `function("expr")` on a weighted-average output (its `LN`, `LOG`, `%` and `a ^ b ^ c`, which differ from ours: errors) |
 //! | `ACCU : NSUM` | error: IEC's global normalisation and jFuzzyLogic's pointwise BSUM differ |
-//! | `METHOD` COG, COA/BIS, LM/SOM, RM/LOM, MM/MOM, COGS, COGSS (missing: COG) | `defuzzify` centroid, bisector, som, lom, mom, weighted_average, weighted_sum |
+//! | `METHOD` COG, COA/BIS, LM/SOM, RM/LOM, MM/MOM, COGS/COGF, COGSS (missing: COG) | `defuzzify` centroid, bisector, som, lom, mom, weighted_average, weighted_sum |
 //! | `DEFAULT := v` | `default = v`; `nan` is `default = nan` (or [`ReadOptions::nan_default`]); missing: error |
 //! | `DEFAULT := NC` / fuzzylite's `DEFAULT := v \| NC` or `LOCK : PREVIOUS` | `default = hold(0)` (0 clamped into the range, the `.fz` default) / `default = hold(v)` |
 //! | `RANGE := (a .. b)` (missing: the terms' extent, as jFuzzyLogic estimates it) | `in [a, b]` |
