@@ -520,6 +520,17 @@ fn jfuzzylogic_function_terms_are_weighted_sugeno_terms() {
             );
         }
     }
+    // A character of neither language, multi-byte: an error at its place, not a garbled text.
+    let text = fcl(
+        "TERM p := FUNCTION (a * 2) + é;\nTERM q := FUNCTION a;",
+        "COGS",
+    );
+    let errors = fcl::read(&SourceFile::new("f.fcl", text.as_str())).unwrap_err();
+    assert!(
+        text[errors[0].span.start..].starts_with('é'),
+        "{:?}",
+        errors[0]
+    );
     // Where jFuzzyLogic's grammar and ours differ: refused, at the place.
     for (term, what, at_text) in [
         ("TERM p := FUNCTION LOG(a);", "`LOG`", "LOG"),

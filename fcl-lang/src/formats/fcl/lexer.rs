@@ -259,7 +259,8 @@ fn jfuzzylogic_formula(text: &str, at: usize) -> Result<String, Diagnostic> {
                         i,
                         word.len(),
                         &format!("`{word}`"),
-                        "write it as `log(...)` (natural) or `log10(...)` in the .fz file;                          jFuzzyLogic's LOG is log10, ours is the natural one",
+                        "write it as `log(...)` (natural) or `log10(...)` in the .fz file; \
+                         jFuzzyLogic's LOG is log10, ours is the natural one",
                     ));
                 }
                 _ => out.push_str(word),
@@ -273,7 +274,8 @@ fn jfuzzylogic_formula(text: &str, at: usize) -> Result<String, Diagnostic> {
                     i,
                     1,
                     "`%`",
-                    "jFuzzyLogic's `%` binds tighter than `*` and keeps the dividend's sign:                      write `fmod(a, b)` in the .fz file",
+                    "jFuzzyLogic's `%` binds tighter than `*` and keeps the dividend's sign: \
+                         write `fmod(a, b)` in the .fz file",
                 ))
             }
             b'(' => depth += 1,
@@ -296,7 +298,8 @@ fn jfuzzylogic_formula(text: &str, at: usize) -> Result<String, Diagnostic> {
                         i,
                         1,
                         "`a ^ b ^ c`",
-                        "jFuzzyLogic groups it from the left, ours from the right: write                          `(a ^ b) ^ c`",
+                        "jFuzzyLogic groups it from the left, ours from the right: write \
+                         `(a ^ b) ^ c`",
                     ));
                 }
             }
@@ -306,8 +309,10 @@ fn jfuzzylogic_formula(text: &str, at: usize) -> Result<String, Diagnostic> {
             }
             _ => {}
         }
-        out.push(c as char);
-        i += 1;
+        // Any other character as it is, whole (a multi-byte one is not a byte of ours).
+        let ch = text[i..].chars().next().unwrap_or(' ');
+        out.push(ch);
+        i += ch.len_utf8();
     }
     Ok(out)
 }
