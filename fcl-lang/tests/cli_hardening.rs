@@ -200,30 +200,25 @@ fn a_range_whose_width_overflows_is_refused_by_check_and_plot() {
     }
 }
 
+/// The first line of a usage refusal (exit 64) of `args`.
+fn usage_refusal(args: &[&str]) -> String {
+    let out = std_fuzzc(args).output().unwrap();
+    assert_eq!(out.status.code(), Some(64), "{args:?}");
+    text(&out.stderr)
+        .lines()
+        .next()
+        .unwrap_or_default()
+        .to_string()
+}
+
 #[test]
 fn plot_refuses_more_steps_than_a_surface_can_take_in_one_line() {
     // 1000 steps were 10^6 evaluations per surface (past 30 s on a sampled controller) and a
     // 100 MB SVG.
-    let out = std_fuzzc(&["plot", "rules/pd.fz", "-o", "/tmp", "--steps", "1000"])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(64));
-    let first = text(&out.stderr)
-        .lines()
-        .next()
-        .unwrap_or_default()
-        .to_string();
+    let first = usage_refusal(&["plot", "rules/pd.fz", "-o", "/tmp", "--steps", "1000"]);
     assert!(first.contains("1000 is not in 2..=300"), "{first}");
     // A negative number is a value refused for what it is, not an unknown flag.
-    let out = std_fuzzc(&["check", "rules/pd.fz", "--weak-below", "-0.5"])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(64));
-    let first = text(&out.stderr)
-        .lines()
-        .next()
-        .unwrap_or_default()
-        .to_string();
+    let first = usage_refusal(&["check", "rules/pd.fz", "--weak-below", "-0.5"]);
     assert!(
         first.contains("`-0.5` is not a degree from 0 to 1"),
         "{first}"
