@@ -4,11 +4,13 @@
 //! block of 10^5 rules that is hundreds of megabytes, written once and read once. Here a
 //! lexical scan finds where rules start (a line that begins with `if`, or the `///` lines
 //! before it, outside comments), each long run of rules is cut out of the file into pieces
-//! parsed on their own (`rule_run`), and the rest of the file, with every piece replaced by a
-//! block comment of the same length, is parsed as before. Byte offsets are unchanged, so the
-//! trees join by position. The split is only ever at a line start between two rules of one
-//! block, where the whole-file parse is between tokens too; any piece or rest that does not
-//! parse sends the caller back to the whole-file parse, whose errors are the ones to report.
+//! parsed on their own (`rule_run`), and the rest of the file, with each run replaced by a line
+//! break, is parsed as before (a block comment of the run's length kept the offsets, but pest
+//! reads a comment a character at a time: 25 ns a byte). Every offset of the rest's tree is
+//! moved back past the cuts ([`Relocate`]), and the trees join by position. The split is only
+//! ever between two rules of one block, where the whole-file parse is between tokens too; any
+//! piece or rest that does not parse sends the caller back to the whole-file parse, whose
+//! errors are the ones to report.
 
 use pest::Parser as _;
 
