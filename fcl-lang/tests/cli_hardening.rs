@@ -238,8 +238,9 @@ fn flag_value(rng: &mut crate::fuzz_support::Rng, usual: &[&str]) -> String {
 }
 
 /// The command-line fuzzing that stays (`scripts/fuzz-fuzzc` runs 10^5 cases): generated
-/// flags on shipped controllers through the binary; no panic, a known exit code, a usage
-/// refusal that starts with one `error:` line, and finite outputs from finite controllers.
+/// flags and CSV batches on shipped controllers through the binary; no panic, a known exit
+/// code, a usage refusal that starts with one `error:` line, and finite outputs from finite
+/// controllers.
 #[test]
 fn generated_command_lines_end_in_a_known_way() {
     let mut rng = crate::fuzz_support::Rng::new(18);
@@ -248,9 +249,10 @@ fn generated_command_lines_end_in_a_known_way() {
     let out_dir = dir.to_string_lossy().into_owned();
     let files = ["rules/pd.fz", "rules/tipper.fz", "rules/paper.fz"];
     let mut codes = std::collections::BTreeMap::new();
-    for case in 0..48 {
+    let mut batches_read = 0;
+    for case in 0..56 {
         let file = files[rng.below(files.len())];
-        let mut args: Vec<String> = match case % 6 {
+        let mut args: Vec<String> = match case % 7 {
             0 => vec!["check".into(), file.into(), "--weak-below".into()],
             1 => vec![
                 "plot".into(),
@@ -282,15 +284,34 @@ fn generated_command_lines_end_in_a_known_way() {
                 "error=0".into(),
                 "-i".into(),
             ],
-            _ => vec!["explain".into()],
+            5 => vec!["explain".into()],
+            _ => vec!["eval".into(), "rules/tipper.fz".into(), "--csv".into()],
         };
-        let value = match case % 6 {
+        let value = match case % 7 {
             0 => flag_value(&mut rng, &["0.1", "0.5", "1"]),
             1 => flag_value(&mut rng, &["2", "8", "300", "301"]),
             2 => flag_value(&mut rng, &["2", "200", "100000"]),
             3 => format!("service={}", flag_value(&mut rng, &["0", "5", "10", "11"])),
             4 => format!("rate={}", flag_value(&mut rng, &["0", "0.5", "-2"])),
-            _ => flag_value(&mut rng, &["FZW0101", "FZE0304", "FZW9999"]),
+            5 => flag_value(&mut rng, &["FZW0101", "FZE0304", "FZW9999"]),
+            _ => {
+                // A batch: the header sometimes short, long or reordered, cells anything.
+                let header = ["service,food", "food,service", "service", "service,food,x"];
+                let mut csv = header[rng.below(header.len())].to_string();
+                for _ in 0..1 + rng.below(3) {
+                    let (a, b) = (
+                        flag_value(&mut rng, &["0", "5", "10"]),
+                        flag_value(&mut rng, &["3", "8"]),
+                    );
+                    csv.push_str(&format!("\n{a},{b}"));
+                }
+                if rng.below(6) == 0 {
+                    csv.push_str("\n\"1\n2\",3");
+                }
+                let path = dir.join(format!("batch{case}.csv"));
+                std::fs::write(&path, csv + "\n").unwrap();
+                path.to_string_lossy().into_owned()
+            }
         };
         args.push(value);
         let refs: Vec<&str> = args.iter().map(String::as_str).collect();
@@ -305,7 +326,17 @@ fn generated_command_lines_end_in_a_known_way() {
         if code == Some(64) {
             assert!(stderr.starts_with("error: "), "{args:?}: {stderr}");
         }
-        if code == Some(0) && args[0] == "eval" {
+        if code == Some(0) && args[0] == "eval" && args[2] == "--csv" {
+            batches_read += 1;
+            // The last column is the output; the inputs are echoed as given.
+            for row in stdout.lines().skip(1) {
+                let tip = row.rsplit(',').next().unwrap_or_default();
+                assert!(
+                    tip.parse::<f64>().is_ok_and(f64::is_finite),
+                    "{args:?}: {stdout}"
+                );
+            }
+        } else if code == Some(0) && args[0] == "eval" {
             let value = stdout.split(" = ").nth(1).unwrap_or_default().trim();
             assert!(
                 value.parse::<f64>().is_ok_and(f64::is_finite),
@@ -316,6 +347,7 @@ fn generated_command_lines_end_in_a_known_way() {
     let _ = std::fs::remove_dir_all(&dir);
     // Not vacuous: both accepted and refused command lines.
     assert!(codes[&Some(0)] >= 10 && codes[&Some(64)] >= 5, "{codes:?}");
+    assert!(batches_read >= 2, "{batches_read} CSV batches read");
 }
 
 #[test]
