@@ -513,9 +513,9 @@ pub fn lint_controller_with(
     let mut out = Vec::new();
     for mut lint in lint_folded(controller, syntax, options) {
         let copies = std::mem::take(&mut lint.copies);
-        let template = lint.clone();
+        let unfolded: Vec<Lint> = copies.into_iter().map(|c| lint.copy_at(c)).collect();
         out.push(lint);
-        out.extend(copies.into_iter().map(|c| template.copy_at(c)));
+        out.extend(unfolded);
     }
     out
 }
